@@ -1,0 +1,48 @@
+# topomatch: the two commands a newcomer needs are `make demo` and `make test`.
+BUILD      ?= build
+BUILD_TYPE ?= Release
+JOBS       ?= $(shell nproc)
+CMAKE_ARGS ?=
+FUZZ_SECONDS ?= 600
+DEMO_DB    ?= demo.db
+PORT       ?= 8080
+
+.PHONY: setup configure build test bench demo fuzz asan clean
+
+setup:
+	@./.ci/install-packages docker/packages-build.txt
+
+$(BUILD)/build.ninja:
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS)
+
+configure: $(BUILD)/build.ninja
+
+build: setup configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 600
+
+bench: build
+	./tests/bench/run-all $(BUILD)
+
+demo: build
+	./docs/make-demo $(BUILD) $(DEMO_DB) $(PORT)
+
+# AddressSanitizer + UBSan build and test run in its own build folder.
+asan:
+	@./.ci/install-packages docker/packages-build.txt
+	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON
+	cmake --build build-asan -j $(JOBS)
+	ctest --test-dir build-asan --output-on-failure -j $(JOBS) --timeout 1200
+
+# libFuzzer on the mesh reader for FUZZ_SECONDS seconds (clang 14).
+fuzz:
+	@./.ci/install-packages docker/packages-build.txt docker/packages-fuzz.txt
+	cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_COMPILER=clang++-14 -DTOPOMATCH_FUZZ=ON -DTOPOMATCH_BUILD_TESTS=OFF
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_read_mesh
+	./tests/fuzz/run build-fuzz $(FUZZ_SECONDS)
+
+clean:
+	rm -rf $(BUILD) build-asan build-fuzz

@@ -1,0 +1,39 @@
+// Bytes to everything the service stores about a model, in one parse: the mesh
+// report, the topological descriptor and the D2 baseline. Plain header: this is
+// what storage/, api/ and the CLI call.
+#pragma once
+
+#include "topomatch/d2_descriptor.hpp"
+#include "topomatch/descriptor.hpp"
+#include "topomatch/error.hpp"
+#include "topomatch/mesh_report.hpp"
+#include "topomatch/read_options.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <span>
+
+namespace topomatch {
+
+struct AnalyzeOptions {
+  ReadOptions read;
+  DescriptorOptions descriptor;
+  D2Options d2;
+  bool with_d2 = true;
+};
+
+struct Analysis {
+  MeshReport report;
+  Descriptor topo;
+  std::optional<D2Descriptor> d2;
+  double read_ms = 0.0;   ///< parsing and repair
+  double total_ms = 0.0;  ///< everything
+};
+
+/// read_mesh + describe + d2_descriptor. Errors: those of read_mesh and describe.
+Expected<Analysis> analyze(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
+                           const AnalyzeOptions& options = {});
+Expected<Analysis> analyze_file(const std::filesystem::path& path, const AnalyzeOptions& options = {});
+
+}  // namespace topomatch

@@ -1,0 +1,15 @@
+// The D2 shape distribution (Osada et al. 2001), the paper's baseline (Fig. 4).
+#pragma once
+
+#include "topomatch/error.hpp"
+#include "topomatch/mesh.hpp"
+
+#include "topomatch/d2_descriptor.hpp"
+
+namespace topomatch {
+
+/// Histogram of distances between area-weighted random surface point pairs,
+/// normalized for scale; deterministic for a given options.seed.
+Expected<D2Descriptor> d2_descriptor(const Mesh& mesh, const D2Options& options = {});
+
+}  // namespace topomatch

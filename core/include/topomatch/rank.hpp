@@ -1,0 +1,36 @@
+// Ranking a query against a collection (issue 4): top-k, deterministic ties,
+// both cores for large collections.
+#pragma once
+
+#include "topomatch/d2_descriptor.hpp"
+#include "topomatch/similarity.hpp"
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace topomatch {
+
+struct RankOptions {
+  MatchOptions match;
+  std::size_t k = 10;    ///< results returned; 0 = all
+  unsigned threads = 0;  ///< 0 = hardware concurrency (used only for large collections)
+};
+
+struct RankedHit {
+  std::size_t index = 0;  ///< position in the collection
+  double score = 0.0;
+  double saddle_score = 0.0;
+  double maximum_score = 0.0;
+};
+
+/// The k most similar entries of `collection`, best first; equal scores are
+/// ordered by ascending index.
+std::vector<RankedHit> rank(const Signature& query, std::span<const Signature> collection,
+                            const RankOptions& options = {});
+
+/// The same with the D2 baseline (saddle_score and maximum_score stay 0).
+std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Descriptor> collection,
+                               const RankOptions& options = {});
+
+}  // namespace topomatch

@@ -1,0 +1,52 @@
+// Plain types of the shape generator: what to generate and what is known about
+// the result by construction.
+#pragma once
+
+#include "topomatch/error.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace topomatch {
+
+enum class ShapeKind { sphere, ellipsoid, torus, double_torus, creature };
+
+/// "sphere", "ellipsoid", "torus", "double_torus", "creature".
+std::string_view to_string(ShapeKind kind) noexcept;
+std::optional<ShapeKind> shape_kind_from_name(std::string_view name) noexcept;
+
+struct ShapeOptions {
+  ShapeKind kind = ShapeKind::creature;
+  int limbs = 4;                        ///< creature only: 1..8
+  int species = 0;                      ///< creature only: limb lengths/thickness family, 0..N-1
+  int pose = 0;                         ///< creature only: joint angles, any int (deterministic per value)
+  std::size_t target_vertices = 5000;   ///< the mesh has this many vertices within 10%
+  std::uint64_t seed = 0;               ///< extra variation; equal options give equal meshes
+};
+
+/// A feature point known by construction: a position on (or within a small
+/// distance of) the surface, the mesh vertex nearest to it, and for limb
+/// features which limb (0-based; -1 for the body) and that limb's length.
+struct FeaturePoint {
+  std::array<double, 3> position{};
+  std::uint32_t vertex = 0;
+  int limb = -1;
+  double limb_length = 0.0;
+};
+
+struct ShapeTruth {
+  std::vector<FeaturePoint> tips;       ///< protrusion tips: limb ends; for plain shapes the extremes
+  std::vector<FeaturePoint> junctions;  ///< where each limb meets the body
+  int genus = 0;
+};
+
+/// Writes the generated mesh to `path` (format from its extension) and returns
+/// what is known about it. Errors as generate_shape, plus io_error.
+Expected<ShapeTruth> write_generated_shape(const ShapeOptions& options, const std::filesystem::path& path);
+
+}  // namespace topomatch

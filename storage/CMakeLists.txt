@@ -1,0 +1,6 @@
+# storage: SQLite and core's value types, nothing else.
+find_package(SQLite3 REQUIRED)
+file(GLOB storage_sources CONFIGURE_DEPENDS src/*.cpp)
+add_library(topomatch_storage STATIC ${storage_sources})
+target_include_directories(topomatch_storage PUBLIC include PRIVATE src)
+target_link_libraries(topomatch_storage PUBLIC topomatch_core PRIVATE SQLite::SQLite3 Threads::Threads)
