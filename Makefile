@@ -27,7 +27,7 @@ bench: build
 	./tests/bench/run-all $(BUILD)
 
 demo: build
-	./docs/make-demo $(BUILD) $(DEMO_DB) $(PORT)
+	./docs/demo-serve.sh $(BUILD)/server/topomatch $(DEMO_DB) $(PORT)
 
 # AddressSanitizer + UBSan build and test run in its own build folder.
 asan:
