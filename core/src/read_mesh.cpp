@@ -3,8 +3,6 @@
 #include "not_implemented.hpp"
 
 namespace topomatch {
-std::string_view to_string(MeshFormat) noexcept { return "off"; }
-std::optional<MeshFormat> mesh_format_from_name(std::string_view) noexcept { return std::nullopt; }
 Expected<LoadedMesh> read_mesh(std::span<const std::byte>, std::optional<MeshFormat>, const ReadOptions&) { TOPOMATCH_TODO_IMPL("read_mesh"); }
 Expected<LoadedMesh> read_mesh_file(const std::filesystem::path&, const ReadOptions&) { TOPOMATCH_TODO_IMPL("read_mesh_file"); }
 Expected<MeshReport> check_mesh(std::span<const std::byte>, std::optional<MeshFormat>, const ReadOptions&) { TOPOMATCH_TODO_IMPL("check_mesh"); }
