@@ -1,0 +1,196 @@
+// The persistent model index (issue 5): one SQLite database holding, per model,
+// its metadata, mesh report, descriptors ("topo", "topo_signature", "d2") and,
+// unless turned off, the uploaded mesh bytes so that descriptors can be rebuilt.
+//
+// Thread rule: a Store owns one SQLite connection guarded by an internal mutex,
+// so one Store may be shared by several threads, but its calls run one at a
+// time. For reads in parallel with a writer open one Store per thread on the
+// same file: the database is in WAL mode, so readers never wait for the writer
+// and see only committed models. Several processes may write the same file;
+// they wait for each other up to StoreOptions::busy_timeout.
+//
+// Errors: every SQLite failure is ErrorCode::database_error with SQLite's
+// message; a stored blob that fails validation is corrupt_record for that model.
+// Nothing here throws.
+#pragma once
+
+#include "topomatch/d2_descriptor.hpp"
+#include "topomatch/descriptor.hpp"
+#include "topomatch/error.hpp"
+#include "topomatch/mesh_report.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace topomatch {
+struct Analysis;
+}
+
+namespace topomatch::storage {
+
+/// Stable id of a stored model (SQLite rowid, never reused after remove).
+using ModelId = std::int64_t;
+
+/// The descriptor methods stored per model.
+enum class Method : std::uint8_t {
+  topo = 0,  ///< the paper's topological points (Descriptor)
+  d2 = 1,    ///< the D2 baseline (D2Descriptor)
+};
+/// "topo", "d2".
+std::string_view to_string(Method method) noexcept;
+/// Parses "topo" or "d2" (case-sensitive); nullopt otherwise.
+std::optional<Method> method_from_name(std::string_view name) noexcept;
+
+struct StoreOptions {
+  bool keep_mesh = true;        ///< store uploaded mesh bytes (needed by reindex)
+  bool read_only = false;       ///< open without write access (no migration: an old schema is an error)
+  bool create = true;           ///< create the file when missing (ignored for ":memory:")
+  std::chrono::milliseconds busy_timeout{10'000};  ///< how long to wait for another writer's lock
+};
+
+/// One row of the model list: what GET /models and `topomatch models` show.
+struct ModelSummary {
+  ModelId id = 0;
+  std::string name;                   ///< display name (file name without folder by default)
+  std::optional<std::string> label;   ///< class label, when known
+  MeshFormat format = MeshFormat::off;
+  std::string sha256;                 ///< lower-case hex of the uploaded bytes (64 chars)
+  std::uint64_t vertices = 0;         ///< of the cleaned mesh
+  std::uint64_t faces = 0;            ///< of the cleaned mesh
+  std::string created;                ///< UTC, ISO 8601 with milliseconds ("2026-12-14T17:30:00.123Z")
+  bool has_mesh = false;              ///< the uploaded bytes are stored
+};
+
+/// Everything about one model except its descriptors and mesh bytes.
+struct ModelRecord : ModelSummary {
+  std::string metadata;  ///< free-form text given at ingest (the API stores JSON), may be empty
+  MeshReport report;
+};
+
+/// What put() stores: the upload and what analyze() made of it.
+struct NewModel {
+  std::string name;
+  std::optional<std::string> label;
+  std::string metadata;
+  std::string sha256;           ///< lower-case hex of mesh_bytes; new_model() fills it
+  std::string mesh_bytes;       ///< the uploaded file as received (kept unless keep_mesh is false)
+  MeshReport report;            ///< its format and sizes fill the summary columns
+  Descriptor topo;
+  std::optional<D2Descriptor> d2;
+};
+
+/// Builds a NewModel from an upload and its analysis (computes the SHA-256).
+NewModel new_model(std::string name, std::string mesh_bytes, const Analysis& analysis,
+                   std::optional<std::string> label = std::nullopt, std::string metadata = {});
+
+struct PutResult {
+  ModelId id = 0;
+  bool existed = false;  ///< true: identical bytes were already stored; nothing was written
+};
+
+/// A page of the model list, ordered by ascending id.
+struct ModelQuery {
+  std::optional<std::string> label;  ///< only models with exactly this label
+  std::uint64_t offset = 0;
+  std::uint64_t limit = 50;          ///< rows returned at most; must be in 1..max_page_size
+  static constexpr std::uint64_t max_page_size = 1000;
+};
+
+struct ModelPage {
+  std::vector<ModelSummary> models;
+  std::uint64_t total = 0;  ///< rows matching the filter, all pages together
+};
+
+/// One stored descriptor row, as stored (not decoded).
+struct DescriptorInfo {
+  std::string method;             ///< "topo", "topo_signature", "d2"
+  std::uint32_t format_version = 0;
+  std::uint64_t bytes = 0;        ///< blob size
+};
+
+/// What the ranking snapshot needs of one model, streamed by scan_index().
+/// The views are valid only during the callback.
+struct IndexRow {
+  ModelId id = 0;
+  std::string_view name;
+  std::optional<std::string_view> label;
+  std::string_view signature_blob;       ///< encode_signature of the topo descriptor; empty if missing
+  std::optional<std::string_view> d2_blob;
+};
+
+class Store {
+public:
+  /// Schema version written to PRAGMA user_version by this build. Opening an
+  /// older database migrates it in one transaction; a newer one is refused
+  /// (database_error) so that an old binary never damages a newer file.
+  static constexpr int schema_version = 2;
+
+  /// Opens (creating when allowed) the database at `path`, or an in-memory one
+  /// for ":memory:" (private to this Store). Sets WAL, foreign keys and the
+  /// busy timeout, then creates or migrates the schema. Errors: database_error.
+  static Expected<Store> open(const std::filesystem::path& path, const StoreOptions& options = {});
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  /// Stores the model, its descriptors and (if keep_mesh) its bytes in one
+  /// transaction: after a crash either all of it is there or none. When a model
+  /// with the same sha256 exists, returns its id with existed = true and changes
+  /// nothing (name, label and metadata of the first upload are kept).
+  /// Precondition: model.sha256 is the hex SHA-256 of model.mesh_bytes (asserted
+  /// in debug builds).
+  Expected<PutResult> put(const NewModel& model);
+
+  /// Errors: not_found, corrupt_record (the stored mesh report fails validation).
+  Expected<ModelRecord> get(ModelId id);
+  /// The id of the model whose upload had this SHA-256 (hex), if any.
+  Expected<std::optional<ModelId>> find_by_sha256(std::string_view sha256_hex);
+  /// Errors: bad_parameter (limit outside 1..max_page_size).
+  Expected<ModelPage> list(const ModelQuery& query = {});
+  /// Deletes the model with its descriptors and mesh bytes. Errors: not_found.
+  Expected<void> remove(ModelId id);
+  Expected<std::uint64_t> count();
+
+  /// The uploaded bytes; nullopt when they were not kept. Errors: not_found.
+  Expected<std::optional<std::string>> mesh_bytes(ModelId id);
+  /// Errors: not_found (no model, or no topo descriptor), corrupt_record.
+  Expected<Descriptor> descriptor(ModelId id);
+  /// nullopt when the model has no D2 descriptor. Errors: not_found, corrupt_record.
+  Expected<std::optional<D2Descriptor>> d2(ModelId id);
+  /// The descriptor rows of a model, ordered by method. Errors: not_found.
+  Expected<std::vector<DescriptorInfo>> descriptors(ModelId id);
+
+  /// Replaces every descriptor of the model in one transaction (reindex).
+  /// Errors: not_found.
+  Expected<void> replace_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2);
+
+  /// Every model id, ascending.
+  Expected<std::vector<ModelId>> ids();
+  /// Calls `row` once per model, ascending id, inside one read transaction (a
+  /// consistent view even while another connection writes). Returns the number
+  /// of rows visited. Errors: database_error.
+  Expected<std::uint64_t> scan_index(const std::function<void(const IndexRow&)>& row);
+
+  /// PRAGMA integrity_check: "ok", or SQLite's list of problems.
+  Expected<std::string> integrity_check();
+  /// The file opened ("" for ":memory:").
+  const std::filesystem::path& path() const noexcept;
+  const StoreOptions& options() const noexcept;
+
+private:
+  struct Impl;
+  explicit Store(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace topomatch::storage
