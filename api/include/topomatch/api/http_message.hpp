@@ -1,0 +1,41 @@
+// Plain request and response values of the HTTP API: what server/ hands to
+// handle_request and what it writes back. No Beast here, so api/ is testable
+// without sockets.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace topomatch::api {
+
+struct Header {
+  std::string name;   ///< as sent; looked up case-insensitively
+  std::string value;
+};
+
+struct Request {
+  std::string method;            ///< "GET", "POST", ... (upper case, as on the wire)
+  std::string target;            ///< path plus optional "?query", still percent-encoded
+  std::vector<Header> headers;
+  std::string body;              ///< whole body; the server has already applied its size limit
+
+  /// The first header named `name` (ASCII case-insensitive), or nullopt.
+  std::optional<std::string_view> header(std::string_view name) const noexcept;
+};
+
+struct Response {
+  unsigned status = 200;
+  std::string content_type = "application/json";
+  std::vector<Header> headers;   ///< extra headers (Allow, Retry-After, WWW-Authenticate)
+  std::string body;
+
+  /// The first extra header named `name` (ASCII case-insensitive), or nullopt.
+  std::optional<std::string_view> header(std::string_view name) const noexcept;
+};
+
+/// ASCII case-insensitive equality, for header names and tokens.
+bool iequals(std::string_view a, std::string_view b) noexcept;
+
+}  // namespace topomatch::api

@@ -1,0 +1,88 @@
+#include "topomatch/api/metrics.hpp"
+
+#include <cstdio>
+
+namespace topomatch::api {
+
+namespace {
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+template <class Histogram, class Bounds>
+void append_histogram(std::string& out, const std::string& metric, const std::string& labels,
+                      const Histogram& histogram, const Bounds& bounds) {
+  std::uint64_t cumulative = 0;
+  const std::string prefix = metric + "_bucket{" + labels + (labels.empty() ? "" : ",") + "le=\"";
+  for (std::size_t i = 0; i < bounds.size(); ++i) {
+    cumulative += histogram.buckets[i];
+    out += prefix + number(bounds[i]) + "\"} " + std::to_string(cumulative) + "\n";
+  }
+  out += prefix + "+Inf\"} " + std::to_string(histogram.count) + "\n";
+  const std::string braces = labels.empty() ? std::string{} : "{" + labels + "}";
+  out += metric + "_sum" + braces + " " + number(histogram.sum) + "\n";
+  out += metric + "_count" + braces + " " + std::to_string(histogram.count) + "\n";
+}
+
+void append_header(std::string& out, const char* metric, const char* type, const char* help) {
+  out += std::string("# HELP ") + metric + " " + help + "\n# TYPE " + metric + " " + type + "\n";
+}
+}  // namespace
+
+void Metrics::Histogram::observe(double seconds) noexcept {
+  for (std::size_t i = 0; i < bucket_bounds.size(); ++i) {
+    if (seconds <= bucket_bounds[i]) {
+      ++buckets[i];
+      break;
+    }
+  }
+  ++count;
+  sum += seconds;
+}
+
+void Metrics::record_request(std::string_view endpoint, unsigned status, double seconds) {
+  std::lock_guard lock(mutex_);
+  ++requests_[{std::string(endpoint), status}];
+  latency_[std::string(endpoint)].observe(seconds);
+}
+
+void Metrics::record_extraction(double seconds) {
+  std::lock_guard lock(mutex_);
+  extraction_.observe(seconds);
+}
+
+void Metrics::record_rejected() {
+  std::lock_guard lock(mutex_);
+  ++rejected_;
+}
+
+std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const {
+  std::lock_guard lock(mutex_);
+  std::string out;
+  append_header(out, "topomatch_http_requests_total", "counter", "HTTP requests answered, by endpoint and status.");
+  for (const auto& [key, count] : requests_) {
+    out += "topomatch_http_requests_total{endpoint=\"" + key.first + "\",status=\"" + std::to_string(key.second) +
+           "\"} " + std::to_string(count) + "\n";
+  }
+  append_header(out, "topomatch_http_request_duration_seconds", "histogram",
+                "Time from request read to response written, by endpoint.");
+  for (const auto& [endpoint, histogram] : latency_) {
+    append_histogram(out, "topomatch_http_request_duration_seconds", "endpoint=\"" + endpoint + "\"", histogram,
+                     bucket_bounds);
+  }
+  append_header(out, "topomatch_extraction_duration_seconds", "histogram",
+                "Descriptor extraction time per uploaded mesh.");
+  append_histogram(out, "topomatch_extraction_duration_seconds", "", extraction_, bucket_bounds);
+  append_header(out, "topomatch_busy_rejections_total", "counter",
+                "Requests answered 503 because the worker queue was full.");
+  out += "topomatch_busy_rejections_total " + std::to_string(rejected_) + "\n";
+  append_header(out, "topomatch_worker_queue_depth", "gauge", "Heavy requests queued or running on a worker.");
+  out += "topomatch_worker_queue_depth " + std::to_string(queue_depth) + "\n";
+  append_header(out, "topomatch_models_stored", "gauge", "Models in the index.");
+  out += "topomatch_models_stored " + std::to_string(models_stored) + "\n";
+  return out;
+}
+
+}  // namespace topomatch::api

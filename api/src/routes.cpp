@@ -1,0 +1,72 @@
+#include "topomatch/api/routes.hpp"
+
+#include <array>
+
+namespace topomatch::api {
+
+namespace {
+constexpr std::array<Route, 9> route_table{{
+    {RouteId::search, "POST", "/api/v1/search", "search", true},
+    {RouteId::similar, "GET", "/api/v1/models/{id}/similar", "similar", true},
+    {RouteId::describe, "POST", "/api/v1/describe", "describe", true},
+    {RouteId::list_models, "GET", "/api/v1/models", "list_models", false},
+    {RouteId::get_model, "GET", "/api/v1/models/{id}", "get_model", false},
+    {RouteId::admin_ingest, "POST", "/api/v1/admin/models", "admin_ingest", true},
+    {RouteId::admin_remove, "DELETE", "/api/v1/admin/models/{id}", "admin_remove", false},
+    {RouteId::healthz, "GET", "/api/v1/healthz", "healthz", false},
+    {RouteId::metrics, "GET", "/api/v1/metrics", "metrics", false},
+}};
+
+/// Segment-wise match; "{id}" takes any one non-empty segment. A trailing '/'
+/// on the path is not accepted, so every resource has one spelling.
+bool path_matches(std::string_view pattern, std::string_view path, std::optional<std::string>& id) {
+  while (!pattern.empty() || !path.empty()) {
+    if (pattern.empty() || path.empty() || pattern.front() != '/' || path.front() != '/') return false;
+    pattern.remove_prefix(1);
+    path.remove_prefix(1);
+    auto pattern_end = pattern.find('/');
+    auto path_end = path.find('/');
+    std::string_view pattern_segment = pattern.substr(0, pattern_end);
+    std::string_view path_segment = path.substr(0, path_end);
+    if (path_segment.empty()) return false;
+    if (pattern_segment == "{id}") {
+      id = std::string(path_segment);
+    } else if (pattern_segment != path_segment) {
+      return false;
+    }
+    pattern = pattern_end == std::string_view::npos ? std::string_view{} : pattern.substr(pattern_end);
+    path = path_end == std::string_view::npos ? std::string_view{} : path.substr(path_end);
+  }
+  return true;
+}
+}  // namespace
+
+std::span<const Route> routes() noexcept { return route_table; }
+
+std::string allowed_methods(std::string_view path) {
+  std::string allowed;
+  for (const auto& route : route_table) {
+    std::optional<std::string> id;
+    if (!path_matches(route.pattern, path, id)) continue;
+    if (!allowed.empty()) allowed += ", ";
+    allowed += route.method;
+  }
+  return allowed;
+}
+
+Expected<RouteMatch> match_route(std::string_view method, std::string_view path) {
+  bool path_known = false;
+  for (const auto& route : route_table) {
+    std::optional<std::string> id;
+    if (!path_matches(route.pattern, path, id)) continue;
+    path_known = true;
+    if (route.method == method) return RouteMatch{&route, std::move(id)};
+  }
+  if (path_known) {
+    return make_error(ErrorCode::method_not_allowed,
+                      std::string(method) + " is not allowed here; allowed: " + allowed_methods(path));
+  }
+  return make_error(ErrorCode::not_found, "no such endpoint: " + std::string(path));
+}
+
+}  // namespace topomatch::api
