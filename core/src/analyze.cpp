@@ -1,7 +1,55 @@
+// One parse, every stored feature (issue 4): read_mesh (issue 2), the
+// descriptor of paper section 3 and the D2 baseline of section 5.1.
 #include "topomatch/analyze.hpp"
-#include "not_implemented.hpp"
+
+#include "topomatch/d2.hpp"
+#include "topomatch/describe.hpp"
+#include "topomatch/read_mesh.hpp"
+
+#include <chrono>
 
 namespace topomatch {
-Expected<Analysis> analyze(std::span<const std::byte>, std::optional<MeshFormat>, const AnalyzeOptions&) { TOPOMATCH_TODO_IMPL("analyze"); }
-Expected<Analysis> analyze_file(const std::filesystem::path&, const AnalyzeOptions&) { TOPOMATCH_TODO_IMPL("analyze_file"); }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point start, const AnalyzeOptions& options) {
+  if (!loaded) return std::unexpected(loaded.error());
+  Analysis out;
+  out.read_ms = ms_since(start);
+  out.report = loaded->report;
+  const auto describe_start = Clock::now();
+  auto topo = describe(loaded->mesh, loaded->report, options.descriptor);
+  if (!topo) return std::unexpected(topo.error());
+  out.topo = std::move(*topo);
+  out.describe_ms = ms_since(describe_start);
+  if (options.with_d2) {
+    const auto d2_start = Clock::now();
+    auto d2 = d2_descriptor(loaded->mesh, options.d2);
+    if (!d2) return std::unexpected(d2.error());
+    out.d2 = std::move(*d2);
+    out.d2_ms = ms_since(d2_start);
+  }
+  out.total_ms = ms_since(start);
+  return out;
+}
+
+}  // namespace
+
+Expected<Analysis> analyze(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
+                           const AnalyzeOptions& options) {
+  const auto start = Clock::now();
+  return analysis_of(read_mesh(bytes, format, options.read), start, options);
+}
+
+Expected<Analysis> analyze_file(const std::filesystem::path& path, const AnalyzeOptions& options) {
+  const auto start = Clock::now();
+  return analysis_of(read_mesh_file(path, options.read), start, options);
+}
+
 }  // namespace topomatch

@@ -28,6 +28,8 @@ struct Analysis {
   Descriptor topo;
   std::optional<D2Descriptor> d2;
   double read_ms = 0.0;   ///< parsing and repair
+  double describe_ms = 0.0;  ///< the topological descriptor (its stages are in topo.timings)
+  double d2_ms = 0.0;        ///< the D2 histogram (0 without with_d2)
   double total_ms = 0.0;  ///< everything
 };
 
