@@ -1,12 +1,159 @@
+// Section 3: the descriptor of a mesh. Topological points from the LSD sweep
+// started at a diameter end (3.1), then per point G_norm (3.2.1) and the
+// curvature distribution V(t) (3.2.2). One shortest-path run per point plus
+// the few of the min-G search; they are shared out over the worker threads.
 #include "topomatch/describe.hpp"
-#include "not_implemented.hpp"
+
+#include "topomatch/curvature_distribution.hpp"
+#include "topomatch/diameter.hpp"
+#include "topomatch/geodesic_distance.hpp"
+#include "topomatch/geodesic_sum.hpp"
+#include "topomatch/mesh_graph.hpp"
+#include "topomatch/topological_points.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <optional>
+#include <thread>
 
 namespace topomatch {
+
 std::string_view to_string(PointKind kind) noexcept { return kind == PointKind::saddle ? "saddle" : "maximum"; }
+
 std::size_t Descriptor::count(PointKind kind) const noexcept {
   std::size_t n = 0;
   for (const auto& p : points) n += p.kind == kind;
   return n;
 }
-Expected<Descriptor> describe(const Mesh&, const MeshReport&, const DescriptorOptions&) { TOPOMATCH_TODO_IMPL("describe"); }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+unsigned worker_count(unsigned requested) {
+  if (requested > 0) return requested;
+  return std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+}
+
+Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& report, const DescriptorOptions& options) {
+  if (mesh.number_of_vertices() < 4 || mesh.number_of_faces() < 4) {
+    return make_error(ErrorCode::descriptor_failed, "the mesh has fewer than 4 vertices or faces: no topological points");
+  }
+  if (options.bands < 1) return make_error(ErrorCode::bad_parameter, "bands must be at least 1");
+  const auto t_total = Clock::now();
+  Descriptor out;
+  out.mesh = report;
+  out.options = options;
+  auto stage = [&](const char* name, Clock::time_point t0) { out.timings.push_back({name, ms_since(t0)}); };
+
+  auto t0 = Clock::now();
+  const MeshGraph graph = mesh_graph(mesh);
+  const DijkstraDistance solver(graph);
+  stage("graph", t0);
+
+  t0 = Clock::now();
+  const std::vector<double> curvature = normalized_curvature(angle_deficits(graph));
+  stage("curvature", t0);
+
+  t0 = Clock::now();
+  Diameter dia = diameter(graph, solver);
+  stage("diameter", t0);
+  if (!(dia.length > 0.0) || dia.path.empty()) {
+    return make_error(ErrorCode::descriptor_failed, "the mesh has no extent: every vertex is at distance 0");
+  }
+  out.diameter = dia.length;
+
+  t0 = Clock::now();
+  const BranchThresholds thresholds{options.min_branch_length * dia.length, options.min_branch_area * graph.total_area};
+  const std::vector<CriticalPoint> critical = options.depth_first_check
+                                                  ? topological_points(graph, dia.source_distances, dia.source, thresholds)
+                                                  : plain_lsd_points(graph, dia.source_distances);
+  stage("sweep", t0);
+
+  // Per point: one distance field gives both G(t) and V(t).
+  t0 = Clock::now();
+  const std::size_t n_points = critical.size();
+  std::vector<double> g_of(n_points, 0.0);
+  out.points.resize(n_points);
+  std::optional<GSumRange> range;
+  double search_ms = 0.0;
+  const bool exact = options.g_sum == GSumMode::exact;
+  const unsigned threads = worker_count(options.threads);
+  {
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      std::vector<double> scratch(graph.vertex_count());
+      for (std::size_t i; (i = next.fetch_add(1)) < n_points;) {
+        const std::uint32_t v = critical[i].vertex;
+        std::span<const double> d;
+        if (v == dia.source) {
+          d = dia.source_distances;
+        } else if (v == dia.target) {
+          d = dia.target_distances;
+        } else {
+          solver.distances(v, scratch);
+          d = scratch;
+        }
+        TopoPoint& p = out.points[i];
+        p.kind = critical[i].kind;
+        p.vertex = v;
+        p.position = graph.positions[v];
+        p.curvature = curvature_distribution(d, curvature, options.bands);
+        g_of[i] = geodesic_sum(d, graph.areas);
+      }
+    };
+    std::vector<std::jthread> pool;
+    if (!exact) {
+      // The min-G search is sequential: one thread runs it, then helps with the points.
+      pool.emplace_back([&] {
+        const auto ts = Clock::now();
+        range = approximate_gsum_range(graph, solver, dia.path, {});
+        search_ms = ms_since(ts);
+        work();
+      });
+    }
+    for (unsigned t = exact ? 1 : 2; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }
+  stage("points", t0);
+  if (exact) {
+    t0 = Clock::now();
+    range = exact_gsum_range(graph, solver, threads);
+    stage("gsum_exact", t0);
+  } else {
+    // Max G lies at protrusion tips, i.e. at topological points; a point may
+    // also beat the path search for the minimum.
+    for (std::size_t i = 0; i < n_points; ++i) {
+      if (g_of[i] > range->g_max) range->g_max = g_of[i], range->argmax = critical[i].vertex;
+      if (g_of[i] < range->g_min) range->g_min = g_of[i], range->argmin = critical[i].vertex;
+    }
+    out.timings.push_back({"gsum_search", search_ms});
+  }
+  out.g_min = range->g_min;
+  out.g_max = range->g_max;
+  out.g_evaluations = range->evaluations;
+  for (std::size_t i = 0; i < n_points; ++i) out.points[i].g_norm = g_norm(g_of[i], *range);
+  stage("total", t_total);
+  return out;
+}
+
+}  // namespace
+
+Expected<Descriptor> describe(const Mesh& mesh, const MeshReport& report, const DescriptorOptions& options) {
+  try {
+    if (mesh.has_garbage()) {
+      Mesh copy = mesh;
+      copy.collect_garbage();
+      return describe_collected(copy, report, options);
+    }
+    return describe_collected(mesh, report, options);
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::internal_error, std::string("descriptor extraction failed: ") + e.what());
+  }
+}
+
 }  // namespace topomatch

@@ -30,6 +30,13 @@ struct DescriptorOptions {
   int bands = 20;                          ///< n, the dimension of the curvature vector V(t)
   GSumMode g_sum = GSumMode::approximate;
   unsigned threads = 0;                    ///< worker threads for per-point work; 0 = hardware concurrency
+  /// Depth-first check (section 3.1): a protrusion beyond a saddle counts
+  /// (case A) only when it reaches at least this fraction of the geodesic
+  /// diameter beyond the saddle ...
+  double min_branch_length = 0.05;
+  /// ... and holds at least this fraction of the surface area. Smaller ones
+  /// are folded into their neighbour with their maximum (cases B and C).
+  double min_branch_area = 0.001;
 };
 
 struct TopoPoint {

@@ -1,0 +1,55 @@
+// Topological points from the waterfront (Level Set Diagram) sweep of section
+// 3.1: local maximum points (maxima and the minimum) and saddles, with the
+// paper's depth-first check realised as branch significance (docs/method.md).
+#pragma once
+
+#include "topomatch/descriptor.hpp"
+#include "topomatch/mesh_graph.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace topomatch {
+
+struct CriticalPoint {
+  PointKind kind = PointKind::maximum;
+  std::uint32_t vertex = 0;
+  /// For a maximum: f(maximum) - f(saddle where its branch joins an older
+  /// one); for a saddle: the largest such length among the branches it joins.
+  /// Infinite for the source, the global maximum and handle saddles.
+  double branch_length = 0.0;
+  /// Surface area of that branch (mesh units squared); infinite as above.
+  double branch_area = 0.0;
+  /// A saddle that closes a loop of the waterfront (a handle, genus) rather
+  /// than joining two protrusions.
+  bool handle = false;
+};
+
+/// Thresholds of the depth-first check, in mesh units (describe() derives
+/// them from the diameter and the surface area).
+struct BranchThresholds {
+  double min_length = 0.0;  ///< a protrusion must reach this far beyond its saddle
+  double min_area = 0.0;    ///< and hold this much surface beyond it
+};
+
+/// The paper's extraction (section 3.1 with the depth-first check). `f` is
+/// the geodesic distance from `source` (the sweep's minimum, f[source] == 0).
+/// Ties in f are broken by vertex index. The sweep is run from the top down
+/// with a union-find over the already-swept ("beyond the front") vertices:
+/// each saddle joins protrusions, the younger of which (lower maximum) ends
+/// there; it is registered with that maximum only when the protrusion passes
+/// both thresholds (case A); otherwise the protrusion and its maximum are
+/// folded into the older one (cases B and C). Handle saddles (a waterfront
+/// closing on itself: 2 * genus of them on a closed surface) are always kept.
+/// Points come out sorted by vertex index; the source and the global maximum
+/// are always present.
+std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<const double> f, std::uint32_t source,
+                                              const BranchThresholds& thresholds);
+
+/// Plain LSD without the check: every vertex whose one-ring has no lower
+/// neighbour (minimum), no upper neighbour (maximum), or two or more upper or
+/// lower arcs (saddle). Sorted by vertex index.
+std::vector<CriticalPoint> plain_lsd_points(const MeshGraph& graph, std::span<const double> f);
+
+}  // namespace topomatch
