@@ -35,4 +35,17 @@ nlohmann::json error_json(const Error& error) {
   return {{"error", {{"code", std::string(to_string(error.code))}, {"message", error.message}}}};
 }
 
+Response error_response(const Error& error) {
+  Response response;
+  response.status = http_status(error.code);
+  // Messages may quote client bytes (a name, a reader's parse error): replace
+  // invalid UTF-8 instead of letting dump() throw.
+  response.body = error_json(error).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (error.code == ErrorCode::unauthorized) response.headers.push_back({"WWW-Authenticate", "Bearer"});
+  if (error.code == ErrorCode::busy) {
+    response.headers.push_back({"Retry-After", std::to_string(busy_retry_after_seconds)});
+  }
+  return response;
+}
+
 }  // namespace topomatch::api

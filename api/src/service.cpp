@@ -1,0 +1,425 @@
+// The endpoints of docs/api.md over Store (metadata, uploads) and Snapshot
+// (ranking, paper section 4), with analyze() (section 3) for uploads.
+#include "topomatch/api/service.hpp"
+
+#include "topomatch/api/auth.hpp"
+#include "topomatch/api/http_error.hpp"
+#include "topomatch/api/media_type.hpp"
+#include "topomatch/api/multipart.hpp"
+#include "topomatch/api/query_string.hpp"
+#include "service_json.hpp"
+#include "topomatch/sha256.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <exception>
+#include <filesystem>
+#include <initializer_list>
+
+namespace topomatch::api {
+
+namespace {
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Response json_response(unsigned status, const json& body) {
+  Response response;
+  response.status = status;
+  // Names and labels come from clients: never let invalid UTF-8 throw here.
+  response.body = body.dump(-1, ' ', false, json::error_handler_t::replace);
+  return response;
+}
+
+/// Refuses parameters the route does not know, so that a typo ("kk=5") is an
+/// error that names it rather than a silently ignored setting.
+Expected<void> only_params(const Target& target, std::initializer_list<std::string_view> known) {
+  for (const auto& [name, value] : target.query) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      return make_error(ErrorCode::bad_parameter, "unknown parameter '" + name + "'");
+    }
+  }
+  return {};
+}
+
+Expected<storage::ModelId> model_id(const RouteMatch& match) {
+  const std::string& text = match.id.value_or("");
+  storage::ModelId id = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (ec != std::errc{} || end != text.data() + text.size() || text.empty() || text.front() == '+' || id <= 0) {
+    return make_error(ErrorCode::bad_parameter, "parameter 'id' must be a positive integer, got '" + text + "'");
+  }
+  return id;
+}
+
+struct Upload {
+  std::string_view bytes;
+  std::optional<MeshFormat> format;  ///< nullopt: let the reader sniff
+  std::string filename;              ///< from a multipart part, else empty
+};
+
+/// The mesh bytes of a raw or multipart/form-data body and the format hint:
+/// ?format= first, then the (part's) Content-Type, then the file name's
+/// extension; none of them: sniffed by the reader.
+Expected<Upload> upload_of(const Request& request, const Target& target) {
+  Upload upload;
+  std::string content_type(request.header("Content-Type").value_or(""));
+  if (auto media = parsed_media_type(content_type); media && media->type == "multipart/form-data") {
+    auto boundary = multipart_boundary(content_type);
+    if (!boundary) return make_error(ErrorCode::bad_parameter, "multipart/form-data without a valid boundary");
+    auto parts = multipart_parts(request.body, *boundary);
+    if (!parts) return std::unexpected(parts.error());
+    const MultipartPart* chosen = nullptr;
+    for (std::string_view field : {"mesh", "file"}) {
+      for (const auto& part : *parts) {
+        if (!chosen && part.name == field) chosen = &part;
+      }
+    }
+    for (const auto& part : *parts) {
+      if (!chosen && !part.filename.empty()) chosen = &part;
+    }
+    if (!chosen) {
+      return make_error(ErrorCode::bad_parameter, "multipart body has no file field (send it as -F mesh=@file)");
+    }
+    upload.bytes = chosen->body;
+    upload.filename = chosen->filename;
+    content_type = chosen->content_type;
+  } else {
+    upload.bytes = request.body;
+  }
+
+  if (auto name = target.param("format")) {
+    upload.format = mesh_format_from_name(*name);
+    if (!upload.format) {
+      return make_error(ErrorCode::bad_parameter, "parameter 'format' must be off, obj, ply or stl");
+    }
+    return upload;
+  }
+  upload.format = mesh_format_from_content_type(content_type);
+  if (!upload.format && !upload.filename.empty()) {
+    upload.format = mesh_format_from_name(std::filesystem::path(upload.filename).extension().string());
+  }
+  return upload;
+}
+
+struct SearchParams {
+  storage::SearchOptions search;
+  bool explain = false;
+};
+
+Expected<SearchParams> search_params(const Target& target, const ServiceOptions& options) {
+  SearchParams params;
+  auto k = int_param(target, "k", static_cast<std::int64_t>(options.default_k), 1,
+                     static_cast<std::int64_t>(options.max_k));
+  if (!k) return std::unexpected(k.error());
+  auto wt = double_param(target, "wt", MatchOptions{}.wt, 0.0, 1.0);
+  if (!wt) return std::unexpected(wt.error());
+  auto ws = double_param(target, "ws", MatchOptions{}.ws, 0.0, 1.0);
+  if (!ws) return std::unexpected(ws.error());
+  auto explain = bool_param(target, "explain", false);
+  if (!explain) return std::unexpected(explain.error());
+  if (auto method = target.param("method")) {
+    auto parsed = storage::method_from_name(*method);
+    if (!parsed) return make_error(ErrorCode::bad_parameter, "parameter 'method' must be topo or d2");
+    params.search.method = *parsed;
+  }
+  params.search.rank.k = static_cast<std::size_t>(*k);
+  params.search.rank.match = MatchOptions{*wt, *ws};
+  params.search.rank.threads = options.rank_threads;
+  params.explain = *explain;
+  if (params.explain && params.search.method != storage::Method::topo) {
+    return make_error(ErrorCode::bad_parameter, "parameter 'explain' needs method=topo (D2 has no point pairs)");
+  }
+  return params;
+}
+
+}  // namespace
+
+RequestClass classify(std::string_view method, std::string_view target) {
+  auto parsed = parse_target(target);
+  if (!parsed) return {};
+  auto match = match_route(method, parsed->path);
+  if (!match) return {};
+  return {match->route->name, match->route->heavy};
+}
+
+Service::Service(storage::Store& store, storage::Snapshot& snapshot, ServiceOptions options)
+    : store_(store), snapshot_(snapshot), options_(std::move(options)) {
+  options_.analyze.read.max_bytes = std::min(options_.analyze.read.max_bytes, options_.max_body_bytes);
+  if (options_.admin_token && options_.admin_token->empty()) options_.admin_token.reset();
+}
+
+Response Service::handle_request(const Request& request) {
+  try {
+    return dispatch(request);
+  } catch (const std::exception& e) {
+    return error_response(Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()});
+  } catch (...) {
+    return error_response(Error{ErrorCode::internal_error, "unexpected exception"});
+  }
+}
+
+namespace {
+
+/// The handlers proper: each returns the response or the Error that becomes one.
+class Handlers {
+public:
+  Handlers(storage::Store& store, storage::Snapshot& snapshot, const ServiceOptions& options, Metrics& metrics,
+           const std::atomic<std::uint64_t>& queue_depth)
+      : store_(store), snapshot_(snapshot), options_(options), metrics_(metrics), queue_depth_(queue_depth) {}
+
+  Expected<Response> run(RouteId id, const Request& request, const Target& target, const RouteMatch& match) {
+    switch (id) {
+      case RouteId::search: return search(request, target);
+      case RouteId::similar: return similar(target, match);
+      case RouteId::describe: return describe(request, target);
+      case RouteId::list_models: return list_models(target);
+      case RouteId::get_model: return get_model(target, match);
+      case RouteId::admin_ingest: return admin_ingest(request, target);
+      case RouteId::admin_remove: return admin_remove(request, target, match);
+      case RouteId::healthz: return healthz(target);
+      case RouteId::metrics: return metrics(target);
+    }
+    return make_error(ErrorCode::internal_error, "route without a handler");
+  }
+
+private:
+  Expected<Analysis> analyzed(const Upload& upload) {
+    auto start = Clock::now();
+    auto analysis = analyze(std::as_bytes(std::span(upload.bytes.data(), upload.bytes.size())), upload.format,
+                            options_.analyze);
+    metrics_.record_extraction(ms_since(start) / 1000.0);
+    return analysis;
+  }
+
+  /// Results as JSON; with `explain`, each result's matched point pairs, with
+  /// positions from the query's and the stored model's descriptors.
+  Expected<json> results_json(const std::vector<storage::SnapshotHit>& hits, const Signature& query,
+                              const Descriptor* query_descriptor, const SearchParams& params) {
+    json results = json::array();
+    auto data = params.explain ? snapshot_.data() : nullptr;
+    for (const auto& hit : hits) {
+      json entry = hit_json(hit);
+      if (params.explain) {
+        auto row = data->row(hit.id);
+        if (!row) continue;  // removed since the ranking; its pairs are gone with it
+        auto match = model_similarity(query, data->signatures[*row], params.search.rank.match, true);
+        auto stored = store_.descriptor(hit.id);
+        if (!stored) {
+          if (stored.error().code == ErrorCode::not_found) continue;
+          return std::unexpected(stored.error());
+        }
+        entry["pairs"] = pairs_json(match.pairs, query_descriptor, *stored);
+      }
+      results.push_back(std::move(entry));
+    }
+    return results;
+  }
+
+  Expected<Response> search(const Request& request, const Target& target) {
+    auto start = Clock::now();
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "format"}); !ok) {
+      return std::unexpected(ok.error());
+    }
+    auto params = search_params(target, options_);
+    if (!params) return std::unexpected(params.error());
+    auto upload = upload_of(request, target);
+    if (!upload) return std::unexpected(upload.error());
+    auto analysis = analyzed(*upload);
+    if (!analysis) return std::unexpected(analysis.error());
+    Signature query = signature(analysis->topo);
+    auto hits = snapshot_.search(query, analysis->d2, params->search);
+    if (!hits) return std::unexpected(hits.error());
+    auto results = results_json(*hits, query, &analysis->topo, *params);
+    if (!results) return std::unexpected(results.error());
+    json body{{"query", query_summary_json(*analysis)}, {"method", std::string(storage::to_string(params->search.method))},
+              {"results", std::move(*results)}};
+    if (params->explain) body["query"]["points"] = points_json(analysis->topo);
+    body["took_ms"] = ms_since(start);
+    return json_response(200, body);
+  }
+
+  Expected<Response> similar(const Target& target, const RouteMatch& match) {
+    auto start = Clock::now();
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain"}); !ok) return std::unexpected(ok.error());
+    auto id = model_id(match);
+    if (!id) return std::unexpected(id.error());
+    auto params = search_params(target, options_);
+    if (!params) return std::unexpected(params.error());
+    auto data = snapshot_.data();
+    auto row = data->row(*id);
+    if (!row) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(*id));
+    auto hits = snapshot_.search_similar(*id, params->search);
+    if (!hits) return std::unexpected(hits.error());
+    std::optional<Descriptor> query_descriptor;
+    if (params->explain) {
+      auto stored = store_.descriptor(*id);
+      if (!stored) return std::unexpected(stored.error());
+      query_descriptor = std::move(*stored);
+    }
+    auto results = results_json(*hits, data->signatures[*row], query_descriptor ? &*query_descriptor : nullptr, *params);
+    if (!results) return std::unexpected(results.error());
+    json query{{"id", *id}, {"name", data->names[*row]}};
+    query["label"] = data->labels[*row] ? json(*data->labels[*row]) : json(nullptr);
+    json body{{"query", std::move(query)},
+              {"method", std::string(storage::to_string(params->search.method))},
+              {"results", std::move(*results)}};
+    body["took_ms"] = ms_since(start);
+    return json_response(200, body);
+  }
+
+  Expected<Response> describe(const Request& request, const Target& target) {
+    auto start = Clock::now();
+    if (auto ok = only_params(target, {"format"}); !ok) return std::unexpected(ok.error());
+    auto upload = upload_of(request, target);
+    if (!upload) return std::unexpected(upload.error());
+    auto analysis = analyzed(*upload);
+    if (!analysis) return std::unexpected(analysis.error());
+    json body = analysis_json(*analysis);
+    body["took_ms"] = ms_since(start);
+    return json_response(200, body);
+  }
+
+  Expected<Response> list_models(const Target& target) {
+    if (auto ok = only_params(target, {"offset", "limit", "label"}); !ok) return std::unexpected(ok.error());
+    storage::ModelQuery query;
+    auto offset = int_param(target, "offset", 0, 0, std::numeric_limits<std::int64_t>::max());
+    if (!offset) return std::unexpected(offset.error());
+    auto limit = int_param(target, "limit", static_cast<std::int64_t>(query.limit), 1,
+                           static_cast<std::int64_t>(storage::ModelQuery::max_page_size));
+    if (!limit) return std::unexpected(limit.error());
+    query.offset = static_cast<std::uint64_t>(*offset);
+    query.limit = static_cast<std::uint64_t>(*limit);
+    if (auto label = target.param("label")) query.label = std::string(*label);
+    auto page = store_.list(query);
+    if (!page) return std::unexpected(page.error());
+    json models = json::array();
+    for (const auto& summary : page->models) models.push_back(summary_json(summary));
+    return json_response(200, json{{"models", std::move(models)},
+                                   {"total", page->total},
+                                   {"offset", query.offset},
+                                   {"limit", query.limit}});
+  }
+
+  Expected<Response> get_model(const Target& target, const RouteMatch& match) {
+    if (auto ok = only_params(target, {}); !ok) return std::unexpected(ok.error());
+    auto id = model_id(match);
+    if (!id) return std::unexpected(id.error());
+    auto record = store_.get(*id);
+    if (!record) return std::unexpected(record.error());
+    auto descriptor = store_.descriptor(*id);
+    if (!descriptor) return std::unexpected(descriptor.error());
+    return json_response(200, model_json(*record, *descriptor));
+  }
+
+  Expected<Response> admin_ingest(const Request& request, const Target& target) {
+    if (auto ok = admin_authorized(request.header("Authorization"), options_.admin_token); !ok) {
+      return std::unexpected(ok.error());
+    }
+    if (auto ok = only_params(target, {"name", "label", "format"}); !ok) return std::unexpected(ok.error());
+    auto upload = upload_of(request, target);
+    if (!upload) return std::unexpected(upload.error());
+    std::string bytes(upload->bytes);
+    auto bytes_span = std::as_bytes(std::span(bytes.data(), bytes.size()));
+
+    // Identical bytes: answer the stored model without extracting again.
+    if (auto existing = store_.find_by_sha256(sha256_hex(bytes_span)); !existing) {
+      return std::unexpected(existing.error());
+    } else if (*existing) {
+      auto record = store_.get(**existing);
+      if (!record) return std::unexpected(record.error());
+      json body = summary_json(*record);
+      body["existed"] = true;
+      return json_response(200, body);
+    }
+
+    auto analysis = analyzed(*upload);
+    if (!analysis) return std::unexpected(analysis.error());
+    std::string name;
+    if (auto given = target.param("name"); given && !given->empty()) {
+      name = std::string(*given);
+    } else if (!upload->filename.empty()) {
+      name = std::filesystem::path(upload->filename).filename().string();
+    } else {
+      name = "upload-" + sha256_hex(bytes_span).substr(0, 12);
+    }
+    std::optional<std::string> label;
+    if (auto given = target.param("label"); given && !given->empty()) label = std::string(*given);
+    json metadata{{"source", "http"}};
+    if (!upload->filename.empty()) metadata["filename"] = upload->filename;
+    auto model = storage::new_model(std::move(name), std::move(bytes), *analysis, std::move(label),
+                                    metadata.dump(-1, ' ', false, json::error_handler_t::replace));
+    auto put = store_.put(model);
+    if (!put) return std::unexpected(put.error());
+    if (!put->existed) snapshot_.insert(storage::snapshot_entry(put->id, model));
+    auto record = store_.get(put->id);
+    if (!record) return std::unexpected(record.error());
+    json body = summary_json(*record);
+    body["existed"] = put->existed;
+    return json_response(put->existed ? 200 : 201, body);
+  }
+
+  Expected<Response> admin_remove(const Request& request, const Target& target, const RouteMatch& match) {
+    if (auto ok = admin_authorized(request.header("Authorization"), options_.admin_token); !ok) {
+      return std::unexpected(ok.error());
+    }
+    if (auto ok = only_params(target, {}); !ok) return std::unexpected(ok.error());
+    auto id = model_id(match);
+    if (!id) return std::unexpected(id.error());
+    if (auto removed = store_.remove(*id); !removed) return std::unexpected(removed.error());
+    snapshot_.erase(*id);
+    return json_response(200, json{{"id", *id}, {"removed", true}});
+  }
+
+  Expected<Response> healthz(const Target& target) {
+    if (auto ok = only_params(target, {}); !ok) return std::unexpected(ok.error());
+    auto count = store_.count();
+    if (!count) return std::unexpected(count.error());
+    return json_response(200, json{{"status", "ok"}, {"models", *count}});
+  }
+
+  Expected<Response> metrics(const Target& target) {
+    if (auto ok = only_params(target, {}); !ok) return std::unexpected(ok.error());
+    Response response;
+    response.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    response.body = metrics_.prometheus_text(snapshot_.size(), queue_depth_.load());
+    return response;
+  }
+
+  storage::Store& store_;
+  storage::Snapshot& snapshot_;
+  const ServiceOptions& options_;
+  Metrics& metrics_;
+  const std::atomic<std::uint64_t>& queue_depth_;
+};
+
+}  // namespace
+
+Response Service::dispatch(const Request& request) {
+  if (request.body.size() > options_.max_body_bytes) {
+    return error_response(Error{ErrorCode::body_too_large, "request body is over the limit of " +
+                                                               std::to_string(options_.max_body_bytes) + " bytes"});
+  }
+  auto target = parse_target(request.target);
+  if (!target) return error_response(target.error());
+  auto match = match_route(request.method, target->path);
+  if (!match) {
+    Response response = error_response(match.error());
+    if (match.error().code == ErrorCode::method_not_allowed) {
+      response.headers.push_back({"Allow", allowed_methods(target->path)});
+    }
+    return response;
+  }
+  Handlers handlers(store_, snapshot_, options_, metrics_, queue_depth_);
+  auto response = handlers.run(match->route->id, request, *target, *match);
+  if (!response) return error_response(response.error());
+  return std::move(*response);
+}
+
+}  // namespace topomatch::api

@@ -1,0 +1,107 @@
+#include "service_json.hpp"
+
+namespace topomatch::api {
+
+namespace {
+using json = nlohmann::json;
+
+json label_json(const std::optional<std::string>& label) { return label ? json(*label) : json(nullptr); }
+
+json position_json(const std::array<double, 3>& p) { return json::array({p[0], p[1], p[2]}); }
+
+json report_json(const MeshReport& report) {
+  return json{{"format", std::string(to_string(report.format))},
+              {"binary", report.binary},
+              {"input_bytes", report.input_bytes},
+              {"vertices", report.vertices},
+              {"faces", report.faces},
+              {"genus", report.genus},
+              {"boundary_loops", report.boundary_loops},
+              {"warnings", report.warnings}};
+}
+
+json point_json(const TopoPoint& point) {
+  return json{{"kind", std::string(to_string(point.kind))},
+              {"vertex", point.vertex},
+              {"position", position_json(point.position)},
+              {"g_norm", point.g_norm},
+              {"curvature", point.curvature}};
+}
+}  // namespace
+
+json summary_json(const storage::ModelSummary& summary) {
+  return json{{"id", summary.id},
+              {"name", summary.name},
+              {"label", label_json(summary.label)},
+              {"format", std::string(to_string(summary.format))},
+              {"sha256", summary.sha256},
+              {"vertices", summary.vertices},
+              {"faces", summary.faces},
+              {"created", summary.created},
+              {"has_mesh", summary.has_mesh}};
+}
+
+json model_json(const storage::ModelRecord& record, const Descriptor& descriptor) {
+  json body = summary_json(record);
+  json metadata = json::parse(record.metadata, nullptr, false);
+  body["metadata"] = metadata.is_discarded() ? json(record.metadata) : metadata;
+  body["mesh"] = report_json(record.report);
+  body["maxima"] = descriptor.count(PointKind::maximum);
+  body["saddles"] = descriptor.count(PointKind::saddle);
+  body["points"] = points_json(descriptor);
+  return body;
+}
+
+json hit_json(const storage::SnapshotHit& hit) {
+  return json{{"id", hit.id},
+              {"name", hit.name},
+              {"label", label_json(hit.label)},
+              {"score", hit.score},
+              {"saddle_score", hit.saddle_score},
+              {"maximum_score", hit.maximum_score}};
+}
+
+json query_summary_json(const Analysis& analysis) {
+  return json{{"mesh", report_json(analysis.report)},
+              {"maxima", analysis.topo.count(PointKind::maximum)},
+              {"saddles", analysis.topo.count(PointKind::saddle)},
+              {"read_ms", analysis.read_ms},
+              {"extraction_ms", analysis.total_ms}};
+}
+
+json points_json(const Descriptor& descriptor) {
+  json points = json::array();
+  for (const auto& point : descriptor.points) points.push_back(point_json(point));
+  return points;
+}
+
+json pairs_json(const std::vector<PointMatch>& pairs, const Descriptor* query, const Descriptor& model) {
+  json out = json::array();
+  for (const auto& pair : pairs) {
+    json entry{{"kind", std::string(to_string(pair.kind))},
+               {"query_point", pair.a},
+               {"model_point", pair.b},
+               {"similarity", pair.similarity}};
+    if (query && pair.a < query->points.size()) entry["query_position"] = position_json(query->points[pair.a].position);
+    if (pair.b < model.points.size()) entry["model_position"] = position_json(model.points[pair.b].position);
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+json analysis_json(const Analysis& analysis) {
+  json body{{"mesh", report_json(analysis.report)},
+            {"descriptor",
+             {{"format_version", analysis.topo.format_version},
+              {"bands", analysis.topo.options.bands},
+              {"diameter", analysis.topo.diameter},
+              {"maxima", analysis.topo.count(PointKind::maximum)},
+              {"saddles", analysis.topo.count(PointKind::saddle)},
+              {"points", points_json(analysis.topo)}}},
+            {"read_ms", analysis.read_ms},
+            {"extraction_ms", analysis.total_ms}};
+  body["d2"] = analysis.d2 ? json(analysis.d2->histogram) : json(nullptr);
+  return body;
+}
+
+}  // namespace topomatch::api

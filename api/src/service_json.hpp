@@ -1,0 +1,32 @@
+// JSON bodies of the endpoints, composed from the per-type mappings of
+// json_mesh_report, json_descriptor and json_match. Private to api/.
+#pragma once
+
+#include "topomatch/analyze.hpp"
+#include "topomatch/descriptor.hpp"
+#include "topomatch/similarity.hpp"
+#include "topomatch/storage/snapshot.hpp"
+#include "topomatch/storage/store.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+namespace topomatch::api {
+
+/// {id, name, label, format, sha256, vertices, faces, created, has_mesh}
+nlohmann::json summary_json(const storage::ModelSummary& summary);
+/// summary_json plus metadata (parsed when it is JSON), the mesh report and the points.
+nlohmann::json model_json(const storage::ModelRecord& record, const Descriptor& descriptor);
+/// {id, name, label, score, saddle_score, maximum_score}
+nlohmann::json hit_json(const storage::SnapshotHit& hit);
+/// The query part of a search answer: mesh report, point counts, extraction times.
+nlohmann::json query_summary_json(const Analysis& analysis);
+/// The points of a descriptor (kind, vertex, position, g_norm, curvature).
+nlohmann::json points_json(const Descriptor& descriptor);
+/// The matched pairs of an explained result; `query` may be null (then no query positions).
+nlohmann::json pairs_json(const std::vector<PointMatch>& pairs, const Descriptor* query, const Descriptor& model);
+/// The describe answer: mesh report, descriptor and D2 histogram.
+nlohmann::json analysis_json(const Analysis& analysis);
+
+}  // namespace topomatch::api
