@@ -1,9 +1,213 @@
+// Meshing of the generated shapes (issue 2): the one translation unit that
+// instantiates CGAL's surface mesher and isotropic remeshing. The shapes are
+// test inputs for the Reeb-graph matcher of Tam, Lau & Ngo (CGI 2004); the
+// implicit functions themselves are in shape_field.cpp.
+//
+// Pipeline: Delaunay-refinement surface mesher (Boissonnat-Oudot, CGAL
+// Surface_mesher) on the implicit function at a resolution fine enough for the
+// thinnest tube, so the topology is right; then isotropic remeshing to the edge
+// length that gives the target vertex count, projecting every moved or new
+// vertex back onto the exact implicit surface; one correction pass on the edge
+// length; finally checks that the result is closed, one component, and has the
+// designed genus.
 #include "topomatch/shapes.hpp"
-#include "not_implemented.hpp"
+#include "topomatch/write_mesh.hpp"
+
+#include "shape_field.hpp"
+
+#include <CGAL/Complex_2_in_triangulation_3.h>
+#include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
+#include <CGAL/Implicit_surface_3.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Surface_mesh_default_criteria_3.h>
+#include <CGAL/Surface_mesh_default_triangulation_3.h>
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/make_surface_mesh.h>
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <string>
+#include <vector>
 
 namespace topomatch {
-std::string_view to_string(ShapeKind) noexcept { return "creature"; }
-std::optional<ShapeKind> shape_kind_from_name(std::string_view) noexcept { return std::nullopt; }
-Expected<GeneratedShape> generate_shape(const ShapeOptions&) { TOPOMATCH_TODO_IMPL("generate_shape"); }
-Expected<ShapeTruth> write_generated_shape(const ShapeOptions&, const std::filesystem::path&) { TOPOMATCH_TODO_IMPL("write_generated_shape"); }
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using detail::ShapeField;
+using detail::ShapeSpec;
+using detail::Vec3;
+
+using Triangulation = CGAL::Surface_mesh_default_triangulation_3;
+using Complex = CGAL::Complex_2_in_triangulation_3<Triangulation>;
+using MesherTraits = Triangulation::Geom_traits;
+using MesherPoint = MesherTraits::Point_3;
+
+/// The implicit function as the surface mesher wants it.
+struct MesherFunction {
+  const ShapeField* field;
+  MesherTraits::FT operator()(const MesherPoint& p) const { return field->value({p.x(), p.y(), p.z()}); }
+};
+using ImplicitSurface = CGAL::Implicit_surface_3<MesherTraits, MesherFunction>;
+
+/// Moves remeshed vertices onto the exact implicit surface instead of the
+/// faceted input (no AABB tree needed, and a 100k mesh is as smooth as the
+/// function).
+struct ProjectToField {
+  const Mesh* mesh;
+  const ShapeField* field;
+  Point3 operator()(VertexIndex v) const {
+    const Point3& p = mesh->point(v);
+    const Vec3 q = detail::projected_to_surface(*field, {p.x(), p.y(), p.z()});
+    return {q[0], q[1], q[2]};
+  }
+};
+
+/// Vertices per unit area of an equilateral mesh with edge length L: each
+/// vertex takes (sqrt(3)/2) L^2.
+double edge_length_for(double area, double vertices) { return std::sqrt(2.0 * area / (std::sqrt(3.0) * vertices)); }
+
+/// The surface mesher's output with a Delaunay-ball radius bound fine enough
+/// for the thinnest tube of the shape.
+Mesh initial_mesh(const ShapeSpec& spec, double radius_bound) {
+  Triangulation triangulation;
+  for (const Vec3& s : spec.surface_seeds) triangulation.insert(MesherPoint(s[0], s[1], s[2]));
+  Complex complex(triangulation);
+  const MesherPoint centre(spec.inside_point[0], spec.inside_point[1], spec.inside_point[2]);
+  const ImplicitSurface surface(MesherFunction{&spec.field},
+                                MesherTraits::Sphere_3(centre, spec.bounding_radius * spec.bounding_radius), 1e-6);
+  const CGAL::Surface_mesh_default_criteria_3<Triangulation> criteria(30.0, radius_bound, 0.2 * radius_bound);
+  CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag(), 0);
+
+  CGAL::Surface_mesh<MesherPoint> meshed;
+  CGAL::facets_in_complex_2_to_triangle_mesh(complex, meshed);
+  Mesh mesh;
+  std::vector<VertexIndex> index(meshed.number_of_vertices());
+  for (const auto v : meshed.vertices()) {
+    const MesherPoint& p = meshed.point(v);
+    index[v.idx()] = mesh.add_vertex(Point3(p.x(), p.y(), p.z()));
+  }
+  for (const auto f : meshed.faces()) {
+    std::vector<VertexIndex> corners;
+    for (const auto v : CGAL::vertices_around_face(meshed.halfedge(f), meshed)) corners.push_back(index[v.idx()]);
+    mesh.add_face(corners);
+  }
+  return mesh;
+}
+
+void remesh(Mesh& mesh, const ShapeField& field, double edge_length, unsigned iterations) {
+  PMP::isotropic_remeshing(faces(mesh), edge_length, mesh,
+                           CGAL::parameters::number_of_iterations(iterations)
+                               .projection_functor(ProjectToField{&mesh, &field}));
+  mesh.collect_garbage();
+}
+
+int euler_genus(const Mesh& mesh) {
+  const long long chi = static_cast<long long>(mesh.number_of_vertices()) -
+                        static_cast<long long>(mesh.number_of_edges()) +
+                        static_cast<long long>(mesh.number_of_faces());
+  return static_cast<int>((2 - chi) / 2);
+}
+
+/// Empty when `mesh` is closed, one component, of the designed genus;
+/// otherwise what is wrong.
+std::string mesh_defect(Mesh& mesh, int genus) {
+  if (mesh.number_of_faces() == 0) return "no faces";
+  if (!CGAL::is_triangle_mesh(mesh)) return "not a triangle mesh";
+  if (!CGAL::is_closed(mesh)) return "not closed";
+  auto component = mesh.add_property_map<FaceIndex, std::size_t>("f:gen_component", 0).first;
+  const std::size_t components = PMP::connected_components(mesh, component);
+  mesh.remove_property_map(component);
+  if (components != 1) return std::to_string(components) + " components";
+  if (euler_genus(mesh) != genus)
+    return "genus " + std::to_string(euler_genus(mesh)) + " instead of " + std::to_string(genus);
+  return {};
+}
+
+std::uint32_t nearest_vertex(const Mesh& mesh, const Vec3& p) {
+  std::uint32_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (const VertexIndex v : mesh.vertices()) {
+    const Point3& q = mesh.point(v);
+    const double d2 = (q.x() - p[0]) * (q.x() - p[0]) + (q.y() - p[1]) * (q.y() - p[1]) + (q.z() - p[2]) * (q.z() - p[2]);
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = static_cast<std::uint32_t>(v.idx());
+    }
+  }
+  return best;
+}
+
+Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions& options) {
+  const double target = static_cast<double>(options.target_vertices);
+  // Half the thinnest tube radius resolves every tube with a few triangles
+  // around; finer than needed for small targets is cheap at these sizes.
+  double radius_bound = 0.5 * spec.finest_feature;
+  Mesh mesh;
+  std::string defect = "not meshed";
+  for (int attempt = 0; attempt < 3 && !defect.empty(); ++attempt, radius_bound *= 0.6) {
+    mesh = initial_mesh(spec, radius_bound);
+    defect = mesh_defect(mesh, spec.genus);
+  }
+  if (!defect.empty())
+    return make_error(ErrorCode::internal_error, "surface mesher output for " + std::string(to_string(options.kind)) +
+                                                     ": " + defect);
+
+  const double area = PMP::area(mesh);
+  double edge_length = edge_length_for(area, target);
+  remesh(mesh, spec.field, edge_length, 3);
+  for (int pass = 0; pass < 2; ++pass) {
+    const double got = static_cast<double>(mesh.number_of_vertices());
+    if (std::abs(got - target) < 0.03 * target) break;
+    edge_length *= std::sqrt(got / target);
+    remesh(mesh, spec.field, edge_length, 2);
+  }
+  defect = mesh_defect(mesh, spec.genus);
+  if (!defect.empty())
+    return make_error(ErrorCode::internal_error, "remeshed " + std::string(to_string(options.kind)) + ": " + defect);
+
+  GeneratedShape shape;
+  shape.truth.genus = spec.genus;
+  for (std::size_t i = 0; i < spec.tips.size(); ++i) {
+    FeaturePoint tip;
+    tip.position = spec.tips[i];
+    tip.vertex = nearest_vertex(mesh, spec.tips[i]);
+    tip.limb = spec.tip_limbs[i];
+    if (tip.limb >= 0) tip.limb_length = spec.field.limbs[static_cast<std::size_t>(tip.limb)].length;
+    shape.truth.tips.push_back(tip);
+  }
+  for (std::size_t i = 0; i < spec.junctions.size(); ++i) {
+    FeaturePoint junction;
+    junction.position = spec.junctions[i];
+    junction.vertex = nearest_vertex(mesh, spec.junctions[i]);
+    junction.limb = static_cast<int>(i);
+    junction.limb_length = spec.field.limbs[i].length;
+    shape.truth.junctions.push_back(junction);
+  }
+  shape.mesh = std::move(mesh);
+  return shape;
+}
+
+}  // namespace
+
+Expected<GeneratedShape> generate_shape(const ShapeOptions& options) {
+  auto spec = detail::shape_spec(options);
+  if (!spec) return std::unexpected(spec.error());
+  try {
+    return meshed_shape(*spec, options);
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::internal_error,
+                      "meshing " + std::string(to_string(options.kind)) + " failed in CGAL: " + e.what());
+  }
+}
+
+Expected<ShapeTruth> write_generated_shape(const ShapeOptions& options, const std::filesystem::path& path) {
+  auto shape = generate_shape(options);
+  if (!shape) return std::unexpected(shape.error());
+  if (auto written = write_mesh_file(shape->mesh, path); !written) return std::unexpected(written.error());
+  return std::move(shape->truth);
+}
+
 }  // namespace topomatch
