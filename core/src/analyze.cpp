@@ -4,6 +4,7 @@
 
 #include "topomatch/d2.hpp"
 #include "topomatch/describe.hpp"
+#include "topomatch/mesh_ops.hpp"
 #include "topomatch/read_mesh.hpp"
 
 #include <chrono>
@@ -23,6 +24,14 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
   Analysis out;
   out.read_ms = ms_since(start);
   out.report = loaded->report;
+  if (!(options.keep_fraction > 0.0 && options.keep_fraction <= 1.0))
+    return make_error(ErrorCode::bad_parameter, "keep_fraction must be in (0, 1]");
+  if (options.transform) loaded->mesh = transformed(loaded->mesh, *options.transform);
+  if (options.keep_fraction < 1.0) {
+    auto fewer = decimated(loaded->mesh, options.keep_fraction);
+    if (!fewer) return std::unexpected(fewer.error());
+    loaded->mesh = std::move(*fewer);
+  }
   const auto describe_start = Clock::now();
   auto topo = describe(loaded->mesh, loaded->report, options.descriptor);
   if (!topo) return std::unexpected(topo.error());

@@ -1,13 +1,146 @@
+// `topomatch search`: rank mesh files (or, with --db, a database) by their
+// similarity to a query mesh (issue 4; the database path is issue 5's).
 #include "commands.hpp"
+#include "eval_extract.hpp"
 
+#include "topomatch/api/json_match.hpp"
+#include "topomatch/rank.hpp"
+
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 namespace topomatch::cli {
-void add_search_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("search", "(not implemented yet)");
-  cmd->callback([] {
-    std::cerr << "topomatch search: not implemented yet\n";
-    exit_code() = 1;
-  });
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SearchArgs {
+  fs::path query;
+  std::vector<fs::path> targets;
+  std::size_t k = 10;
+  MatchOptions match;
+  std::string method = "topo";
+  bool json = false;
+  unsigned jobs = 2;
+};
+
+bool is_mesh_file(const fs::path& p) {
+  return fs::is_regular_file(p) && mesh_format_from_name(p.extension().string()).has_value();
 }
+
+/// The targets as files: a folder contributes its mesh files (by extension,
+/// not recursing), sorted by name so that ties rank the same on every run.
+Expected<std::vector<fs::path>> collection_files(const std::vector<fs::path>& targets) {
+  std::vector<fs::path> files;
+  for (const fs::path& t : targets) {
+    std::error_code ec;
+    if (fs::is_directory(t, ec)) {
+      std::vector<fs::path> in_dir;
+      for (const auto& entry : fs::directory_iterator(t, ec))
+        if (is_mesh_file(entry.path())) in_dir.push_back(entry.path());
+      if (ec) return make_error(ErrorCode::io_error, "cannot list " + t.string() + ": " + ec.message());
+      std::sort(in_dir.begin(), in_dir.end());
+      files.insert(files.end(), in_dir.begin(), in_dir.end());
+    } else if (fs::exists(t, ec)) {
+      files.push_back(t);
+    } else {
+      return make_error(ErrorCode::io_error, "no such file or folder: " + t.string());
+    }
+  }
+  return files;
+}
+
+int run_search(const SearchArgs& args) {
+  auto files = collection_files(args.targets);
+  if (!files) {
+    std::cerr << "topomatch search: " << to_string(files.error().code) << ": " << files.error().message << "\n";
+    return 1;
+  }
+  ExtractOptions extract;
+  extract.jobs = args.jobs;
+  extract.analyze.with_d2 = args.method == "d2";
+  const std::vector<ExtractJob> query_job{ExtractJob{args.query, Variant::original}};
+  auto query = extract_all(query_job, extract);
+  if (!query[0]) {
+    std::cerr << "topomatch search: " << refusal_line(args.query, query[0].error()) << "\n";
+    return 1;
+  }
+  std::vector<ExtractJob> jobs;
+  for (const auto& f : *files) jobs.push_back(ExtractJob{f, Variant::original});
+  if (jobs.size() > 20) extract.progress_label = "extracting";
+  const auto features = extract_all(jobs, extract);
+
+  // Refused collection files are reported and left out; the search goes on.
+  std::vector<std::size_t> file_of;
+  std::vector<Signature> signatures;
+  std::vector<D2Descriptor> histograms;
+  nlohmann::json skipped = nlohmann::json::array();
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (!features[i]) {
+      std::cerr << "topomatch search: skipped " << refusal_line(jobs[i].file, features[i].error()) << "\n";
+      skipped.push_back({{"file", jobs[i].file.string()},
+                         {"error", {{"code", std::string(to_string(features[i].error().code))},
+                                    {"message", features[i].error().message}}}});
+      continue;
+    }
+    file_of.push_back(i);
+    signatures.push_back(features[i]->signature);
+    histograms.push_back(features[i]->d2);
+  }
+  RankOptions options;
+  options.k = args.k;
+  options.match = args.match;
+  const auto hits = args.method == "d2" ? rank_d2(query[0]->d2, histograms, options)
+                                        : rank(query[0]->signature, signatures, options);
+
+  if (args.json) {
+    nlohmann::json j;
+    j["query"] = args.query.string();
+    j["method"] = args.method;
+    j["options"] = api::match_options_json(args.match);
+    j["options"]["k"] = args.k;
+    auto& results = j["results"] = nlohmann::json::array();
+    for (std::size_t r = 0; r < hits.size(); ++r) {
+      auto hit = api::ranked_hit_json(hits[r]);
+      hit["rank"] = r + 1;
+      hit["file"] = jobs[file_of[hits[r].index]].file.string();
+      results.push_back(hit);
+    }
+    j["skipped"] = skipped;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("rank  score   saddle  maxima  file\n");
+    for (std::size_t r = 0; r < hits.size(); ++r)
+      std::printf("%4zu  %.4f  %.4f  %.4f  %s\n", r + 1, hits[r].score, hits[r].saddle_score, hits[r].maximum_score,
+                  jobs[file_of[hits[r].index]].file.string().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_search_command(CLI::App& app) {
+  auto args = std::make_shared<SearchArgs>();
+  auto* cmd = app.add_subcommand("search", "Rank mesh files by similarity to a query mesh");
+  cmd->add_option("query", args->query, "The query mesh (OFF, OBJ, PLY, STL)")->required();
+  cmd->add_option("targets", args->targets, "Mesh files and folders of mesh files to rank")->required();
+  cmd->add_option("-k", args->k, "Results shown; 0 = all")->capture_default_str();
+  cmd->add_option("--wt", args->match.wt, "W_t: weight of G_norm against curvature in Sim_tp")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--ws", args->match.ws, "W_s: weight of saddles against maxima in Sim_model")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--method", args->method, "topo (the paper's) or d2 (the baseline)")
+      ->check(CLI::IsMember({"topo", "d2"}))
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print the results as JSON");
+  cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
+  // --db (issue 5) is added here by the storage engineer through search_db.hpp:
+  // with it, the targets are optional and the ranking runs on the stored snapshot.
+  cmd->callback([args] { exit_code() = run_search(*args); });
+}
+
 }  // namespace topomatch::cli

@@ -9,6 +9,7 @@
 #include "topomatch/mesh_report.hpp"
 #include "topomatch/read_options.hpp"
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -21,6 +22,13 @@ struct AnalyzeOptions {
   DescriptorOptions descriptor;
   D2Options d2;
   bool with_d2 = true;
+  /// Variants for the paper's robustness protocol (section 5), applied after
+  /// reading and before describing: a row-major 3x3 linear map of every vertex
+  /// (mesh_ops.hpp `transformed`), then an edge-collapse decimation keeping
+  /// about `keep_fraction` of the vertices (`decimated`, when < 1). The report
+  /// stays that of the file as read.
+  std::optional<std::array<double, 9>> transform;
+  double keep_fraction = 1.0;
 };
 
 struct Analysis {
@@ -33,7 +41,8 @@ struct Analysis {
   double total_ms = 0.0;  ///< everything
 };
 
-/// read_mesh + describe + d2_descriptor. Errors: those of read_mesh and describe.
+/// read_mesh + (variant) + describe + d2_descriptor. Errors: those of read_mesh,
+/// decimated and describe; bad_parameter for keep_fraction outside (0, 1].
 Expected<Analysis> analyze(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
                            const AnalyzeOptions& options = {});
 Expected<Analysis> analyze_file(const std::filesystem::path& path, const AnalyzeOptions& options = {});
