@@ -1,10 +1,399 @@
+// Mesh input, repair half (issue 2, "Mesh input"; the paper's section 5 assumes
+// clean closed triangle meshes). The parsers (polygon_soup.cpp) give a polygon
+// soup; here it goes through CGAL's soup path: merge duplicate points, drop
+// degenerate and duplicate polygons, triangulate, orient (splitting
+// non-manifold vertices), keep the largest component by area, convert to a
+// Surface_mesh, orient outward when closed, and measure. Every CGAL call is
+// inside one try block: nothing CGAL throws leaves core.
+#include "polygon_soup.hpp"
 #include "topomatch/check_mesh.hpp"
 #include "topomatch/read_mesh.hpp"
-#include "not_implemented.hpp"
+
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/exceptions.h>
+
+#include <algorithm>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
 
 namespace topomatch {
-Expected<LoadedMesh> read_mesh(std::span<const std::byte>, std::optional<MeshFormat>, const ReadOptions&) { TOPOMATCH_TODO_IMPL("read_mesh"); }
-Expected<LoadedMesh> read_mesh_file(const std::filesystem::path&, const ReadOptions&) { TOPOMATCH_TODO_IMPL("read_mesh_file"); }
-Expected<MeshReport> check_mesh(std::span<const std::byte>, std::optional<MeshFormat>, const ReadOptions&) { TOPOMATCH_TODO_IMPL("check_mesh"); }
-Expected<MeshReport> check_mesh_file(const std::filesystem::path&, const ReadOptions&) { TOPOMATCH_TODO_IMPL("check_mesh_file"); }
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Points = std::vector<Point3>;
+using Polygons = std::vector<std::vector<std::size_t>>;
+
+/// Removes repeated consecutive corners (including last == first); returns how
+/// many polygons fell below 3 corners and were dropped.
+std::size_t drop_collapsed_polygons(Polygons& polygons) {
+  std::size_t dropped = 0;
+  std::erase_if(polygons, [&](std::vector<std::size_t>& polygon) {
+    const auto end = std::unique(polygon.begin(), polygon.end());
+    polygon.erase(end, polygon.end());
+    while (polygon.size() > 1 && polygon.back() == polygon.front()) polygon.pop_back();
+    const bool collapsed = polygon.size() < 3;
+    dropped += collapsed ? 1 : 0;
+    return collapsed;
+  });
+  return dropped;
+}
+
+struct PairHash {
+  std::size_t operator()(const std::pair<std::size_t, std::size_t>& e) const noexcept {
+    return std::hash<std::size_t>()(e.first * 0x9E3779B97F4A7C15ull ^ e.second);
+  }
+};
+
+/// Merges vertices at exactly the same position when they lie on an open
+/// edge: a surface cut into pieces along seams (per-face vertex copies, STL
+/// style) is stitched back. Duplicates inside closed parts of the surface are
+/// left alone: they are distinct vertices that happen to touch (a hand resting
+/// on a hip), and merging them would glue two sheets together. Returns how
+/// many vertices were merged away.
+std::size_t merge_seam_duplicates(Points& points, Polygons& polygons) {
+  std::unordered_map<std::pair<std::size_t, std::size_t>, std::uint32_t, PairHash> edge_uses;
+  edge_uses.reserve(polygons.size() * 3);
+  for (const auto& polygon : polygons)
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      const std::size_t a = polygon[k];
+      const std::size_t b = polygon[(k + 1) % polygon.size()];
+      ++edge_uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::vector<bool> on_boundary(points.size(), false);
+  for (const auto& [edge, uses] : edge_uses)
+    if (uses == 1) on_boundary[edge.first] = on_boundary[edge.second] = true;
+
+  std::vector<std::size_t> order;
+  for (std::size_t v = 0; v < points.size(); ++v)
+    if (on_boundary[v]) order.push_back(v);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return points[a] < points[b] || (points[a] == points[b] && a < b);
+  });
+  std::vector<std::size_t> target(points.size());
+  std::iota(target.begin(), target.end(), std::size_t{0});
+  std::size_t merged = 0;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    if (points[order[i]] != points[order[i - 1]]) continue;
+    target[order[i]] = target[order[i - 1]];
+    ++merged;
+  }
+  if (merged == 0) return 0;
+  for (auto& polygon : polygons)
+    for (std::size_t& v : polygon) v = target[v];
+  return merged;
+}
+
+/// Splits polygons into triangles: quads along their shorter diagonal, larger
+/// polygons as a fan (exact for convex polygons, which is what quad-dominant
+/// and n-gon meshes from modelling tools hold). Returns how many were split.
+std::size_t triangulate(const Points& points, Polygons& polygons) {
+  std::size_t split = 0;
+  Polygons triangles;
+  triangles.reserve(polygons.size());
+  for (auto& polygon : polygons) {
+    if (polygon.size() == 3) {
+      triangles.push_back(std::move(polygon));
+      continue;
+    }
+    ++split;
+    if (polygon.size() == 4) {
+      const auto& p = polygon;
+      const double d02 = CGAL::squared_distance(points[p[0]], points[p[2]]);
+      const double d13 = CGAL::squared_distance(points[p[1]], points[p[3]]);
+      if (d02 <= d13) {
+        triangles.push_back({p[0], p[1], p[2]});
+        triangles.push_back({p[0], p[2], p[3]});
+      } else {
+        triangles.push_back({p[1], p[2], p[3]});
+        triangles.push_back({p[1], p[3], p[0]});
+      }
+      continue;
+    }
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+  }
+  polygons = std::move(triangles);
+  return split;
+}
+
+/// Zero area up to rounding: twice the area below 1e-12 of the longest edge squared.
+bool is_degenerate(const Point3& a, const Point3& b, const Point3& c) {
+  const double twice_area_sq = CGAL::cross_product(b - a, c - a).squared_length();
+  const double longest_sq =
+      std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)});
+  return longest_sq == 0.0 || twice_area_sq <= 1e-24 * longest_sq * longest_sq;
+}
+
+double triangle_area(const Points& points, const std::vector<std::size_t>& t) {
+  return 0.5 * std::sqrt(CGAL::cross_product(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]).squared_length());
+}
+
+std::size_t root(std::vector<std::size_t>& parent, std::size_t v) {
+  while (parent[v] != v) {
+    parent[v] = parent[parent[v]];
+    v = parent[v];
+  }
+  return v;
+}
+
+/// Connected components of the triangles through shared vertices: the
+/// component id of each triangle, and the number of components.
+std::pair<std::vector<std::size_t>, std::size_t> triangle_components(std::size_t point_count, const Polygons& triangles) {
+  std::vector<std::size_t> parent(point_count);
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  for (const auto& t : triangles)
+    for (std::size_t k = 1; k < t.size(); ++k) {
+      const std::size_t a = root(parent, t[0]);
+      const std::size_t b = root(parent, t[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  std::vector<std::size_t> id_of_root(point_count, std::numeric_limits<std::size_t>::max());
+  std::vector<std::size_t> component(triangles.size());
+  std::size_t count = 0;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const std::size_t r = root(parent, triangles[f][0]);
+    if (id_of_root[r] == std::numeric_limits<std::size_t>::max()) id_of_root[r] = count++;
+    component[f] = id_of_root[r];
+  }
+  return {std::move(component), count};
+}
+
+/// Drops points no triangle uses and renumbers; returns how many were dropped.
+std::size_t drop_unused_points(Points& points, Polygons& polygons) {
+  constexpr std::size_t unused = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> new_index(points.size(), unused);
+  for (const auto& polygon : polygons)
+    for (const std::size_t v : polygon) new_index[v] = 0;
+  std::size_t next = 0;
+  for (std::size_t v = 0; v < points.size(); ++v)
+    if (new_index[v] != unused) {
+      points[next] = points[v];
+      new_index[v] = next++;
+    }
+  const std::size_t dropped = points.size() - next;
+  points.resize(next);
+  for (auto& polygon : polygons)
+    for (std::size_t& v : polygon) v = new_index[v];
+  return dropped;
+}
+
+std::uint32_t boundary_loop_count(const Mesh& mesh) {
+  std::vector<bool> seen(mesh.number_of_halfedges(), false);
+  std::uint32_t loops = 0;
+  for (const auto h : mesh.halfedges()) {
+    if (!mesh.is_border(h) || seen[h.idx()]) continue;
+    ++loops;
+    auto g = h;
+    do {
+      seen[g.idx()] = true;
+      g = mesh.next(g);
+    } while (g != h && !seen[g.idx()]);
+  }
+  return loops;
+}
+
+/// The mesh measurements of the report, from the final mesh.
+void measure(const Mesh& mesh, MeshReport& report) {
+  report.vertices = mesh.number_of_vertices();
+  report.faces = mesh.number_of_faces();
+  report.edges = mesh.number_of_edges();
+  report.boundary_loops = boundary_loop_count(mesh);
+  const auto euler = static_cast<std::int64_t>(report.vertices) - static_cast<std::int64_t>(report.edges) +
+                     static_cast<std::int64_t>(report.faces);
+  report.genus = (2 - static_cast<std::int64_t>(report.boundary_loops) - euler) / 2;
+  report.bbox_min = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity()};
+  report.bbox_max = {-report.bbox_min[0], -report.bbox_min[1], -report.bbox_min[2]};
+  for (const auto v : mesh.vertices()) {
+    const Point3& p = mesh.point(v);
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto a = static_cast<std::size_t>(axis);
+      report.bbox_min[a] = std::min(report.bbox_min[a], p[axis]);
+      report.bbox_max[a] = std::max(report.bbox_max[a], p[axis]);
+    }
+  }
+  report.area = PMP::area(mesh);
+}
+
+/// True when polygon `after` lists the same positions in the same order as `before`.
+bool same_orientation(const Points& points_before, const std::vector<std::size_t>& before, const Points& points_after,
+                      const std::vector<std::size_t>& after) {
+  if (before.size() != after.size()) return false;
+  for (std::size_t k = 0; k < before.size(); ++k)
+    if (points_before[before[k]] != points_after[after[k]]) return false;
+  return true;
+}
+
+Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t input_bytes, const ReadOptions& options) {
+  LoadedMesh loaded;
+  MeshReport& report = loaded.report;
+  report.format = soup.format;
+  report.binary = soup.binary;
+  report.input_bytes = input_bytes;
+  report.input_vertices = soup.points.size();
+  report.input_faces = soup.polygons.size() + soup.short_polygons_dropped;
+  report.degenerate_faces_removed = soup.short_polygons_dropped;
+  report.warnings = std::move(soup.warnings);
+
+  Points points;
+  points.reserve(soup.points.size());
+  for (const auto& p : soup.points) points.emplace_back(p[0], p[1], p[2]);
+  soup.points = {};
+  Polygons polygons = std::move(soup.polygons);
+  if (polygons.empty())
+    return make_error(ErrorCode::too_few_faces, "the file holds no faces (" + std::to_string(points.size()) + " vertices)");
+
+  report.duplicate_vertices_merged = merge_seam_duplicates(points, polygons);
+  report.degenerate_faces_removed += drop_collapsed_polygons(polygons);
+  report.duplicate_faces_removed = PMP::merge_duplicate_polygons_in_polygon_soup(points, polygons);
+
+  std::uint64_t triangles = 0;
+  for (const auto& polygon : polygons) triangles += polygon.size() - 2;
+  if (triangles > options.max_faces)
+    return make_error(ErrorCode::mesh_too_large, std::to_string(triangles) + " triangles after triangulation, over the limit of " +
+                                                     std::to_string(options.max_faces));
+  report.polygons_triangulated = triangulate(points, polygons);
+
+  const std::size_t before_degenerate = polygons.size();
+  std::erase_if(polygons, [&](const auto& t) { return is_degenerate(points[t[0]], points[t[1]], points[t[2]]); });
+  report.degenerate_faces_removed += before_degenerate - polygons.size();
+  if (polygons.empty()) return make_error(ErrorCode::zero_area, "every face has zero area");
+  // Not PMP::repair_polygon_soup: it merges every duplicate point, which glues
+  // touching sheets together (see merge_seam_duplicates).
+  report.duplicate_faces_removed += PMP::merge_duplicate_polygons_in_polygon_soup(points, polygons);
+  drop_unused_points(points, polygons);
+  {
+    // Input vertices that no face uses any more (as opposed to merged duplicates).
+    const std::uint64_t kept = points.size() + report.duplicate_vertices_merged;
+    report.isolated_vertices_removed = report.input_vertices > kept ? report.input_vertices - kept : 0;
+  }
+
+  const Points points_before = points;
+  const Polygons polygons_before = polygons;
+  PMP::orient_polygon_soup(points, polygons);
+  report.non_manifold_vertices_split = points.size() - points_before.size();
+  if (polygons.size() == polygons_before.size()) {
+    for (std::size_t f = 0; f < polygons.size() && !report.reoriented; ++f)
+      report.reoriented = !same_orientation(points_before, polygons_before[f], points, polygons[f]);
+  } else {
+    report.reoriented = true;
+  }
+
+  auto [component, component_count] = triangle_components(points.size(), polygons);
+  if (component_count > 1) {
+    if (!options.keep_largest_component)
+      return make_error(ErrorCode::unrepairable_mesh,
+                        std::to_string(component_count) + " connected components (keep_largest_component is off)");
+    std::vector<double> area(component_count, 0.0);
+    for (std::size_t f = 0; f < polygons.size(); ++f) area[component[f]] += triangle_area(points, polygons[f]);
+    const auto largest = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
+    report.components_dropped = static_cast<std::uint32_t>(component_count - 1);
+    report.dropped_area = std::accumulate(area.begin(), area.end(), 0.0) - area[largest];
+    Polygons kept;
+    kept.reserve(polygons.size());
+    for (std::size_t f = 0; f < polygons.size(); ++f)
+      if (component[f] == largest) kept.push_back(std::move(polygons[f]));
+    polygons = std::move(kept);
+    drop_unused_points(points, polygons);
+  }
+
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, loaded.mesh);
+  Mesh& mesh = loaded.mesh;
+  report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
+  if (CGAL::is_closed(mesh) && !PMP::is_outward_oriented(mesh)) {
+    PMP::reverse_face_orientations(mesh);
+    report.reoriented = true;
+  }
+
+  measure(mesh, report);
+  if (report.vertices > options.max_vertices)
+    return make_error(ErrorCode::mesh_too_large, std::to_string(report.vertices) + " vertices after repair, over the limit of " +
+                                                     std::to_string(options.max_vertices));
+  if (report.faces < 4)
+    return make_error(ErrorCode::too_few_faces, std::to_string(report.faces) +
+                                                    " triangles after repair; a closed surface needs at least 4");
+  if (!(report.area > 0.0)) return make_error(ErrorCode::zero_area, "the surface has zero area");
+  return loaded;
+}
+
+}  // namespace
+
+Expected<LoadedMesh> read_mesh(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
+                               const ReadOptions& options) {
+  if (bytes.empty()) return make_error(ErrorCode::empty_input, "the input is empty");
+  if (bytes.size() > options.max_bytes)
+    return make_error(ErrorCode::input_too_large, std::to_string(bytes.size()) + " bytes, over the limit of " +
+                                                      std::to_string(options.max_bytes));
+  try {
+    const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    auto soup = detail::polygon_soup(text, format, options);
+    if (!soup) return std::unexpected(soup.error());
+    return repaired_mesh(std::move(*soup), bytes.size(), options);
+  } catch (const CGAL::Failure_exception& e) {
+    return make_error(ErrorCode::unrepairable_mesh, std::string("CGAL could not repair the mesh: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::mesh_too_large, "out of memory while reading the mesh");
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::internal_error, std::string("reading the mesh failed: ") + e.what());
+  } catch (...) {
+    return make_error(ErrorCode::internal_error, "reading the mesh failed with an unknown exception");
+  }
+}
+
+namespace {
+
+Expected<std::string> file_bytes(const std::filesystem::path& path, const ReadOptions& options) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return make_error(ErrorCode::io_error, "no such file");
+  if (std::filesystem::is_directory(status)) return make_error(ErrorCode::io_error, "is a directory, not a file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > options.max_bytes)
+    return make_error(ErrorCode::input_too_large,
+                      std::to_string(size) + " bytes, over the limit of " + std::to_string(options.max_bytes));
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return make_error(ErrorCode::io_error, "cannot open for reading");
+  std::string bytes;
+  if (!ec) bytes.resize(static_cast<std::size_t>(size));
+  file.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (file.gcount() != static_cast<std::streamsize>(bytes.size())) return make_error(ErrorCode::io_error, "read failed");
+  return bytes;
+}
+
+}  // namespace
+
+Expected<LoadedMesh> read_mesh_file(const std::filesystem::path& path, const ReadOptions& options) {
+  try {
+    auto bytes = file_bytes(path, options);
+    if (!bytes) return std::unexpected(bytes.error());
+    return read_mesh(std::as_bytes(std::span(bytes->data(), bytes->size())),
+                     mesh_format_from_name(path.extension().string()), options);
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::io_error, std::string("reading failed: ") + e.what());
+  }
+}
+
+Expected<MeshReport> check_mesh(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
+                                const ReadOptions& options) {
+  auto loaded = read_mesh(bytes, format, options);
+  if (!loaded) return std::unexpected(loaded.error());
+  return std::move(loaded->report);
+}
+
+Expected<MeshReport> check_mesh_file(const std::filesystem::path& path, const ReadOptions& options) {
+  auto loaded = read_mesh_file(path, options);
+  if (!loaded) return std::unexpected(loaded.error());
+  return std::move(loaded->report);
+}
+
 }  // namespace topomatch

@@ -40,7 +40,8 @@ struct MeshReport {
   // Repairs made on the way.
   std::uint32_t components_dropped = 0;  ///< connected components other than the largest by area
   double dropped_area = 0.0;             ///< the area those components held
-  std::uint64_t isolated_vertices_removed = 0;
+  std::uint64_t duplicate_vertices_merged = 0;  ///< vertices at exactly the same position as another
+  std::uint64_t isolated_vertices_removed = 0;   ///< vertices no face used (after dropping degenerate faces)
   std::uint64_t degenerate_faces_removed = 0;  ///< zero-area faces
   std::uint64_t duplicate_faces_removed = 0;
   std::uint64_t non_manifold_vertices_split = 0;
