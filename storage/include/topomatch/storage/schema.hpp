@@ -1,0 +1,79 @@
+// The SQL of every schema version the Store has written, oldest first. The
+// Store creates the newest and migrates older files on open; tests build
+// fixture databases of the old versions from this text. Never edit a released
+// version's SQL: add a version and a migration step instead.
+#pragma once
+
+#include <string_view>
+
+namespace topomatch::storage::schema {
+
+/// Version 1: models and descriptors ("topo", "d2") only; no metadata column,
+/// no stored mesh bytes, no precomputed signature.
+inline constexpr std::string_view v1 = R"sql(
+CREATE TABLE models(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL,
+  label TEXT,
+  format TEXT NOT NULL,
+  sha256 TEXT NOT NULL UNIQUE,
+  vertices INTEGER NOT NULL,
+  faces INTEGER NOT NULL,
+  report BLOB NOT NULL,
+  created TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE TABLE descriptors(
+  model_id INTEGER NOT NULL REFERENCES models(id) ON DELETE CASCADE,
+  method TEXT NOT NULL,
+  format_version INTEGER NOT NULL,
+  blob BLOB NOT NULL,
+  UNIQUE(model_id, method)
+);
+PRAGMA user_version = 1;
+)sql";
+
+/// Version 2 (current), as a fresh database gets it: v1 plus free-form
+/// metadata, a label index for the paged label filter, the uploaded mesh bytes
+/// (for reindex) and a "topo_signature" descriptor row per model (what the
+/// ranking snapshot loads).
+inline constexpr std::string_view v2 = R"sql(
+CREATE TABLE models(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL,
+  label TEXT,
+  format TEXT NOT NULL,
+  sha256 TEXT NOT NULL UNIQUE,
+  vertices INTEGER NOT NULL,
+  faces INTEGER NOT NULL,
+  report BLOB NOT NULL,
+  created TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  metadata TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX models_label ON models(label, id);
+CREATE TABLE descriptors(
+  model_id INTEGER NOT NULL REFERENCES models(id) ON DELETE CASCADE,
+  method TEXT NOT NULL,
+  format_version INTEGER NOT NULL,
+  blob BLOB NOT NULL,
+  UNIQUE(model_id, method)
+);
+CREATE TABLE meshes(
+  model_id INTEGER PRIMARY KEY REFERENCES models(id) ON DELETE CASCADE,
+  bytes BLOB NOT NULL
+);
+PRAGMA user_version = 2;
+)sql";
+
+/// v1 -> v2 in SQL; the Store then adds the "topo_signature" rows from the
+/// stored "topo" blobs in the same transaction.
+inline constexpr std::string_view migrate_v1_to_v2 = R"sql(
+ALTER TABLE models ADD COLUMN metadata TEXT NOT NULL DEFAULT '';
+CREATE INDEX models_label ON models(label, id);
+CREATE TABLE meshes(
+  model_id INTEGER PRIMARY KEY REFERENCES models(id) ON DELETE CASCADE,
+  bytes BLOB NOT NULL
+);
+PRAGMA user_version = 2;
+)sql";
+
+}  // namespace topomatch::storage::schema

@@ -1,0 +1,371 @@
+// Blob encodings of blob.hpp. A Writer appends little-endian fields; a Reader
+// consumes them with a bounds check per read and remembers the first failure,
+// so each decoder reads straight through and checks once at the end.
+#include "topomatch/storage/blob.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
+namespace topomatch::storage {
+namespace {
+
+using Magic = std::array<char, 4>;
+constexpr Magic descriptor_magic = {'T', 'M', 'D', 'T'};
+constexpr Magic d2_magic = {'T', 'M', 'D', '2'};
+constexpr Magic signature_magic = {'T', 'M', 'S', 'G'};
+constexpr Magic report_magic = {'T', 'M', 'M', 'R'};
+
+static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big);
+
+template <class U>
+U to_little(U value) noexcept {
+  if constexpr (std::endian::native == std::endian::big) return std::byteswap(value);
+  return value;
+}
+
+class Writer {
+public:
+  explicit Writer(const Magic& magic) {
+    out_.append(magic.data(), magic.size());
+    u32(blob_layout_version);
+  }
+  void u8(std::uint8_t v) { out_.push_back(static_cast<char>(v)); }
+  void u32(std::uint32_t v) { raw(to_little(v)); }
+  void u64(std::uint64_t v) { raw(to_little(v)); }
+  void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
+  void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
+  void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  void boolean(bool v) { u8(v ? 1 : 0); }
+  void count(std::size_t n) { u32(static_cast<std::uint32_t>(n)); }
+  void string(std::string_view s) {
+    count(s.size());
+    out_.append(s);
+  }
+  std::string take() { return std::move(out_); }
+
+private:
+  template <class U>
+  void raw(U v) {
+    char bytes[sizeof(U)];
+    std::memcpy(bytes, &v, sizeof(U));
+    out_.append(bytes, sizeof(U));
+  }
+  std::string out_;
+};
+
+class Reader {
+public:
+  Reader(std::span<const std::byte> bytes, const Magic& magic, std::string_view what)
+      : data_(bytes), what_(what) {
+    Magic found{};
+    if (data_.size() < found.size()) {
+      fail("shorter than its header");
+      return;
+    }
+    std::memcpy(found.data(), data_.data(), found.size());
+    pos_ = found.size();
+    if (found != magic) {
+      fail("wrong magic");
+      return;
+    }
+    const std::uint32_t layout = u32();
+    if (ok() && layout != blob_layout_version) fail("unknown layout version " + std::to_string(layout));
+  }
+
+  bool ok() const noexcept { return error_.empty(); }
+  void fail(std::string why) {
+    if (ok()) error_ = std::move(why);
+  }
+
+  std::uint8_t u8() {
+    std::uint8_t v = 0;
+    raw(v);
+    return v;
+  }
+  std::uint32_t u32() {
+    std::uint32_t v = 0;
+    raw(v);
+    return to_little(v);
+  }
+  std::uint64_t u64() {
+    std::uint64_t v = 0;
+    raw(v);
+    return to_little(v);
+  }
+  std::int64_t i64() { return static_cast<std::int64_t>(u64()); }
+  float f32() {
+    const float v = std::bit_cast<float>(u32());
+    if (!std::isfinite(v)) fail("non-finite number");
+    return v;
+  }
+  double f64() {
+    const double v = std::bit_cast<double>(u64());
+    if (!std::isfinite(v)) fail("non-finite number");
+    return v;
+  }
+  bool boolean() {
+    const std::uint8_t v = u8();
+    if (v > 1) fail("bad boolean");
+    return v == 1;
+  }
+  /// A count bounded by `limit` and by the bytes left (each item is at least
+  /// `min_item_bytes`), so that a corrupt count never drives an allocation.
+  std::uint32_t count(std::uint32_t limit, std::size_t min_item_bytes) {
+    const std::uint32_t n = u32();
+    if (!ok()) return 0;
+    if (n > limit) {
+      fail("count " + std::to_string(n) + " over the limit " + std::to_string(limit));
+      return 0;
+    }
+    if (min_item_bytes > 0 && n > remaining() / min_item_bytes) {
+      fail("count " + std::to_string(n) + " larger than the bytes left");
+      return 0;
+    }
+    return n;
+  }
+  std::string string() {
+    const std::uint32_t n = count(max_blob_string, 1);
+    if (!ok()) return {};
+    std::string s(reinterpret_cast<const char*>(data_.data() + pos_), n);
+    pos_ += n;
+    return s;
+  }
+
+  /// The decoded value, or corrupt_record when any read failed or bytes remain.
+  template <class T>
+  Expected<T> finish(T&& value) {
+    if (ok() && pos_ != data_.size()) fail(std::to_string(data_.size() - pos_) + " trailing bytes");
+    if (!ok()) return make_error(ErrorCode::corrupt_record, std::string(what_) + " blob: " + error_);
+    return std::forward<T>(value);
+  }
+
+private:
+  std::size_t remaining() const noexcept { return data_.size() - pos_; }
+  template <class U>
+  void raw(U& v) {
+    if (!ok()) return;
+    if (remaining() < sizeof(U)) return fail("truncated");
+    std::memcpy(&v, data_.data() + pos_, sizeof(U));
+    pos_ += sizeof(U);
+  }
+
+  std::span<const std::byte> data_;
+  std::size_t pos_ = 0;
+  std::string_view what_;
+  std::string error_;
+};
+
+std::span<const std::byte> as_bytes(std::string_view s) noexcept { return std::as_bytes(std::span(s.data(), s.size())); }
+
+void write_report(Writer& w, const MeshReport& r) {
+  w.u8(static_cast<std::uint8_t>(r.format));
+  w.boolean(r.binary);
+  w.u64(r.input_bytes);
+  w.u64(r.input_vertices);
+  w.u64(r.input_faces);
+  w.u64(r.vertices);
+  w.u64(r.faces);
+  w.u64(r.edges);
+  w.u32(r.boundary_loops);
+  w.i64(r.genus);
+  for (double v : r.bbox_min) w.f64(v);
+  for (double v : r.bbox_max) w.f64(v);
+  w.f64(r.area);
+  w.u32(r.components_dropped);
+  w.f64(r.dropped_area);
+  w.u64(r.isolated_vertices_removed);
+  w.u64(r.degenerate_faces_removed);
+  w.u64(r.duplicate_faces_removed);
+  w.u64(r.non_manifold_vertices_split);
+  w.u64(r.polygons_triangulated);
+  w.boolean(r.reoriented);
+  w.count(r.warnings.size());
+  for (const auto& s : r.warnings) w.string(s);
+}
+
+MeshReport read_report(Reader& in) {
+  MeshReport r;
+  const std::uint8_t format = in.u8();
+  if (format > static_cast<std::uint8_t>(MeshFormat::stl)) in.fail("unknown mesh format");
+  r.format = static_cast<MeshFormat>(format);
+  r.binary = in.boolean();
+  r.input_bytes = in.u64();
+  r.input_vertices = in.u64();
+  r.input_faces = in.u64();
+  r.vertices = in.u64();
+  r.faces = in.u64();
+  r.edges = in.u64();
+  r.boundary_loops = in.u32();
+  r.genus = in.i64();
+  for (double& v : r.bbox_min) v = in.f64();
+  for (double& v : r.bbox_max) v = in.f64();
+  r.area = in.f64();
+  r.components_dropped = in.u32();
+  r.dropped_area = in.f64();
+  r.isolated_vertices_removed = in.u64();
+  r.degenerate_faces_removed = in.u64();
+  r.duplicate_faces_removed = in.u64();
+  r.non_manifold_vertices_split = in.u64();
+  r.polygons_triangulated = in.u64();
+  r.reoriented = in.boolean();
+  const std::uint32_t warnings = in.count(max_blob_strings, 4);
+  for (std::uint32_t i = 0; i < warnings && in.ok(); ++i) r.warnings.push_back(in.string());
+  return r;
+}
+
+}  // namespace
+
+std::string encode_descriptor(const Descriptor& d) {
+  Writer w(descriptor_magic);
+  w.u32(d.format_version);
+  w.boolean(d.options.depth_first_check);
+  w.u32(static_cast<std::uint32_t>(d.options.bands));
+  w.u8(static_cast<std::uint8_t>(d.options.g_sum));
+  w.u32(d.options.threads);
+  write_report(w, d.mesh);
+  w.f64(d.diameter);
+  w.f64(d.g_min);
+  w.f64(d.g_max);
+  w.u32(static_cast<std::uint32_t>(d.g_evaluations));
+  w.count(d.points.size());
+  for (const TopoPoint& p : d.points) {
+    w.u8(static_cast<std::uint8_t>(p.kind));
+    w.u32(p.vertex);
+    for (double v : p.position) w.f64(v);
+    w.f64(p.g_norm);
+    w.count(p.curvature.size());
+    for (double v : p.curvature) w.f64(v);
+  }
+  w.count(d.timings.size());
+  for (const StageTiming& t : d.timings) {
+    w.string(t.stage);
+    w.f64(t.ms);
+  }
+  return w.take();
+}
+
+Expected<Descriptor> decode_descriptor(std::span<const std::byte> bytes) {
+  Reader in(bytes, descriptor_magic, "descriptor");
+  Descriptor d;
+  d.format_version = in.u32();
+  d.options.depth_first_check = in.boolean();
+  const std::uint32_t bands = in.u32();
+  if (bands > max_blob_bands) in.fail("bands over the limit");
+  d.options.bands = static_cast<int>(bands);
+  const std::uint8_t g_sum = in.u8();
+  if (g_sum > static_cast<std::uint8_t>(GSumMode::exact)) in.fail("unknown g_sum mode");
+  d.options.g_sum = static_cast<GSumMode>(g_sum);
+  d.options.threads = in.u32();
+  d.mesh = read_report(in);
+  d.diameter = in.f64();
+  d.g_min = in.f64();
+  d.g_max = in.f64();
+  const std::uint32_t evaluations = in.u32();
+  if (evaluations > static_cast<std::uint32_t>(INT32_MAX)) in.fail("g_evaluations out of range");
+  d.g_evaluations = static_cast<int>(evaluations);
+  // kind, vertex, position, g_norm, curvature count: 1 + 4 + 24 + 8 + 4 bytes at least.
+  const std::uint32_t points = in.count(max_blob_points, 41);
+  d.points.reserve(points);
+  for (std::uint32_t i = 0; i < points && in.ok(); ++i) {
+    TopoPoint p;
+    const std::uint8_t kind = in.u8();
+    if (kind > static_cast<std::uint8_t>(PointKind::saddle)) in.fail("unknown point kind");
+    p.kind = static_cast<PointKind>(kind);
+    p.vertex = in.u32();
+    for (double& v : p.position) v = in.f64();
+    p.g_norm = in.f64();
+    const std::uint32_t n = in.count(max_blob_bands, 8);
+    if (in.ok() && n != bands) in.fail("point curvature size differs from bands");
+    p.curvature.resize(in.ok() ? n : 0);
+    for (double& v : p.curvature) v = in.f64();
+    d.points.push_back(std::move(p));
+  }
+  const std::uint32_t timings = in.count(max_blob_strings, 12);
+  for (std::uint32_t i = 0; i < timings && in.ok(); ++i) {
+    StageTiming t;
+    t.stage = in.string();
+    t.ms = in.f64();
+    d.timings.push_back(std::move(t));
+  }
+  return in.finish(std::move(d));
+}
+
+Expected<Descriptor> decode_descriptor(std::string_view bytes) { return decode_descriptor(as_bytes(bytes)); }
+
+std::string encode_d2(const D2Descriptor& d) {
+  Writer w(d2_magic);
+  w.u32(d.format_version);
+  w.count(d.histogram.size());
+  for (float v : d.histogram) w.f32(v);
+  return w.take();
+}
+
+Expected<D2Descriptor> decode_d2(std::span<const std::byte> bytes) {
+  Reader in(bytes, d2_magic, "d2");
+  D2Descriptor d;
+  d.format_version = in.u32();
+  const std::uint32_t bins = in.count(max_blob_bins, 4);
+  if (in.ok() && bins == 0) in.fail("empty histogram");
+  d.histogram.resize(in.ok() ? bins : 0);
+  for (float& v : d.histogram) v = in.f32();
+  return in.finish(std::move(d));
+}
+
+Expected<D2Descriptor> decode_d2(std::string_view bytes) { return decode_d2(as_bytes(bytes)); }
+
+std::string encode_signature(const Signature& s) {
+  Writer w(signature_magic);
+  w.u32(s.bands);
+  w.count(s.maxima_points.size());
+  for (std::uint32_t v : s.maxima_points) w.u32(v);
+  w.count(s.saddle_points.size());
+  for (std::uint32_t v : s.saddle_points) w.u32(v);
+  w.count(s.maxima.size());
+  for (float v : s.maxima) w.f32(v);
+  w.count(s.saddles.size());
+  for (float v : s.saddles) w.f32(v);
+  return w.take();
+}
+
+Expected<Signature> decode_signature(std::span<const std::byte> bytes) {
+  Reader in(bytes, signature_magic, "signature");
+  Signature s;
+  const std::uint32_t bands = in.u32();
+  if (bands > max_blob_bands) in.fail("bands over the limit");
+  s.bands = static_cast<std::uint16_t>(in.ok() ? bands : 0);
+  const auto read_indices = [&](std::vector<std::uint32_t>& out) {
+    out.resize(in.count(max_blob_points, 4));
+    for (auto& v : out) v = in.u32();
+  };
+  const auto read_floats = [&](std::vector<float>& out, std::size_t points) {
+    const std::uint32_t n = in.count(max_blob_points * (max_blob_bands + 1), 4);
+    if (in.ok() && n != points * (std::size_t{bands} + 1)) in.fail("float array size is not (1 + bands) per point");
+    out.resize(in.ok() ? n : 0);
+    for (float& v : out) v = in.f32();
+  };
+  read_indices(s.maxima_points);
+  read_indices(s.saddle_points);
+  read_floats(s.maxima, s.maxima_points.size());
+  read_floats(s.saddles, s.saddle_points.size());
+  return in.finish(std::move(s));
+}
+
+Expected<Signature> decode_signature(std::string_view bytes) { return decode_signature(as_bytes(bytes)); }
+
+std::string encode_mesh_report(const MeshReport& report) {
+  Writer w(report_magic);
+  write_report(w, report);
+  return w.take();
+}
+
+Expected<MeshReport> decode_mesh_report(std::span<const std::byte> bytes) {
+  Reader in(bytes, report_magic, "mesh report");
+  MeshReport r = read_report(in);
+  return in.finish(std::move(r));
+}
+
+Expected<MeshReport> decode_mesh_report(std::string_view bytes) { return decode_mesh_report(as_bytes(bytes)); }
+
+}  // namespace topomatch::storage

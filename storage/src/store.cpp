@@ -1,0 +1,514 @@
+// The SQLite model index of store.hpp (issue 5). Schema text: schema.hpp.
+// Durability: WAL with synchronous=FULL, so a put() that returned has reached
+// the disk; a process killed at any moment leaves either the whole model or
+// nothing (SQLite's atomic commit), which tests/storage/crash_test.cpp checks.
+#include "topomatch/storage/store.hpp"
+
+#include "sqlite_handle.hpp"
+#include "topomatch/analyze.hpp"
+#include "topomatch/sha256.hpp"
+#include "topomatch/similarity.hpp"
+#include "topomatch/storage/blob.hpp"
+#include "topomatch/storage/schema.hpp"
+
+#include <cassert>
+#include <mutex>
+
+namespace topomatch::storage {
+
+using detail::execute;
+using detail::sqlite_error;
+using detail::Statement;
+using detail::StatementUse;
+using detail::Transaction;
+
+namespace {
+
+constexpr std::string_view signature_method = "topo_signature";
+
+std::optional<MeshFormat> format_from_column(std::string_view text) noexcept { return mesh_format_from_name(text); }
+
+Expected<std::string> signature_blob(const Descriptor& topo) { return encode_signature(signature(topo)); }
+
+}  // namespace
+
+std::string_view to_string(Method method) noexcept {
+  switch (method) {
+    case Method::topo: return "topo";
+    case Method::d2: return "d2";
+  }
+  return "topo";
+}
+
+std::optional<Method> method_from_name(std::string_view name) noexcept {
+  if (name == "topo") return Method::topo;
+  if (name == "d2") return Method::d2;
+  return std::nullopt;
+}
+
+NewModel new_model(std::string name, std::string mesh_bytes, const Analysis& analysis,
+                   std::optional<std::string> label, std::string metadata) {
+  NewModel m;
+  m.name = std::move(name);
+  m.label = std::move(label);
+  m.metadata = std::move(metadata);
+  m.sha256 = sha256_hex(std::as_bytes(std::span(mesh_bytes.data(), mesh_bytes.size())));
+  m.mesh_bytes = std::move(mesh_bytes);
+  m.report = analysis.report;
+  m.topo = analysis.topo;
+  m.d2 = analysis.d2;
+  return m;
+}
+
+struct Store::Impl {
+  sqlite3* db = nullptr;
+  std::filesystem::path path;
+  StoreOptions options;
+  std::mutex mutex;
+
+  Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
+      count_all, count_label, delete_model, select_mesh, model_exists, select_descriptor, descriptor_infos,
+      delete_descriptors, select_ids, scan;
+
+  ~Impl() { sqlite3_close_v2(db); }
+
+  Expected<void> prepare_all() {
+    struct Item {
+      Statement* stmt;
+      std::string_view sql;
+    };
+    const Item items[] = {
+        {&find_sha, "SELECT id FROM models WHERE sha256 = ?1"},
+        {&insert_model,
+         "INSERT INTO models(name, label, metadata, format, sha256, vertices, faces, report) "
+         "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"},
+        {&insert_descriptor,
+         "INSERT OR REPLACE INTO descriptors(model_id, method, format_version, blob) VALUES(?1, ?2, ?3, ?4)"},
+        {&insert_mesh, "INSERT OR REPLACE INTO meshes(model_id, bytes) VALUES(?1, ?2)"},
+        {&select_model,
+         "SELECT id, name, label, format, sha256, vertices, faces, created, "
+         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id), metadata, report FROM models WHERE id = ?1"},
+        {&list_all,
+         "SELECT id, name, label, format, sha256, vertices, faces, created, "
+         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models ORDER BY id LIMIT ?1 OFFSET ?2"},
+        {&list_label,
+         "SELECT id, name, label, format, sha256, vertices, faces, created, "
+         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE label = ?3 "
+         "ORDER BY id LIMIT ?1 OFFSET ?2"},
+        {&count_all, "SELECT count(*) FROM models"},
+        {&count_label, "SELECT count(*) FROM models WHERE label = ?1"},
+        {&delete_model, "DELETE FROM models WHERE id = ?1"},
+        {&select_mesh, "SELECT bytes FROM meshes WHERE model_id = ?1"},
+        {&model_exists, "SELECT 1 FROM models WHERE id = ?1"},
+        {&select_descriptor, "SELECT blob FROM descriptors WHERE model_id = ?1 AND method = ?2"},
+        {&descriptor_infos,
+         "SELECT method, format_version, length(blob) FROM descriptors WHERE model_id = ?1 ORDER BY method"},
+        {&delete_descriptors, "DELETE FROM descriptors WHERE model_id = ?1"},
+        {&select_ids, "SELECT id FROM models ORDER BY id"},
+        {&scan,
+         "SELECT m.id, m.name, m.label, s.blob, d.blob FROM models AS m "
+         "LEFT JOIN descriptors AS s ON s.model_id = m.id AND s.method = 'topo_signature' "
+         "LEFT JOIN descriptors AS d ON d.model_id = m.id AND d.method = 'd2' ORDER BY m.id"},
+    };
+    for (const Item& item : items) {
+      auto s = Statement::prepare(db, item.sql);
+      if (!s) return std::unexpected(s.error());
+      *item.stmt = std::move(*s);
+    }
+    return {};
+  }
+
+  Expected<int> user_version() {
+    auto s = Statement::prepare(db, "PRAGMA user_version");
+    if (!s) return std::unexpected(s.error());
+    StatementUse use(*s);
+    if (use.step() != SQLITE_ROW) return sqlite_error(db, "user_version");
+    return static_cast<int>(use.int64(0));
+  }
+
+  Expected<bool> exists(ModelId id) {
+    StatementUse use(model_exists);
+    use.bind(1, id);
+    const int rc = use.step();
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    return sqlite_error(db, "model lookup");
+  }
+
+  Expected<void> write_descriptor(ModelId id, std::string_view method, std::uint32_t version, std::string_view blob) {
+    StatementUse use(insert_descriptor);
+    use.bind(1, id);
+    use.bind(2, method);
+    use.bind(3, static_cast<std::int64_t>(version));
+    use.bind_blob(4, blob);
+    if (use.step() != SQLITE_DONE) return sqlite_error(db, "insert descriptor");
+    return {};
+  }
+
+  Expected<void> write_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2) {
+    if (auto ok = write_descriptor(id, "topo", topo.format_version, encode_descriptor(topo)); !ok) return ok;
+    auto sig = signature_blob(topo);
+    if (!sig) return std::unexpected(sig.error());
+    if (auto ok = write_descriptor(id, signature_method, topo.format_version, *sig); !ok) return ok;
+    if (d2) {
+      if (auto ok = write_descriptor(id, "d2", d2->format_version, encode_d2(*d2)); !ok) return ok;
+    }
+    return {};
+  }
+
+  /// The blob of one descriptor row; nullopt when the row is missing.
+  Expected<std::optional<std::string>> descriptor_blob(ModelId id, std::string_view method) {
+    StatementUse use(select_descriptor);
+    use.bind(1, id);
+    use.bind(2, method);
+    const int rc = use.step();
+    if (rc == SQLITE_ROW) return std::string(use.blob(0));
+    if (rc != SQLITE_DONE) return sqlite_error(db, "select descriptor");
+    return std::nullopt;
+  }
+
+  Expected<void> create_or_migrate();
+};
+
+namespace {
+
+ModelSummary summary_from(const StatementUse& use) {
+  ModelSummary s;
+  s.id = use.int64(0);
+  s.name = std::string(use.text(1));
+  if (!use.is_null(2)) s.label = std::string(use.text(2));
+  s.format = format_from_column(use.text(3)).value_or(MeshFormat::off);
+  s.sha256 = std::string(use.text(4));
+  s.vertices = static_cast<std::uint64_t>(use.int64(5));
+  s.faces = static_cast<std::uint64_t>(use.int64(6));
+  s.created = std::string(use.text(7));
+  s.has_mesh = use.int64(8) != 0;
+  return s;
+}
+
+}  // namespace
+
+Expected<void> Store::Impl::create_or_migrate() {
+  auto version = user_version();
+  if (!version) return std::unexpected(version.error());
+  if (*version == schema_version) return {};
+  if (*version > schema_version) {
+    return make_error(ErrorCode::database_error, "database schema version " + std::to_string(*version) +
+                                                     " is newer than this build's " + std::to_string(schema_version));
+  }
+  if (options.read_only) {
+    return make_error(ErrorCode::database_error, "database schema version " + std::to_string(*version) +
+                                                     " needs a migration; open it once read-write");
+  }
+  auto tx = Transaction::begin(db, true);
+  if (!tx) return std::unexpected(tx.error());
+  // Another process may have migrated between the check and the lock.
+  version = user_version();
+  if (!version) return std::unexpected(version.error());
+  if (*version == 0) {
+    if (auto ok = execute(db, std::string(schema::v2).c_str()); !ok) return ok;
+  } else if (*version == 1) {
+    if (auto ok = execute(db, std::string(schema::migrate_v1_to_v2).c_str()); !ok) return ok;
+    // v2 ranks from a stored signature: derive it for every v1 model. A v1 topo
+    // blob that fails validation stays as it is: that model is reported as
+    // corrupt when read, rather than failing the whole migration.
+    auto ids = Statement::prepare(db, "SELECT model_id, blob, format_version FROM descriptors WHERE method = 'topo'");
+    if (!ids) return std::unexpected(ids.error());
+    StatementUse use(*ids);
+    struct Pending {
+      ModelId id;
+      std::uint32_t version;
+      std::string blob;
+    };
+    std::vector<Pending> pending;
+    int rc;
+    while ((rc = use.step()) == SQLITE_ROW) {
+      auto topo = decode_descriptor(use.blob(1));
+      if (!topo) continue;
+      auto sig = signature_blob(*topo);
+      if (!sig) continue;
+      pending.push_back({use.int64(0), static_cast<std::uint32_t>(use.int64(2)), std::move(*sig)});
+    }
+    if (rc != SQLITE_DONE) return sqlite_error(db, "migrate v1");
+    if (auto ok = prepare_all(); !ok) return ok;
+    for (const Pending& p : pending) {
+      if (auto ok = write_descriptor(p.id, signature_method, p.version, p.blob); !ok) return ok;
+    }
+  } else if (*version != schema_version) {
+    return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(*version));
+  }
+  return tx->commit();
+}
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+Store::~Store() = default;
+
+Expected<Store> Store::open(const std::filesystem::path& path, const StoreOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  const bool memory = path == ":memory:";
+  impl->path = memory ? std::filesystem::path() : path;
+  int flags = SQLITE_OPEN_NOMUTEX;  // Impl::mutex serializes use of the connection.
+  flags |= options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (!options.read_only && (options.create || memory)) flags |= SQLITE_OPEN_CREATE;
+  const std::string name = memory ? std::string(":memory:") : path.string();
+  if (sqlite3_open_v2(name.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
+    return sqlite_error(impl->db, "open " + name);
+  }
+  sqlite3_extended_result_codes(impl->db, 1);
+  sqlite3_busy_timeout(impl->db, static_cast<int>(options.busy_timeout.count()));
+  if (!options.read_only && !memory) {
+    if (auto ok = execute(impl->db, "PRAGMA journal_mode = WAL"); !ok) return std::unexpected(ok.error());
+  }
+  for (const char* pragma : {"PRAGMA foreign_keys = ON", "PRAGMA synchronous = FULL"}) {
+    if (auto ok = execute(impl->db, pragma); !ok) return std::unexpected(ok.error());
+  }
+  if (auto ok = impl->create_or_migrate(); !ok) return std::unexpected(ok.error());
+  if (auto ok = impl->prepare_all(); !ok) return std::unexpected(ok.error());
+  return Store(std::move(impl));
+}
+
+Expected<PutResult> Store::put(const NewModel& model) {
+  assert(model.sha256 == sha256_hex(std::as_bytes(std::span(model.mesh_bytes.data(), model.mesh_bytes.size()))));
+  std::lock_guard lock(impl_->mutex);
+  Impl& s = *impl_;
+  auto tx = Transaction::begin(s.db, true);
+  if (!tx) return std::unexpected(tx.error());
+  {
+    StatementUse use(s.find_sha);
+    use.bind(1, std::string_view(model.sha256));
+    const int rc = use.step();
+    if (rc == SQLITE_ROW) return PutResult{use.int64(0), true};
+    if (rc != SQLITE_DONE) return sqlite_error(s.db, "find by sha256");
+  }
+  ModelId id = 0;
+  {
+    StatementUse use(s.insert_model);
+    use.bind(1, std::string_view(model.name));
+    use.bind(2, model.label);
+    use.bind(3, std::string_view(model.metadata));
+    use.bind(4, to_string(model.report.format));
+    use.bind(5, std::string_view(model.sha256));
+    use.bind(6, static_cast<std::int64_t>(model.report.vertices));
+    use.bind(7, static_cast<std::int64_t>(model.report.faces));
+    use.bind_blob(8, encode_mesh_report(model.report));
+    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "insert model");
+    id = sqlite3_last_insert_rowid(s.db);
+  }
+  if (auto ok = s.write_descriptors(id, model.topo, model.d2); !ok) return std::unexpected(ok.error());
+  if (s.options.keep_mesh) {
+    StatementUse use(s.insert_mesh);
+    use.bind(1, id);
+    use.bind_blob(2, model.mesh_bytes);
+    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "insert mesh bytes");
+  }
+  if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
+  return PutResult{id, false};
+}
+
+Expected<ModelRecord> Store::get(ModelId id) {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->select_model);
+  use.bind(1, id);
+  const int rc = use.step();
+  if (rc == SQLITE_DONE) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  if (rc != SQLITE_ROW) return sqlite_error(impl_->db, "select model");
+  ModelRecord r;
+  static_cast<ModelSummary&>(r) = summary_from(use);
+  r.metadata = std::string(use.text(9));
+  auto report = decode_mesh_report(use.blob(10));
+  if (!report) {
+    return make_error(ErrorCode::corrupt_record, "model " + std::to_string(id) + ": " + report.error().message);
+  }
+  r.report = std::move(*report);
+  return r;
+}
+
+Expected<std::optional<ModelId>> Store::find_by_sha256(std::string_view sha256_hex) {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->find_sha);
+  use.bind(1, sha256_hex);
+  const int rc = use.step();
+  if (rc == SQLITE_ROW) return std::optional<ModelId>(use.int64(0));
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "find by sha256");
+  return std::optional<ModelId>();
+}
+
+Expected<ModelPage> Store::list(const ModelQuery& query) {
+  if (query.limit < 1 || query.limit > ModelQuery::max_page_size) {
+    return make_error(ErrorCode::bad_parameter,
+                      "limit must be in 1.." + std::to_string(ModelQuery::max_page_size));
+  }
+  if (query.offset > static_cast<std::uint64_t>(INT64_MAX)) {
+    return make_error(ErrorCode::bad_parameter, "offset out of range");
+  }
+  std::lock_guard lock(impl_->mutex);
+  Impl& s = *impl_;
+  // One read transaction so that the page and the total agree.
+  auto tx = Transaction::begin(s.db, false);
+  if (!tx) return std::unexpected(tx.error());
+  ModelPage page;
+  {
+    StatementUse use(query.label ? s.list_label : s.list_all);
+    use.bind(1, static_cast<std::int64_t>(query.limit));
+    use.bind(2, static_cast<std::int64_t>(query.offset));
+    if (query.label) use.bind(3, std::string_view(*query.label));
+    int rc;
+    while ((rc = use.step()) == SQLITE_ROW) page.models.push_back(summary_from(use));
+    if (rc != SQLITE_DONE) return sqlite_error(s.db, "list models");
+  }
+  {
+    StatementUse use(query.label ? s.count_label : s.count_all);
+    if (query.label) use.bind(1, std::string_view(*query.label));
+    if (use.step() != SQLITE_ROW) return sqlite_error(s.db, "count models");
+    page.total = static_cast<std::uint64_t>(use.int64(0));
+  }
+  if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
+  return page;
+}
+
+Expected<void> Store::remove(ModelId id) {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->delete_model);
+  use.bind(1, id);
+  if (use.step() != SQLITE_DONE) return sqlite_error(impl_->db, "delete model");
+  if (sqlite3_changes(impl_->db) == 0) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  return {};
+}
+
+Expected<std::uint64_t> Store::count() {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->count_all);
+  if (use.step() != SQLITE_ROW) return sqlite_error(impl_->db, "count models");
+  return static_cast<std::uint64_t>(use.int64(0));
+}
+
+Expected<std::optional<std::string>> Store::mesh_bytes(ModelId id) {
+  std::lock_guard lock(impl_->mutex);
+  auto tx = Transaction::begin(impl_->db, false);
+  if (!tx) return std::unexpected(tx.error());
+  auto exists = impl_->exists(id);
+  if (!exists) return std::unexpected(exists.error());
+  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  StatementUse use(impl_->select_mesh);
+  use.bind(1, id);
+  const int rc = use.step();
+  if (rc == SQLITE_ROW) return std::optional<std::string>(std::string(use.blob(0)));
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "select mesh bytes");
+  return std::optional<std::string>();
+}
+
+Expected<Descriptor> Store::descriptor(ModelId id) {
+  std::lock_guard lock(impl_->mutex);
+  auto blob = impl_->descriptor_blob(id, "topo");
+  if (!blob) return std::unexpected(blob.error());
+  if (!*blob) return make_error(ErrorCode::not_found, "no topo descriptor for model " + std::to_string(id));
+  auto d = decode_descriptor(std::string_view(**blob));
+  if (!d) return make_error(ErrorCode::corrupt_record, "model " + std::to_string(id) + ": " + d.error().message);
+  return d;
+}
+
+Expected<std::optional<D2Descriptor>> Store::d2(ModelId id) {
+  std::lock_guard lock(impl_->mutex);
+  auto tx = Transaction::begin(impl_->db, false);
+  if (!tx) return std::unexpected(tx.error());
+  auto exists = impl_->exists(id);
+  if (!exists) return std::unexpected(exists.error());
+  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  auto blob = impl_->descriptor_blob(id, "d2");
+  if (!blob) return std::unexpected(blob.error());
+  if (!*blob) return std::optional<D2Descriptor>();
+  auto d = decode_d2(std::string_view(**blob));
+  if (!d) return make_error(ErrorCode::corrupt_record, "model " + std::to_string(id) + ": " + d.error().message);
+  return std::optional<D2Descriptor>(std::move(*d));
+}
+
+Expected<std::vector<DescriptorInfo>> Store::descriptors(ModelId id) {
+  std::lock_guard lock(impl_->mutex);
+  auto tx = Transaction::begin(impl_->db, false);
+  if (!tx) return std::unexpected(tx.error());
+  auto exists = impl_->exists(id);
+  if (!exists) return std::unexpected(exists.error());
+  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  StatementUse use(impl_->descriptor_infos);
+  use.bind(1, id);
+  std::vector<DescriptorInfo> out;
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) {
+    out.push_back({std::string(use.text(0)), static_cast<std::uint32_t>(use.int64(1)),
+                   static_cast<std::uint64_t>(use.int64(2))});
+  }
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "list descriptors");
+  return out;
+}
+
+Expected<void> Store::replace_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2) {
+  std::lock_guard lock(impl_->mutex);
+  Impl& s = *impl_;
+  auto tx = Transaction::begin(s.db, true);
+  if (!tx) return std::unexpected(tx.error());
+  auto exists = s.exists(id);
+  if (!exists) return std::unexpected(exists.error());
+  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  {
+    StatementUse use(s.delete_descriptors);
+    use.bind(1, id);
+    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "delete descriptors");
+  }
+  if (auto ok = s.write_descriptors(id, topo, d2); !ok) return ok;
+  return tx->commit();
+}
+
+Expected<std::vector<ModelId>> Store::ids() {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->select_ids);
+  std::vector<ModelId> out;
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) out.push_back(use.int64(0));
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "list ids");
+  return out;
+}
+
+Expected<std::uint64_t> Store::scan_index(const std::function<void(const IndexRow&)>& row) {
+  std::lock_guard lock(impl_->mutex);
+  auto tx = Transaction::begin(impl_->db, false);
+  if (!tx) return std::unexpected(tx.error());
+  StatementUse use(impl_->scan);
+  std::uint64_t n = 0;
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) {
+    IndexRow r;
+    r.id = use.int64(0);
+    r.name = use.text(1);
+    if (!use.is_null(2)) r.label = use.text(2);
+    r.signature_blob = use.blob(3);
+    if (!use.is_null(4)) r.d2_blob = use.blob(4);
+    row(r);
+    ++n;
+  }
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "scan index");
+  if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
+  return n;
+}
+
+Expected<std::string> Store::integrity_check() {
+  std::lock_guard lock(impl_->mutex);
+  auto s = Statement::prepare(impl_->db, "PRAGMA integrity_check");
+  if (!s) return std::unexpected(s.error());
+  StatementUse use(*s);
+  std::string out;
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) {
+    if (!out.empty()) out += '\n';
+    out += use.text(0);
+  }
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "integrity_check");
+  return out;
+}
+
+const std::filesystem::path& Store::path() const noexcept { return impl_->path; }
+const StoreOptions& Store::options() const noexcept { return impl_->options; }
+
+}  // namespace topomatch::storage

@@ -1,0 +1,220 @@
+#include "topomatch/storage/blob.hpp"
+
+#include "storage_fixtures.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cstring>
+#include <limits>
+#include <random>
+
+using namespace topomatch;
+using namespace topomatch::storage;
+
+namespace {
+
+void check_same(const MeshReport& a, const MeshReport& b) {
+  CHECK(a.format == b.format);
+  CHECK(a.binary == b.binary);
+  CHECK(a.input_bytes == b.input_bytes);
+  CHECK(a.input_vertices == b.input_vertices);
+  CHECK(a.input_faces == b.input_faces);
+  CHECK(a.vertices == b.vertices);
+  CHECK(a.faces == b.faces);
+  CHECK(a.edges == b.edges);
+  CHECK(a.boundary_loops == b.boundary_loops);
+  CHECK(a.genus == b.genus);
+  CHECK(a.bbox_min == b.bbox_min);
+  CHECK(a.bbox_max == b.bbox_max);
+  CHECK(a.area == b.area);
+  CHECK(a.components_dropped == b.components_dropped);
+  CHECK(a.dropped_area == b.dropped_area);
+  CHECK(a.isolated_vertices_removed == b.isolated_vertices_removed);
+  CHECK(a.degenerate_faces_removed == b.degenerate_faces_removed);
+  CHECK(a.duplicate_faces_removed == b.duplicate_faces_removed);
+  CHECK(a.non_manifold_vertices_split == b.non_manifold_vertices_split);
+  CHECK(a.polygons_triangulated == b.polygons_triangulated);
+  CHECK(a.reoriented == b.reoriented);
+  CHECK(a.warnings == b.warnings);
+}
+
+MeshReport full_report() {
+  MeshReport r;
+  r.format = MeshFormat::ply;
+  r.binary = true;
+  r.input_bytes = 123456789012ull;
+  r.input_vertices = 5001;
+  r.input_faces = 9998;
+  r.vertices = 5000;
+  r.faces = 9996;
+  r.edges = 14994;
+  r.boundary_loops = 2;
+  r.genus = -1;
+  r.bbox_min = {-1.5, -2.5, -3.5};
+  r.bbox_max = {1.0, 2.0, 3.0};
+  r.area = 12.75;
+  r.components_dropped = 3;
+  r.dropped_area = 0.125;
+  r.isolated_vertices_removed = 4;
+  r.degenerate_faces_removed = 5;
+  r.duplicate_faces_removed = 6;
+  r.non_manifold_vertices_split = 7;
+  r.polygons_triangulated = 8;
+  r.reoriented = true;
+  r.warnings = {"first", std::string(300, 'w')};
+  return r;
+}
+
+std::span<const std::byte> bytes_of(const std::string& s) { return std::as_bytes(std::span(s.data(), s.size())); }
+
+}  // namespace
+
+TEST_CASE("descriptor blob round-trips every field", "[storage][blob]") {
+  Descriptor d = testing::synthetic_descriptor(42);
+  d.mesh = full_report();
+  d.options.depth_first_check = false;
+  d.options.g_sum = GSumMode::exact;
+  d.options.threads = 3;
+  d.format_version = 7;
+  const std::string blob = encode_descriptor(d);
+  auto back = decode_descriptor(blob);
+  REQUIRE(back);
+  CHECK(back->format_version == 7);
+  CHECK(back->options.depth_first_check == false);
+  CHECK(back->options.bands == 20);
+  CHECK(back->options.g_sum == GSumMode::exact);
+  CHECK(back->options.threads == 3);
+  check_same(back->mesh, d.mesh);
+  CHECK(back->diameter == d.diameter);
+  CHECK(back->g_min == d.g_min);
+  CHECK(back->g_max == d.g_max);
+  CHECK(back->g_evaluations == d.g_evaluations);
+  REQUIRE(back->points.size() == d.points.size());
+  for (std::size_t i = 0; i < d.points.size(); ++i) {
+    CHECK(back->points[i].kind == d.points[i].kind);
+    CHECK(back->points[i].vertex == d.points[i].vertex);
+    CHECK(back->points[i].position == d.points[i].position);
+    CHECK(back->points[i].g_norm == d.points[i].g_norm);
+    CHECK(back->points[i].curvature == d.points[i].curvature);
+  }
+  REQUIRE(back->timings.size() == 2);
+  CHECK(back->timings[1].stage == "curvature");
+  CHECK(back->timings[1].ms == 2.5);
+  // The same value encodes to the same bytes (the evaluation cache relies on it).
+  CHECK(encode_descriptor(*back) == blob);
+}
+
+TEST_CASE("descriptor blob layout is little-endian and starts with magic and version", "[storage][blob]") {
+  const std::string blob = encode_descriptor(testing::synthetic_descriptor(1));
+  REQUIRE(blob.size() > 12);
+  CHECK(blob.substr(0, 4) == "TMDT");
+  CHECK(static_cast<unsigned char>(blob[4]) == blob_layout_version);
+  CHECK(blob[5] == 0);
+  CHECK(blob[6] == 0);
+  CHECK(blob[7] == 0);
+  // format_version 1, little-endian.
+  CHECK(static_cast<unsigned char>(blob[8]) == 1);
+  CHECK(blob[9] == 0);
+}
+
+TEST_CASE("mesh report, d2 and signature blobs round-trip", "[storage][blob]") {
+  const MeshReport r = full_report();
+  auto report = decode_mesh_report(encode_mesh_report(r));
+  REQUIRE(report);
+  check_same(*report, r);
+
+  const D2Descriptor h = testing::synthetic_d2(5, 64);
+  auto d2 = decode_d2(encode_d2(h));
+  REQUIRE(d2);
+  CHECK(d2->histogram == h.histogram);
+  CHECK(d2->format_version == h.format_version);
+
+  const Signature s = signature(testing::synthetic_descriptor(9, 4, 2, 20));
+  auto sig = decode_signature(encode_signature(s));
+  REQUIRE(sig);
+  CHECK(sig->bands == 20);
+  CHECK(sig->maxima == s.maxima);
+  CHECK(sig->saddles == s.saddles);
+  CHECK(sig->maxima_points == s.maxima_points);
+  CHECK(sig->saddle_points == s.saddle_points);
+}
+
+TEST_CASE("a descriptor with no points round-trips", "[storage][blob]") {
+  Descriptor d;
+  auto back = decode_descriptor(encode_descriptor(d));
+  REQUIRE(back);
+  CHECK(back->points.empty());
+}
+
+TEST_CASE("corrupt blobs are corrupt_record, never a crash", "[storage][blob]") {
+  const std::string good = encode_descriptor(testing::synthetic_descriptor(3));
+
+  SECTION("empty and short") {
+    for (std::size_t n : {0, 3, 4, 7}) {
+      auto r = decode_descriptor(std::string_view(good).substr(0, n));
+      REQUIRE(!r);
+      CHECK(r.error().code == ErrorCode::corrupt_record);
+    }
+  }
+  SECTION("every truncation") {
+    for (std::size_t n = 0; n < good.size(); ++n) {
+      auto r = decode_descriptor(std::string_view(good).substr(0, n));
+      REQUIRE(!r);
+      CHECK(r.error().code == ErrorCode::corrupt_record);
+    }
+  }
+  SECTION("trailing byte") {
+    auto r = decode_descriptor(good + "x");
+    REQUIRE(!r);
+    CHECK(r.error().message.find("trailing") != std::string::npos);
+  }
+  SECTION("wrong magic, other blob kind, unknown layout version") {
+    std::string bad = good;
+    bad[0] = 'X';
+    CHECK(!decode_descriptor(bad));
+    CHECK(!decode_descriptor(encode_d2(testing::synthetic_d2(1))));
+    CHECK(!decode_d2(good));
+    bad = good;
+    bad[4] = 9;
+    auto r = decode_descriptor(bad);
+    REQUIRE(!r);
+    CHECK(r.error().message.find("layout version") != std::string::npos);
+  }
+  SECTION("a NaN is refused") {
+    D2Descriptor h = testing::synthetic_d2(1, 8);
+    std::string blob = encode_d2(h);
+    const std::uint32_t nan = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN());
+    std::memcpy(blob.data() + blob.size() - 4, &nan, 4);
+    auto r = decode_d2(blob);
+    REQUIRE(!r);
+    CHECK(r.error().message.find("non-finite") != std::string::npos);
+  }
+  SECTION("a huge count is refused without allocating it") {
+    D2Descriptor h = testing::synthetic_d2(1, 8);
+    std::string blob = encode_d2(h);
+    // Offset 12: magic(4) + layout(4) + format_version(4), then the bin count.
+    const std::uint32_t huge = 0xfffffff0u;
+    std::memcpy(blob.data() + 12, &huge, 4);
+    auto r = decode_d2(blob);
+    REQUIRE(!r);
+    CHECK(r.error().code == ErrorCode::corrupt_record);
+  }
+  SECTION("random byte flips never crash and mostly fail") {
+    std::mt19937 rng(7);
+    int refused = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      std::string bad = good;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int f = 0; f < flips; ++f) bad[rng() % bad.size()] ^= static_cast<char>(1 + rng() % 255);
+      auto r = decode_descriptor(bytes_of(bad));
+      if (!r) {
+        ++refused;
+        CHECK(r.error().code == ErrorCode::corrupt_record);
+      }
+    }
+    // Flips inside plain numbers decode to other valid values; flips in the
+    // header, counts, kinds or exponents are caught.
+    CHECK(refused > 100);
+  }
+}
