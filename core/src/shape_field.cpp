@@ -453,7 +453,7 @@ Vec3 projected_to_surface(const ShapeField& field, const Vec3& start) {
   Vec3 p = start;
   for (int iteration = 0; iteration < 12; ++iteration) {
     const double v = field.value(p);
-    if (std::abs(v) < 1e-12) break;
+    if (std::abs(v) < 1e-10) break;
     Vec3 g{};
     for (int axis = 0; axis < 3; ++axis) {
       Vec3 plus = p;

@@ -26,6 +26,7 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/make_surface_mesh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -72,13 +73,23 @@ double edge_length_for(double area, double vertices) { return std::sqrt(2.0 * ar
 /// The surface mesher's output with a Delaunay-ball radius bound fine enough
 /// for the thinnest tube of the shape.
 Mesh initial_mesh(const ShapeSpec& spec, double radius_bound) {
+  // Seeds closer than the target size would force the mesher to refine
+  // around them (it never removes a vertex), so near-duplicates are dropped.
+  std::vector<MesherPoint> seeds;
+  const double min_gap2 = radius_bound * radius_bound;
+  for (const Vec3& s : spec.surface_seeds) {
+    const MesherPoint p(s[0], s[1], s[2]);
+    bool far = true;
+    for (const MesherPoint& q : seeds) far = far && CGAL::squared_distance(p, q) >= min_gap2;
+    if (far) seeds.push_back(p);
+  }
   Triangulation triangulation;
-  for (const Vec3& s : spec.surface_seeds) triangulation.insert(MesherPoint(s[0], s[1], s[2]));
+  triangulation.insert(seeds.begin(), seeds.end());
   Complex complex(triangulation);
   const MesherPoint centre(spec.inside_point[0], spec.inside_point[1], spec.inside_point[2]);
   const ImplicitSurface surface(MesherFunction{&spec.field},
-                                MesherTraits::Sphere_3(centre, spec.bounding_radius * spec.bounding_radius), 1e-6);
-  const CGAL::Surface_mesh_default_criteria_3<Triangulation> criteria(30.0, radius_bound, 0.2 * radius_bound);
+                                MesherTraits::Sphere_3(centre, spec.bounding_radius * spec.bounding_radius), 1e-4);
+  const CGAL::Surface_mesh_default_criteria_3<Triangulation> criteria(30.0, radius_bound, 0.3 * radius_bound);
   CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag(), 0);
 
   CGAL::Surface_mesh<MesherPoint> meshed;
@@ -140,31 +151,68 @@ std::uint32_t nearest_vertex(const Mesh& mesh, const Vec3& p) {
   return best;
 }
 
+/// Empty when every truth tip has a mesh vertex within `tolerance`: a
+/// limb the mesher missed would leave the genus intact but not the tip.
+std::string missing_tip(const Mesh& mesh, const ShapeSpec& spec, double tolerance) {
+  for (std::size_t i = 0; i < spec.tips.size(); ++i) {
+    const Point3& q = mesh.point(VertexIndex(nearest_vertex(mesh, spec.tips[i])));
+    const Vec3& p = spec.tips[i];
+    const double d = std::sqrt((q.x() - p[0]) * (q.x() - p[0]) + (q.y() - p[1]) * (q.y() - p[1]) +
+                               (q.z() - p[2]) * (q.z() - p[2]));
+    if (d > tolerance) return "no vertex within " + std::to_string(tolerance) + " of tip " + std::to_string(i);
+  }
+  return {};
+}
+
 Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions& options) {
   const double target = static_cast<double>(options.target_vertices);
-  // Half the thinnest tube radius resolves every tube with a few triangles
-  // around; finer than needed for small targets is cheap at these sizes.
-  double radius_bound = 0.5 * spec.finest_feature;
+  // A Delaunay-ball radius of one tube radius already gives every tube the
+  // right topology (checked below, with finer retries); the remesher then
+  // supplies the resolution. Half the radius would cost 5x the time.
+  double radius_bound = std::min(spec.finest_feature, 0.1 * spec.bounding_radius);
   Mesh mesh;
   std::string defect = "not meshed";
   for (int attempt = 0; attempt < 3 && !defect.empty(); ++attempt, radius_bound *= 0.6) {
     mesh = initial_mesh(spec, radius_bound);
     defect = mesh_defect(mesh, spec.genus);
+    if (defect.empty()) defect = missing_tip(mesh, spec, 2.0 * radius_bound);
   }
   if (!defect.empty())
     return make_error(ErrorCode::internal_error, "surface mesher output for " + std::string(to_string(options.kind)) +
                                                      ": " + defect);
 
-  const double area = PMP::area(mesh);
-  double edge_length = edge_length_for(area, target);
-  remesh(mesh, spec.field, edge_length, 3);
-  for (int pass = 0; pass < 2; ++pass) {
-    const double got = static_cast<double>(mesh.number_of_vertices());
-    if (std::abs(got - target) < 0.03 * target) break;
-    edge_length *= std::sqrt(got / target);
-    remesh(mesh, spec.field, edge_length, 2);
+  // Each trial remeshes the mesher's output afresh: remeshing a remeshed
+  // mesh again depends on its history (the split and collapse thresholds
+  // leave slack), whereas from the same start the count falls steadily with
+  // the edge length. From a coarse start the remesher settles about 17% above
+  // the equilateral rule, hence the first factor; further trials take secant
+  // steps in log-log space on the counts measured.
+  const Mesh start = mesh;
+  double edge_length = 1.08 * edge_length_for(PMP::area(start), target);
+  double slope = -2.0;
+  double best_error = std::numeric_limits<double>::infinity();
+  double previous_length = 0.0;
+  double previous_got = 0.0;
+  for (int trial = 0; trial < 4; ++trial) {
+    Mesh candidate = start;
+    remesh(candidate, spec.field, edge_length, 3);
+    const double got = static_cast<double>(candidate.number_of_vertices());
+    const double error = std::abs(got - target) / target;
+    if (error < best_error) {
+      best_error = error;
+      mesh = std::move(candidate);
+    }
+    if (error < 0.02) break;
+    if (trial > 0) {
+      const double measured = std::log(got / previous_got) / std::log(edge_length / previous_length);
+      if (std::isfinite(measured)) slope = std::clamp(measured, -3.0, -1.0);
+    }
+    previous_length = edge_length;
+    previous_got = got;
+    edge_length *= std::exp(std::log(target / got) / slope);
   }
   defect = mesh_defect(mesh, spec.genus);
+  if (defect.empty()) defect = missing_tip(mesh, spec, 2.0 * edge_length);
   if (!defect.empty())
     return make_error(ErrorCode::internal_error, "remeshed " + std::string(to_string(options.kind)) + ": " + defect);
 
