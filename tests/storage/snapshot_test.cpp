@@ -1,0 +1,197 @@
+#include "topomatch/storage/snapshot.hpp"
+
+#include "storage_fixtures.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+#include <sqlite3.h>
+
+#include <atomic>
+#include <thread>
+
+using namespace topomatch;
+using namespace topomatch::storage;
+using topomatch::storage::testing::synthetic_descriptor;
+using topomatch::storage::testing::synthetic_model;
+
+namespace {
+
+SnapshotEntry entry(ModelId id, std::uint32_t seed, std::optional<std::string> label = std::nullopt) {
+  return snapshot_entry(id, synthetic_model(seed, std::move(label)));
+}
+
+SearchOptions options(Method method, std::size_t k, bool exclude_self = true) {
+  SearchOptions o;
+  o.method = method;
+  o.rank.k = k;
+  o.exclude_self = exclude_self;
+  return o;
+}
+
+std::vector<ModelId> ids_of(const std::vector<SnapshotHit>& hits) {
+  std::vector<ModelId> out;
+  for (const auto& h : hits) out.push_back(h.id);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("insert keeps rows sorted by id and replaces equal ids", "[storage][snapshot]") {
+  Snapshot snap;
+  CHECK(snap.size() == 0);
+  snap.insert({entry(5, 5), entry(2, 2), entry(9, 9)});
+  snap.insert(entry(7, 7, "cat"));
+  auto data = snap.data();
+  CHECK(data->ids == std::vector<ModelId>{2, 5, 7, 9});
+  CHECK(data->row(7) == std::optional<std::size_t>(2));
+  CHECK(data->labels[2] == std::optional<std::string>("cat"));
+  CHECK_FALSE(data->row(3).has_value());
+  CHECK(data->d2.size() == 4);
+  CHECK(data->d2_rows == std::vector<std::uint32_t>{0, 1, 2, 3});
+
+  SnapshotEntry replaced = entry(5, 50, "dog");
+  replaced.d2.reset();
+  snap.insert(std::move(replaced));
+  auto after = snap.data();
+  CHECK(after->ids == std::vector<ModelId>{2, 5, 7, 9});
+  CHECK(after->labels[1] == std::optional<std::string>("dog"));
+  CHECK(after->d2_rows == std::vector<std::uint32_t>{0, 2, 3});
+  // The pointer taken before the change still shows the old contents.
+  CHECK(data->labels[1] == std::nullopt);
+  CHECK(data->d2.size() == 4);
+}
+
+TEST_CASE("erase removes one model", "[storage][snapshot]") {
+  Snapshot snap;
+  snap.insert({entry(1, 1), entry(2, 2), entry(3, 3)});
+  CHECK(snap.erase(2));
+  CHECK_FALSE(snap.erase(2));
+  auto data = snap.data();
+  CHECK(data->ids == std::vector<ModelId>{1, 3});
+  CHECK(data->names.size() == 2);
+  CHECK(data->signatures.size() == 2);
+  CHECK(data->d2_rows == std::vector<std::uint32_t>{0, 1});
+}
+
+TEST_CASE("search ranks with core's rank() and maps back to ids", "[storage][snapshot]") {
+  Snapshot snap;
+  for (ModelId id = 10; id < 20; ++id) snap.insert(entry(id, static_cast<std::uint32_t>(id)));
+  const NewModel query = synthetic_model(14);
+  auto hits = snap.search(signature(query.topo), query.d2, options(Method::topo, 3));
+  REQUIRE(hits);
+  REQUIRE(hits->size() == 3);
+  CHECK(hits->front().id == 14);
+  CHECK(hits->front().score == Approx(1.0));
+  CHECK(hits->front().name == query.name);
+  for (std::size_t i = 1; i < hits->size(); ++i) CHECK((*hits)[i - 1].score >= (*hits)[i].score);
+
+  auto d2_hits = snap.search(signature(query.topo), query.d2, options(Method::d2, 0));
+  REQUIRE(d2_hits);
+  CHECK(d2_hits->size() == 10);
+  CHECK(d2_hits->front().id == 14);
+
+  auto no_d2 = snap.search(signature(query.topo), std::nullopt, options(Method::d2, 10));
+  REQUIRE(!no_d2);
+  CHECK(no_d2.error().code == ErrorCode::bad_parameter);
+
+  auto wrong_bands = snap.search(signature(synthetic_descriptor(1, 2, 2, 8)), std::nullopt);
+  REQUIRE(!wrong_bands);
+  CHECK(wrong_bands.error().code == ErrorCode::bad_parameter);
+}
+
+TEST_CASE("search_similar ranks a stored model against the others", "[storage][snapshot]") {
+  Snapshot snap;
+  for (ModelId id = 1; id <= 6; ++id) snap.insert(entry(id, static_cast<std::uint32_t>(id)));
+  auto hits = snap.search_similar(3, options(Method::topo, 5));
+  REQUIRE(hits);
+  CHECK(hits->size() == 5);
+  for (ModelId id : ids_of(*hits)) CHECK(id != 3);
+
+  auto with_self = snap.search_similar(3, options(Method::topo, 2, false));
+  REQUIRE(with_self);
+  CHECK(with_self->front().id == 3);
+
+  CHECK(snap.search_similar(99).error().code == ErrorCode::not_found);
+  SnapshotEntry without = entry(7, 7);
+  without.d2.reset();
+  snap.insert(std::move(without));
+  CHECK(snap.search_similar(7, options(Method::d2, 10)).error().code == ErrorCode::not_found);
+}
+
+TEST_CASE("load reads every stored model and skips corrupt ones", "[storage][snapshot]") {
+  topomatch::testing::TempDir dir;
+  const auto path = dir / "models.db";
+  std::vector<ModelId> ids;
+  {
+    auto store = Store::open(path);
+    REQUIRE(store);
+    for (std::uint32_t i = 0; i < 12; ++i) ids.push_back(store->put(synthetic_model(i, "c" + std::to_string(i % 2))).value().id);
+  }
+  {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open(path.string().c_str(), &db) == SQLITE_OK);
+    const std::string sql = "UPDATE descriptors SET blob = x'00ff' WHERE method = 'topo_signature' AND model_id = " +
+                            std::to_string(ids[4]);
+    REQUIRE(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(db);
+  }
+  auto store = Store::open(path);
+  REQUIRE(store);
+  auto snap = Snapshot::load(*store);
+  REQUIRE(snap);
+  auto data = snap->data();
+  CHECK(data->size() == 11);
+  CHECK(data->corrupt == std::vector<ModelId>{ids[4]});
+  CHECK_FALSE(data->row(ids[4]).has_value());
+  CHECK(data->labels[0] == std::optional<std::string>("c0"));
+  CHECK(data->names[1] == "model_1.off");
+  CHECK(data->d2.size() == 11);
+  // What was loaded ranks like what was inserted directly.
+  Snapshot direct;
+  for (std::uint32_t i = 0; i < 12; ++i) {
+    if (i != 4) direct.insert(entry(ids[i], i));
+  }
+  const Signature query = signature(synthetic_descriptor(7));
+  auto a = snap->search(query, std::nullopt, options(Method::topo, 0));
+  auto b = direct.search(query, std::nullopt, options(Method::topo, 0));
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(ids_of(*a) == ids_of(*b));
+  CHECK(data->memory_bytes() > 11 * sizeof(Signature));
+}
+
+TEST_CASE("readers see whole models while a writer inserts and erases", "[storage][snapshot][concurrency]") {
+  Snapshot snap;
+  std::atomic<bool> done{false};
+  std::atomic<int> torn{0};
+  std::thread writer([&] {
+    for (ModelId id = 1; id <= 300; ++id) {
+      snap.insert(entry(id, static_cast<std::uint32_t>(id)));
+      if (id % 3 == 0) snap.erase(id - 1);
+    }
+    done = true;
+  });
+  std::vector<std::thread> readers;
+  for (int r = 0; r < 2; ++r) {
+    readers.emplace_back([&] {
+      const Signature query = signature(synthetic_descriptor(11));
+      while (!done) {
+        auto data = snap.data();
+        const std::size_t n = data->size();
+        if (data->names.size() != n || data->labels.size() != n || data->signatures.size() != n ||
+            data->d2.size() != n || !std::is_sorted(data->ids.begin(), data->ids.end())) {
+          ++torn;
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+          if (data->names[i] != "model_" + std::to_string(data->ids[i]) + ".off") ++torn;
+        }
+        auto hits = snap.search(query, std::nullopt, options(Method::topo, 5));
+        if (!hits) ++torn;
+      }
+    });
+  }
+  writer.join();
+  for (auto& t : readers) t.join();
+  CHECK(torn == 0);
+  CHECK(snap.size() == 200);
+}
