@@ -234,6 +234,8 @@ Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions&
     junction.limb_length = spec.field.limbs[i].length;
     shape.truth.junctions.push_back(junction);
   }
+  shape.truth.vertices = mesh.number_of_vertices();
+  shape.truth.faces = mesh.number_of_faces();
   shape.mesh = std::move(mesh);
   return shape;
 }

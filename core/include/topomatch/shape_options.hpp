@@ -43,6 +43,8 @@ struct ShapeTruth {
   std::vector<FeaturePoint> tips;       ///< protrusion tips: limb ends; for plain shapes the extremes
   std::vector<FeaturePoint> junctions;  ///< where each limb meets the body
   int genus = 0;
+  std::uint64_t vertices = 0;           ///< of the generated mesh (within 10% of target_vertices)
+  std::uint64_t faces = 0;              ///< triangles of the generated mesh
 };
 
 /// Writes the generated mesh to `path` (format from its extension) and returns
