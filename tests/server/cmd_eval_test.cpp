@@ -1,0 +1,102 @@
+#include "cli_run.hpp"
+
+#include "topomatch/shapes.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using namespace topomatch;
+using topomatch::testing::run_topomatch;
+using topomatch::testing::TempDir;
+
+namespace {
+
+/// Two creature families in three poses each, small enough to extract fast.
+void write_collection(const TempDir& dir) {
+  std::string labels = "file,class,pose\n";
+  for (int family = 0; family < 2; ++family) {
+    for (int pose = 0; pose < 3; ++pose) {
+      ShapeOptions o;
+      o.kind = ShapeKind::creature;
+      o.limbs = family == 0 ? 4 : 6;
+      o.species = family;
+      o.pose = pose;
+      o.target_vertices = 800;
+      // Appending, not operator+ on temporaries: GCC 12 warns falsely (-Wrestrict) on the latter.
+      std::string name = "f";
+      name += std::to_string(family);
+      name += '_';
+      name += std::to_string(pose);
+      name += ".off";
+      REQUIRE(write_generated_shape(o, dir / name));
+      labels += name + "," + (family == 0 ? "four" : "six") + "," + std::to_string(pose) + "\n";
+    }
+  }
+  topomatch::testing::write_file(dir / "labels.csv", labels);
+}
+
+}  // namespace
+
+TEST_CASE("eval writes metrics for both methods and reuses its cache", "[server][eval]") {
+  TempDir dir;
+  write_collection(dir);
+  const std::string common = "eval '" + dir.path().string() + "' --labels '" + (dir / "labels.csv").string() +
+                             "' --cache '" + (dir / "cache").string() + "' --out '" + (dir / "out").string() + "'";
+  const auto first = run_topomatch(dir, common);
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  REQUIRE(first.err.find("6 models (0 from the cache") != std::string::npos);
+
+  const auto j = nlohmann::json::parse(topomatch::testing::read_file(dir / "out" / "metrics.json"));
+  REQUIRE(j.at("dataset").at("models") == 6);
+  REQUIRE(j.at("dataset").at("classes").at("four") == 3);
+  for (const char* method : {"topo", "d2"}) {
+    const auto& m = j.at("methods").at(method);
+    for (const char* key : {"nn", "ft", "st", "e", "dcg", "map", "p_at_r1"}) {
+      const double x = m.at(key);
+      REQUIRE(x >= 0.0);
+      REQUIRE(x <= 1.0);
+    }
+    REQUIRE(m.at("pr").size() == 21);
+    REQUIRE(m.at("per_class").contains("six"));
+    // With 2 relevant of 5, precision at recall 1 is at least 2/5.
+    REQUIRE(m.at("p_at_r1").get<double>() >= 0.4 - 1e-9);
+  }
+  const std::string csv = topomatch::testing::read_file(dir / "out" / "metrics.csv");
+  REQUIRE(csv.rfind("method,class,nn,ft,st,e,dcg,map,p_at_r1\ntopo,all,", 0) == 0);
+  REQUIRE(csv.find("\nd2,six,") != std::string::npos);
+  const std::string svg = topomatch::testing::read_file(dir / "out" / "pr.svg");
+  REQUIRE(svg.rfind("<svg", 0) == 0);
+  REQUIRE(svg.find(">Recall<") != std::string::npos);
+  REQUIRE(svg.find(">Precision<") != std::string::npos);
+  REQUIRE(svg.find("<polyline") != std::string::npos);
+
+  // Other weights: everything comes from the cache, and only topo's numbers may move.
+  const auto second = run_topomatch(dir, common + " --wt 0.2 --ws 0.8 --method d2");
+  INFO(second.err);
+  REQUIRE(second.exit_code == 0);
+  REQUIRE(second.err.find("6 models (6 from the cache, 0 extracted") != std::string::npos);
+  const auto j2 = nlohmann::json::parse(topomatch::testing::read_file(dir / "out" / "metrics.json"));
+  REQUIRE_FALSE(j2.at("methods").contains("topo"));
+  REQUIRE(j2.at("methods").at("d2").at("map") == j.at("methods").at("d2").at("map"));
+  REQUIRE(j2.at("options").at("ws") == 0.8);
+}
+
+TEST_CASE("eval refuses bad labels and skips unreadable models", "[server][eval]") {
+  TempDir dir;
+  topomatch::testing::write_file(dir / "nolabel.csv", "file,pose\na.off,1\n");
+  auto run = run_topomatch(dir, "eval '" + dir.path().string() + "' --labels '" + (dir / "nolabel.csv").string() + "'");
+  REQUIRE(run.exit_code == 1);
+  REQUIRE(run.err.find("parse_error") != std::string::npos);
+  REQUIRE(run.err.find("no `class` column") != std::string::npos);
+
+  topomatch::testing::write_file(dir / "junk.off", "this is not a mesh");
+  topomatch::testing::write_file(dir / "labels.csv", "file,class\njunk.off,a\nmissing.off,a\n");
+  run = run_topomatch(dir, "eval '" + dir.path().string() + "' --no-cache --labels '" + (dir / "labels.csv").string() +
+                               "' --out '" + (dir / "out").string() + "'");
+  REQUIRE(run.exit_code == 1);
+  REQUIRE(run.err.find("skipped") != std::string::npos);
+  REQUIRE(run.err.find("junk.off") != std::string::npos);
+  REQUIRE(run.err.find("io_error") != std::string::npos);  // missing.off
+  REQUIRE(run.err.find("fewer than two usable models") != std::string::npos);
+}
