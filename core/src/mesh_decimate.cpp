@@ -1,0 +1,47 @@
+// Decimated variants for the paper's robustness protocol (section 5: copies of
+// each model keeping 75%, 50% and 25% of its vertices). CGAL's edge-collapse
+// simplification with its default Lindstrom-Turk cost and placement; alone in
+// this file because its templates are the heaviest in core.
+#include "topomatch/mesh_ops.hpp"
+
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <cassert>
+#include <cmath>
+#include <exception>
+#include <string>
+
+namespace topomatch {
+
+Expected<Mesh> decimated(const Mesh& mesh, double keep_fraction) {
+  assert(keep_fraction > 0.0 && keep_fraction <= 1.0);
+  if (!(keep_fraction > 0.0 && keep_fraction <= 1.0))
+    return make_error(ErrorCode::descriptor_failed, "decimation keep fraction " + std::to_string(keep_fraction) +
+                                                        " is outside (0, 1]");
+  if (!CGAL::is_triangle_mesh(mesh))
+    return make_error(ErrorCode::descriptor_failed, "decimation needs a triangle mesh");
+  Mesh out = mesh;
+  if (keep_fraction == 1.0) return out;
+  try {
+    // Each collapse of an interior edge removes one vertex and three edges, so
+    // the edge count at which to stop follows from the vertex target.
+    const auto vertices = static_cast<std::size_t>(out.number_of_vertices());
+    const auto target = static_cast<std::size_t>(std::llround(keep_fraction * static_cast<double>(vertices)));
+    const std::size_t removed = vertices - std::max<std::size_t>(target, 4);
+    const std::size_t edges = out.number_of_edges();
+    const std::size_t edge_target = edges > 3 * removed ? edges - 3 * removed : 6;
+    CGAL::Surface_mesh_simplification::Count_stop_predicate<Mesh> stop(edge_target + 1);
+    CGAL::Surface_mesh_simplification::edge_collapse(out, stop);
+    out.collect_garbage();
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::descriptor_failed, std::string("decimation failed: ") + e.what());
+  }
+  if (!CGAL::is_valid_polygon_mesh(out) || out.number_of_faces() < 4 ||
+      (CGAL::is_closed(mesh) && !CGAL::is_closed(out)))
+    return make_error(ErrorCode::descriptor_failed, "decimation did not give a valid mesh");
+  return out;
+}
+
+}  // namespace topomatch
