@@ -2,6 +2,7 @@
 // similarity to a query mesh (issue 4; the database path is issue 5's).
 #include "commands.hpp"
 #include "eval_extract.hpp"
+#include "search_db.hpp"
 
 #include "topomatch/api/json_match.hpp"
 #include "topomatch/rank.hpp"
@@ -19,6 +20,7 @@ namespace fs = std::filesystem;
 struct SearchArgs {
   fs::path query;
   std::vector<fs::path> targets;
+  fs::path db;
   std::size_t k = 10;
   MatchOptions match;
   std::string method = "topo";
@@ -125,7 +127,8 @@ void add_search_command(CLI::App& app) {
   auto args = std::make_shared<SearchArgs>();
   auto* cmd = app.add_subcommand("search", "Rank mesh files by similarity to a query mesh");
   cmd->add_option("query", args->query, "The query mesh (OFF, OBJ, PLY, STL)")->required();
-  cmd->add_option("targets", args->targets, "Mesh files and folders of mesh files to rank")->required();
+  cmd->add_option("targets", args->targets, "Mesh files and folders of mesh files to rank (or --db)");
+  cmd->add_option("--db", args->db, "Rank the models of this database instead of target files");
   cmd->add_option("-k", args->k, "Results shown; 0 = all")->capture_default_str();
   cmd->add_option("--wt", args->match.wt, "W_t: weight of G_norm against curvature in Sim_tp")
       ->check(CLI::Range(0.0, 1.0))
@@ -138,9 +141,16 @@ void add_search_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the results as JSON");
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
-  // --db (issue 5) is added here by the storage engineer through search_db.hpp:
-  // with it, the targets are optional and the ranking runs on the stored snapshot.
-  cmd->callback([args] { exit_code() = run_search(*args); });
+  cmd->callback([args] {
+    if (!args->db.empty()) {
+      exit_code() = run_search_db({args->query, args->db, args->k, args->match, args->method, args->json});
+    } else if (args->targets.empty()) {
+      std::cerr << "topomatch search: give target files or folders, or --db\n";
+      exit_code() = 1;
+    } else {
+      exit_code() = run_search(*args);
+    }
+  });
 }
 
 }  // namespace topomatch::cli

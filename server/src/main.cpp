@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   cli::add_search_command(app);
   cli::add_eval_command(app);
   cli::add_ingest_command(app);
+  cli::add_models_command(app);
+  cli::add_reindex_command(app);
   cli::add_serve_command(app);
   try {
     app.parse(argc, argv);

@@ -175,6 +175,7 @@ void write_report(Writer& w, const MeshReport& r) {
   w.f64(r.area);
   w.u32(r.components_dropped);
   w.f64(r.dropped_area);
+  w.u64(r.duplicate_vertices_merged);
   w.u64(r.isolated_vertices_removed);
   w.u64(r.degenerate_faces_removed);
   w.u64(r.duplicate_faces_removed);
@@ -204,6 +205,7 @@ MeshReport read_report(Reader& in) {
   r.area = in.f64();
   r.components_dropped = in.u32();
   r.dropped_area = in.f64();
+  r.duplicate_vertices_merged = in.u64();
   r.isolated_vertices_removed = in.u64();
   r.degenerate_faces_removed = in.u64();
   r.duplicate_faces_removed = in.u64();
@@ -224,6 +226,8 @@ std::string encode_descriptor(const Descriptor& d) {
   w.u32(static_cast<std::uint32_t>(d.options.bands));
   w.u8(static_cast<std::uint8_t>(d.options.g_sum));
   w.u32(d.options.threads);
+  w.f64(d.options.min_branch_length);
+  w.f64(d.options.min_branch_area);
   write_report(w, d.mesh);
   w.f64(d.diameter);
   w.f64(d.g_min);
@@ -258,6 +262,8 @@ Expected<Descriptor> decode_descriptor(std::span<const std::byte> bytes) {
   if (g_sum > static_cast<std::uint8_t>(GSumMode::exact)) in.fail("unknown g_sum mode");
   d.options.g_sum = static_cast<GSumMode>(g_sum);
   d.options.threads = in.u32();
+  d.options.min_branch_length = in.f64();
+  d.options.min_branch_area = in.f64();
   d.mesh = read_report(in);
   d.diameter = in.f64();
   d.g_min = in.f64();

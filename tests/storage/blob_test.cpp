@@ -30,6 +30,7 @@ void check_same(const MeshReport& a, const MeshReport& b) {
   CHECK(a.area == b.area);
   CHECK(a.components_dropped == b.components_dropped);
   CHECK(a.dropped_area == b.dropped_area);
+  CHECK(a.duplicate_vertices_merged == b.duplicate_vertices_merged);
   CHECK(a.isolated_vertices_removed == b.isolated_vertices_removed);
   CHECK(a.degenerate_faces_removed == b.degenerate_faces_removed);
   CHECK(a.duplicate_faces_removed == b.duplicate_faces_removed);
@@ -56,6 +57,7 @@ MeshReport full_report() {
   r.area = 12.75;
   r.components_dropped = 3;
   r.dropped_area = 0.125;
+  r.duplicate_vertices_merged = 9;
   r.isolated_vertices_removed = 4;
   r.degenerate_faces_removed = 5;
   r.duplicate_faces_removed = 6;
@@ -76,6 +78,8 @@ TEST_CASE("descriptor blob round-trips every field", "[storage][blob]") {
   d.options.depth_first_check = false;
   d.options.g_sum = GSumMode::exact;
   d.options.threads = 3;
+  d.options.min_branch_length = 0.125;
+  d.options.min_branch_area = 0.0625;
   d.format_version = 7;
   const std::string blob = encode_descriptor(d);
   auto back = decode_descriptor(blob);
@@ -85,6 +89,8 @@ TEST_CASE("descriptor blob round-trips every field", "[storage][blob]") {
   CHECK(back->options.bands == 20);
   CHECK(back->options.g_sum == GSumMode::exact);
   CHECK(back->options.threads == 3);
+  CHECK(back->options.min_branch_length == 0.125);
+  CHECK(back->options.min_branch_area == 0.0625);
   check_same(back->mesh, d.mesh);
   CHECK(back->diameter == d.diameter);
   CHECK(back->g_min == d.g_min);

@@ -1,0 +1,83 @@
+// The shape of `topomatch ingest` and `reindex` (issue 5): N worker threads
+// turn items into results (read, hash, extract), one thread commits them, and
+// a progress line with rate and ETA runs on stderr.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace topomatch::cli {
+
+/// "LABEL [#####     ] 12/200  3.4/s  ETA 55 s" on stderr. On a terminal it
+/// redraws in place at most 10 times a second; otherwise it prints a line at
+/// every tenth of the way, so that logs stay short. Not thread-safe: only the
+/// committing thread calls it.
+class RateProgress {
+public:
+  RateProgress(std::string label, std::size_t total, bool enabled);
+  ~RateProgress();
+  RateProgress(const RateProgress&) = delete;
+  RateProgress& operator=(const RateProgress&) = delete;
+  void advance();
+
+private:
+  void draw(bool final_line);
+  std::string label_;
+  std::size_t total_ = 0, done_ = 0, last_tenth_ = 0;
+  bool enabled_ = false, tty_ = false;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+/// Runs `produce(i)` for every i in [0, count) on `jobs` threads and hands each
+/// result to `consume(i, result)` on the calling thread, in completion order.
+/// At most `2 * jobs` results wait at a time, so that memory stays bounded when
+/// committing is slower than producing. `produce` must not throw.
+template <class Result>
+void run_pipeline(std::size_t count, unsigned jobs, const std::function<Result(std::size_t)>& produce,
+                  const std::function<void(std::size_t, Result&&)>& consume) {
+  if (count == 0) return;
+  jobs = std::max(1u, jobs);
+  const std::size_t capacity = 2 * static_cast<std::size_t>(jobs);
+  std::mutex mutex;
+  std::condition_variable ready, space;
+  std::deque<std::pair<std::size_t, Result>> queue;
+  std::size_t next = 0;
+  std::vector<std::jthread> workers;
+  for (unsigned w = 0; w < jobs && w < count; ++w) {
+    workers.emplace_back([&] {
+      for (;;) {
+        std::size_t i;
+        {
+          std::unique_lock lock(mutex);
+          if (next >= count) return;
+          i = next++;
+        }
+        Result r = produce(i);
+        std::unique_lock lock(mutex);
+        space.wait(lock, [&] { return queue.size() < capacity; });
+        queue.emplace_back(i, std::move(r));
+        ready.notify_one();
+      }
+    });
+  }
+  for (std::size_t done = 0; done < count; ++done) {
+    std::unique_lock lock(mutex);
+    ready.wait(lock, [&] { return !queue.empty(); });
+    auto item = std::move(queue.front());
+    queue.pop_front();
+    space.notify_one();
+    lock.unlock();
+    consume(item.first, std::move(item.second));
+  }
+}
+
+}  // namespace topomatch::cli
