@@ -107,7 +107,11 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
       }
     };
     std::vector<std::jthread> pool;
-    if (!exact) {
+    if (!exact && threads == 1) {
+      const auto ts = Clock::now();
+      range = approximate_gsum_range(graph, solver, dia.path, {});
+      search_ms = ms_since(ts);
+    } else if (!exact) {
       // The min-G search is sequential: one thread runs it, then helps with the points.
       pool.emplace_back([&] {
         const auto ts = Clock::now();
@@ -116,7 +120,7 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
         work();
       });
     }
-    for (unsigned t = exact ? 1 : 2; t < threads; ++t) pool.emplace_back(work);
+    for (unsigned t = (exact || threads == 1) ? 1 : 2; t < threads; ++t) pool.emplace_back(work);
     work();
   }
   stage("points", t0);

@@ -5,6 +5,7 @@
 #include "topomatch/geodesic_distance.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace topomatch {
@@ -18,10 +19,12 @@ struct Diameter {
   std::vector<double> target_distances;      ///< g(target, v) for every v
 };
 
-/// Double sweep: the vertex farthest from `start` becomes `source`, the vertex
-/// farthest from it becomes `target` (ties to the smaller index). Three runs
-/// of `solver`. Precondition: start < vertex_count(), at least one other
-/// reachable vertex for a non-zero length.
-Diameter diameter(const MeshGraph& graph, const DistanceSolver& solver, std::uint32_t start = 0);
+/// Repeated sweep: from `start` (default: the vertex farthest from the
+/// area-weighted centroid, usually a protrusion tip) to its farthest vertex,
+/// the `source`; then to the vertex farthest from the source, the `target`;
+/// while the vertex farthest from the target is farther still, the target
+/// becomes the source (at most 4 extra rounds). Ties go to the smaller index.
+/// Three or more solver runs. Precondition: start < vertex_count().
+Diameter diameter(const MeshGraph& graph, const DistanceSolver& solver, std::optional<std::uint32_t> start = std::nullopt);
 
 }  // namespace topomatch
