@@ -84,7 +84,10 @@ std::optional<MeshFormat> mesh_format_from_content_type(std::string_view content
   std::string_view subtype = std::string_view(t).substr(slash + 1);
   if (subtype.starts_with("x-")) subtype.remove_prefix(2);
   if (subtype.starts_with("vnd.")) subtype.remove_prefix(4);
-  return mesh_format_from_name(subtype);
+  if (auto format = mesh_format_from_name(subtype)) return format;
+  // Vendor trees such as application/vnd.ms-pki.stl end in the format's name.
+  if (auto dot = subtype.rfind('.'); dot != std::string_view::npos) return mesh_format_from_name(subtype.substr(dot + 1));
+  return std::nullopt;
 }
 
 }  // namespace topomatch::api

@@ -215,7 +215,7 @@ private:
           if (stored.error().code == ErrorCode::not_found) continue;
           return std::unexpected(stored.error());
         }
-        entry["pairs"] = pairs_json(match.pairs, query_descriptor, *stored);
+        entry["pairs"] = pairs_json(match, query_descriptor, *stored);
       }
       results.push_back(std::move(entry));
     }

@@ -1,5 +1,8 @@
 #include "service_json.hpp"
 
+#include "topomatch/api/json_match.hpp"
+#include "topomatch/api/json_mesh_report.hpp"
+
 namespace topomatch::api {
 
 namespace {
@@ -9,16 +12,7 @@ json label_json(const std::optional<std::string>& label) { return label ? json(*
 
 json position_json(const std::array<double, 3>& p) { return json::array({p[0], p[1], p[2]}); }
 
-json report_json(const MeshReport& report) {
-  return json{{"format", std::string(to_string(report.format))},
-              {"binary", report.binary},
-              {"input_bytes", report.input_bytes},
-              {"vertices", report.vertices},
-              {"faces", report.faces},
-              {"genus", report.genus},
-              {"boundary_loops", report.boundary_loops},
-              {"warnings", report.warnings}};
-}
+json report_json(const MeshReport& report) { return json(report); }
 
 json point_json(const TopoPoint& point) {
   return json{{"kind", std::string(to_string(point.kind))},
@@ -75,18 +69,14 @@ json points_json(const Descriptor& descriptor) {
   return points;
 }
 
-json pairs_json(const std::vector<PointMatch>& pairs, const Descriptor* query, const Descriptor& model) {
-  json out = json::array();
-  for (const auto& pair : pairs) {
-    json entry{{"kind", std::string(to_string(pair.kind))},
-               {"query_point", pair.a},
-               {"model_point", pair.b},
-               {"similarity", pair.similarity}};
-    if (query && pair.a < query->points.size()) entry["query_position"] = position_json(query->points[pair.a].position);
-    if (pair.b < model.points.size()) entry["model_position"] = position_json(model.points[pair.b].position);
-    out.push_back(std::move(entry));
+json pairs_json(const ModelMatch& match, const Descriptor* query, const Descriptor& model) {
+  json pairs = model_match_json(match).value("pairs", json::array());
+  for (std::size_t i = 0; i < pairs.size() && i < match.pairs.size(); ++i) {
+    const auto& pair = match.pairs[i];
+    if (query && pair.a < query->points.size()) pairs[i]["query_position"] = position_json(query->points[pair.a].position);
+    if (pair.b < model.points.size()) pairs[i]["model_position"] = position_json(model.points[pair.b].position);
   }
-  return out;
+  return pairs;
 }
 
 json analysis_json(const Analysis& analysis) {

@@ -24,8 +24,9 @@ nlohmann::json hit_json(const storage::SnapshotHit& hit);
 nlohmann::json query_summary_json(const Analysis& analysis);
 /// The points of a descriptor (kind, vertex, position, g_norm, curvature).
 nlohmann::json points_json(const Descriptor& descriptor);
-/// The matched pairs of an explained result; `query` may be null (then no query positions).
-nlohmann::json pairs_json(const std::vector<PointMatch>& pairs, const Descriptor* query, const Descriptor& model);
+/// The matched pairs of an explained result (json_match's {a, b, kind, similarity})
+/// with the points' positions; `query` may be null (then no query positions).
+nlohmann::json pairs_json(const ModelMatch& match, const Descriptor* query, const Descriptor& model);
 /// The describe answer: mesh report, descriptor and D2 histogram.
 nlohmann::json analysis_json(const Analysis& analysis);
 
