@@ -1,0 +1,242 @@
+openapi: 3.0.3
+info:
+  title: topomatch retrieval API
+  version: 0.1.0
+  description: >
+    Deformable 3D model retrieval by topological and geometric similarity
+    (Tam, Lau & Ngo, CGI 2004). Every error is
+    {"error": {"code", "message"}} with a code from docs/api.md.
+servers:
+  - url: http://127.0.0.1:8080
+paths:
+  /api/v1/search:
+    post:
+      summary: Rank the stored models against an uploaded mesh
+      parameters:
+        - $ref: '#/components/parameters/k'
+        - $ref: '#/components/parameters/wt'
+        - $ref: '#/components/parameters/ws'
+        - $ref: '#/components/parameters/method'
+        - $ref: '#/components/parameters/explain'
+        - $ref: '#/components/parameters/format'
+      requestBody:
+        $ref: '#/components/requestBodies/Mesh'
+      responses:
+        '200':
+          description: The query's summary and the ranked results
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SearchResult'
+        '400': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '415': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Busy'}
+  /api/v1/models/{id}/similar:
+    get:
+      summary: Rank the stored models against a stored model (itself left out)
+      parameters:
+        - $ref: '#/components/parameters/id'
+        - $ref: '#/components/parameters/k'
+        - $ref: '#/components/parameters/wt'
+        - $ref: '#/components/parameters/ws'
+        - $ref: '#/components/parameters/method'
+        - $ref: '#/components/parameters/explain'
+      responses:
+        '200':
+          description: The query model and the ranked results
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SearchResult'
+        '400': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Busy'}
+  /api/v1/describe:
+    post:
+      summary: The descriptor of an uploaded mesh, stored nowhere
+      parameters:
+        - $ref: '#/components/parameters/format'
+      requestBody:
+        $ref: '#/components/requestBodies/Mesh'
+      responses:
+        '200':
+          description: Mesh report, topological points and D2 histogram
+          content:
+            application/json:
+              schema: {type: object}
+        '400': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '415': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Busy'}
+  /api/v1/models:
+    get:
+      summary: A page of the stored models, ascending id
+      parameters:
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 1000, default: 50}}
+        - {name: label, in: query, schema: {type: string}, description: only models with exactly this label}
+      responses:
+        '200':
+          description: The page and the total matching the filter
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  models: {type: array, items: {$ref: '#/components/schemas/ModelSummary'}}
+                  total: {type: integer}
+                  offset: {type: integer}
+                  limit: {type: integer}
+        '400': {$ref: '#/components/responses/Error'}
+  /api/v1/models/{id}:
+    get:
+      summary: One model's metadata, mesh report and topological points
+      parameters:
+        - $ref: '#/components/parameters/id'
+      responses:
+        '200':
+          description: The model
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ModelSummary'}
+        '400': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/admin/models:
+    post:
+      summary: Ingest an uploaded mesh (admin)
+      security: [{bearer: []}]
+      parameters:
+        - {name: name, in: query, schema: {type: string}, description: 'default: the uploaded file name, else upload-<sha256 prefix>'}
+        - {name: label, in: query, schema: {type: string}}
+        - $ref: '#/components/parameters/format'
+      requestBody:
+        $ref: '#/components/requestBodies/Mesh'
+      responses:
+        '201':
+          description: The new model
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ModelSummary'}
+        '200':
+          description: The model already stored with identical bytes (existed = true)
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ModelSummary'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '415': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Busy'}
+  /api/v1/admin/models/{id}:
+    delete:
+      summary: Remove a model with its descriptors and mesh bytes (admin)
+      security: [{bearer: []}]
+      parameters:
+        - $ref: '#/components/parameters/id'
+      responses:
+        '200':
+          description: '{"id": .., "removed": true}'
+          content:
+            application/json:
+              schema: {type: object}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/healthz:
+    get:
+      summary: Liveness and the number of stored models
+      responses:
+        '200':
+          description: '{"status": "ok", "models": N}'
+          content:
+            application/json:
+              schema: {type: object}
+  /api/v1/metrics:
+    get:
+      summary: Prometheus text exposition (version 0.0.4)
+      responses:
+        '200':
+          description: Counters, histograms and gauges
+          content:
+            text/plain:
+              schema: {type: string}
+components:
+  securitySchemes:
+    bearer: {type: http, scheme: bearer}
+  parameters:
+    id: {name: id, in: path, required: true, schema: {type: integer, minimum: 1}}
+    k: {name: k, in: query, schema: {type: integer, minimum: 1, maximum: 1000, default: 10}}
+    wt: {name: wt, in: query, description: W_t of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
+    ws: {name: ws, in: query, description: W_s of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
+    method: {name: method, in: query, schema: {type: string, enum: [topo, d2], default: topo}}
+    explain: {name: explain, in: query, description: add each result's point pairs (topo only), schema: {type: boolean, default: false}}
+    format: {name: format, in: query, description: 'mesh format; default: Content-Type, file name, then sniffed', schema: {type: string, enum: [off, obj, ply, stl]}}
+  requestBodies:
+    Mesh:
+      required: true
+      content:
+        application/octet-stream:
+          schema: {type: string, format: binary}
+        model/stl:
+          schema: {type: string, format: binary}
+        multipart/form-data:
+          schema:
+            type: object
+            properties:
+              mesh: {type: string, format: binary, description: 'the file field (also accepted: "file", or any part with a filename)'}
+  responses:
+    Error:
+      description: An error
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+    Busy:
+      description: The worker queue is full; retry after Retry-After seconds
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+  schemas:
+    Error:
+      type: object
+      properties:
+        error:
+          type: object
+          properties:
+            code: {type: string}
+            message: {type: string}
+    ModelSummary:
+      type: object
+      properties:
+        id: {type: integer}
+        name: {type: string}
+        label: {type: string, nullable: true}
+        format: {type: string}
+        sha256: {type: string}
+        vertices: {type: integer}
+        faces: {type: integer}
+        created: {type: string}
+        has_mesh: {type: boolean}
+    Hit:
+      type: object
+      properties:
+        id: {type: integer}
+        name: {type: string}
+        label: {type: string, nullable: true}
+        score: {type: number}
+        saddle_score: {type: number}
+        maximum_score: {type: number}
+        pairs: {type: array, items: {type: object}, description: with explain=1 only}
+    SearchResult:
+      type: object
+      properties:
+        query: {type: object}
+        method: {type: string}
+        results: {type: array, items: {$ref: '#/components/schemas/Hit'}}
+        took_ms: {type: number}

@@ -1,0 +1,314 @@
+// Every endpoint and every error of docs/api.md through handle_request, with
+// an in-memory store and generated meshes: no sockets.
+#include "topomatch/api/service.hpp"
+
+#include "topomatch/shapes.hpp"
+#include "topomatch/write_mesh.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <map>
+
+using namespace topomatch;
+using namespace topomatch::api;
+using json = nlohmann::json;
+
+namespace {
+
+/// Small generated meshes, made once per test run (extraction is the slow part).
+const std::string& mesh_off(ShapeKind kind, int pose = 0, int limbs = 4) {
+  static std::map<std::tuple<int, int, int>, std::string> cache;
+  auto key = std::make_tuple(static_cast<int>(kind), pose, limbs);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    ShapeOptions options;
+    options.kind = kind;
+    options.pose = pose;
+    options.limbs = limbs;
+    options.target_vertices = 800;
+    auto shape = generate_shape(options);
+    REQUIRE(shape);
+    it = cache.emplace(key, mesh_bytes(shape->mesh, MeshFormat::off)).first;
+  }
+  return it->second;
+}
+
+struct Fixture {
+  storage::Store store = *storage::Store::open(":memory:");
+  storage::Snapshot snapshot;
+  Service service;
+
+  explicit Fixture(ServiceOptions options = with_token())
+      : service(store, snapshot, std::move(options)) {}
+
+  static ServiceOptions with_token() {
+    ServiceOptions options;
+    options.admin_token = "tok";
+    return options;
+  }
+
+  Response call(std::string method, std::string target, std::string body = {},
+                std::vector<Header> headers = {}) {
+    Request request{std::move(method), std::move(target), std::move(headers), std::move(body)};
+    return service.handle_request(request);
+  }
+
+  Response admin(std::string method, std::string target, std::string body = {}, std::vector<Header> headers = {}) {
+    headers.push_back({"Authorization", "Bearer tok"});
+    return call(std::move(method), std::move(target), std::move(body), std::move(headers));
+  }
+
+  std::int64_t ingest(const std::string& bytes, const std::string& name, const std::string& label) {
+    auto response = admin("POST", "/api/v1/admin/models?name=" + name + "&label=" + label, bytes);
+    INFO(response.body);
+    REQUIRE(response.status == 201);
+    return json::parse(response.body)["id"].get<std::int64_t>();
+  }
+};
+
+std::string error_code(const Response& response) {
+  auto body = json::parse(response.body, nullptr, false);
+  if (body.is_discarded() || !body.contains("error")) return "(no error: " + response.body.substr(0, 200) + ")";
+  return body["error"]["code"].get<std::string>();
+}
+
+std::string multipart(const std::string& field, const std::string& filename, const std::string& bytes) {
+  return "--BOUNDARY\r\nContent-Disposition: form-data; name=\"" + field + "\"; filename=\"" + filename +
+         "\"\r\nContent-Type: application/octet-stream\r\n\r\n" + bytes + "\r\n--BOUNDARY--\r\n";
+}
+const Header multipart_type{"Content-Type", "multipart/form-data; boundary=BOUNDARY"};
+
+}  // namespace
+
+TEST_CASE("healthz and metrics answer on an empty store", "[api][service]") {
+  Fixture f;
+  auto health = f.call("GET", "/api/v1/healthz");
+  REQUIRE(health.status == 200);
+  CHECK(json::parse(health.body) == json{{"status", "ok"}, {"models", 0}});
+  auto metrics = f.call("GET", "/api/v1/metrics");
+  REQUIRE(metrics.status == 200);
+  CHECK(metrics.content_type.starts_with("text/plain; version=0.0.4"));
+  CHECK(metrics.body.find("topomatch_models_stored 0\n") != std::string::npos);
+}
+
+TEST_CASE("routing errors: 404, 405 with Allow, 400 for a bad target", "[api][service]") {
+  Fixture f;
+  auto missing = f.call("GET", "/api/v1/nope");
+  CHECK(missing.status == 404);
+  CHECK(error_code(missing) == "not_found");
+  auto wrong = f.call("DELETE", "/api/v1/search");
+  CHECK(wrong.status == 405);
+  CHECK(error_code(wrong) == "method_not_allowed");
+  CHECK(wrong.header("Allow") == "POST");
+  auto bad = f.call("GET", "/api/v1/models?limit=%zz");
+  CHECK(bad.status == 400);
+  CHECK(error_code(bad) == "bad_parameter");
+  auto unknown = f.call("GET", "/api/v1/healthz?verbose=1");
+  CHECK(unknown.status == 400);
+  CHECK(json::parse(unknown.body)["error"]["message"].get<std::string>().find("'verbose'") != std::string::npos);
+}
+
+TEST_CASE("admin endpoints: 401 without token, 403 wrong or disabled", "[api][service]") {
+  Fixture f;
+  const std::string& torus = mesh_off(ShapeKind::torus);
+  auto none = f.call("POST", "/api/v1/admin/models", torus);
+  CHECK(none.status == 401);
+  CHECK(error_code(none) == "unauthorized");
+  CHECK(none.header("WWW-Authenticate") == "Bearer");
+  auto wrong = f.call("POST", "/api/v1/admin/models", torus, {{"Authorization", "Bearer nope"}});
+  CHECK(wrong.status == 403);
+  CHECK(error_code(wrong) == "forbidden");
+  auto remove = f.call("DELETE", "/api/v1/admin/models/1", "", {{"Authorization", "Bearer nope"}});
+  CHECK(remove.status == 403);
+
+  Fixture disabled{ServiceOptions{}};
+  auto off = disabled.call("POST", "/api/v1/admin/models", torus, {{"Authorization", "Bearer tok"}});
+  CHECK(off.status == 403);
+  CHECK(json::parse(off.body)["error"]["message"].get<std::string>().find("disabled") != std::string::npos);
+  CHECK(disabled.call("GET", "/api/v1/healthz").body.find("\"models\":0") != std::string::npos);
+}
+
+TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[api][service]") {
+  Fixture f;
+  auto a0 = f.ingest(mesh_off(ShapeKind::creature, 0, 4), "four-0", "four");
+  auto a1 = f.ingest(mesh_off(ShapeKind::creature, 1, 4), "four-1", "four");
+  auto t = f.ingest(mesh_off(ShapeKind::torus), "torus", "torus");
+  CHECK(a0 < a1);
+  CHECK(a1 < t);
+
+  SECTION("identical bytes give the stored model back, 200 not 201") {
+    auto again = f.admin("POST", "/api/v1/admin/models?name=other", mesh_off(ShapeKind::torus));
+    REQUIRE(again.status == 200);
+    auto body = json::parse(again.body);
+    CHECK(body["id"] == t);
+    CHECK(body["existed"] == true);
+    CHECK(body["name"] == "torus");
+  }
+
+  SECTION("multipart ingest takes the name from the file name") {
+    auto response = f.admin("POST", "/api/v1/admin/models",
+                            multipart("mesh", "dir/sphere.off", mesh_off(ShapeKind::sphere)), {multipart_type});
+    REQUIRE(response.status == 201);
+    auto body = json::parse(response.body);
+    CHECK(body["name"] == "sphere.off");
+    CHECK(body["label"].is_null());
+    CHECK(body["existed"] == false);
+  }
+
+  SECTION("list pages and filters by label") {
+    auto all = json::parse(f.call("GET", "/api/v1/models").body);
+    CHECK(all["total"] == 3);
+    CHECK(all["models"].size() == 3);
+    auto page = json::parse(f.call("GET", "/api/v1/models?offset=1&limit=1").body);
+    REQUIRE(page["models"].size() == 1);
+    CHECK(page["models"][0]["id"] == a1);
+    auto fours = json::parse(f.call("GET", "/api/v1/models?label=four").body);
+    CHECK(fours["total"] == 2);
+    CHECK(f.call("GET", "/api/v1/models?limit=0").status == 400);
+    CHECK(f.call("GET", "/api/v1/models?limit=1001").status == 400);
+    CHECK(f.call("GET", "/api/v1/models?offset=-1").status == 400);
+  }
+
+  SECTION("get shows metadata, mesh report and points") {
+    auto response = f.call("GET", "/api/v1/models/" + std::to_string(a0));
+    REQUIRE(response.status == 200);
+    auto body = json::parse(response.body);
+    CHECK(body["name"] == "four-0");
+    CHECK(body["label"] == "four");
+    CHECK(body["metadata"]["source"] == "http");
+    CHECK(body["mesh"]["vertices"].get<int>() > 500);
+    CHECK(body["points"].size() == body["maxima"].get<std::size_t>() + body["saddles"].get<std::size_t>());
+    CHECK(body["points"].size() > 0);
+    CHECK(f.call("GET", "/api/v1/models/999").status == 404);
+    CHECK(f.call("GET", "/api/v1/models/abc").status == 400);
+    CHECK(f.call("GET", "/api/v1/models/0").status == 400);
+  }
+
+  SECTION("similar ranks the stored collection without the query itself") {
+    auto response = f.call("GET", "/api/v1/models/" + std::to_string(a0) + "/similar?k=5");
+    REQUIRE(response.status == 200);
+    auto body = json::parse(response.body);
+    CHECK(body["query"]["id"] == a0);
+    auto results = body["results"];
+    REQUIRE(results.size() == 2);
+    for (const auto& r : results) {
+      CHECK(r["id"] != a0);
+      CHECK(r["score"].get<double>() >= 0.0);
+      CHECK(r["score"].get<double>() <= 1.0);
+      CHECK(r.contains("saddle_score"));
+      CHECK(r.contains("maximum_score"));
+    }
+    CHECK(results[0]["score"].get<double>() >= results[1]["score"].get<double>());
+    CHECK(f.call("GET", "/api/v1/models/999/similar").status == 404);
+    auto d2 = f.call("GET", "/api/v1/models/" + std::to_string(a0) + "/similar?method=d2&k=1");
+    REQUIRE(d2.status == 200);
+    CHECK(json::parse(d2.body)["results"].size() == 1);
+  }
+
+  SECTION("search by raw upload finds the identical model first, with explain pairs") {
+    auto response = f.call("POST", "/api/v1/search?k=2&explain=1", mesh_off(ShapeKind::creature, 1, 4));
+    REQUIRE(response.status == 200);
+    auto body = json::parse(response.body);
+    CHECK(body["query"]["mesh"]["vertices"].get<int>() > 500);
+    CHECK(body["query"]["maxima"].get<int>() > 0);
+    CHECK(body["query"].contains("extraction_ms"));
+    CHECK(body.contains("took_ms"));
+    REQUIRE(body["results"].size() == 2);
+    CHECK(body["results"][0]["id"] == a1);
+    CHECK(body["results"][0]["score"].get<double>() == Approx(1.0));
+    CHECK(body["results"][0]["pairs"].size() > 0);
+    CHECK(body["results"][0]["pairs"][0].contains("model_position"));
+  }
+
+  SECTION("search by multipart upload, with wt/ws and the format named") {
+    auto response = f.call("POST", "/api/v1/search?k=1&wt=0.2&ws=0.8&format=off",
+                           multipart("mesh", "t.off", mesh_off(ShapeKind::torus)), {multipart_type});
+    REQUIRE(response.status == 200);
+    auto body = json::parse(response.body);
+    REQUIRE(body["results"].size() == 1);
+    CHECK(body["results"][0]["id"] == t);
+    CHECK_FALSE(body["results"][0].contains("pairs"));
+  }
+
+  SECTION("remove takes the model out of lists and rankings") {
+    auto removed = f.admin("DELETE", "/api/v1/admin/models/" + std::to_string(a1));
+    REQUIRE(removed.status == 200);
+    CHECK(f.call("GET", "/api/v1/models/" + std::to_string(a1)).status == 404);
+    CHECK(f.admin("DELETE", "/api/v1/admin/models/" + std::to_string(a1)).status == 404);
+    auto results = json::parse(f.call("GET", "/api/v1/models/" + std::to_string(a0) + "/similar").body)["results"];
+    REQUIRE(results.size() == 1);
+    CHECK(results[0]["id"] == t);
+    CHECK(json::parse(f.call("GET", "/api/v1/healthz").body)["models"] == 2);
+    CHECK(f.call("GET", "/api/v1/metrics").body.find("topomatch_models_stored 2\n") != std::string::npos);
+  }
+}
+
+TEST_CASE("search parameters are validated and named", "[api][service]") {
+  Fixture f;
+  const std::string& torus = mesh_off(ShapeKind::torus);
+  for (const char* query : {"k=0", "k=1001", "k=x", "wt=1.5", "ws=-0.1", "wt=abc", "method=zz", "explain=maybe",
+                            "format=png", "kk=3", "method=d2&explain=1"}) {
+    INFO(query);
+    auto response = f.call("POST", std::string("/api/v1/search?") + query, torus);
+    CHECK(response.status == 400);
+    CHECK(error_code(response) == "bad_parameter");
+  }
+  auto k = f.call("POST", "/api/v1/search?k=0", torus);
+  CHECK(json::parse(k.body)["error"]["message"].get<std::string>().find("'k'") != std::string::npos);
+}
+
+TEST_CASE("upload errors: unknown format 415, unreadable 422 with the reason, too large 413", "[api][service]") {
+  ServiceOptions options;
+  options.max_body_bytes = 1 << 20;
+  options.analyze.read.max_vertices = 600;
+  Fixture f{options};
+
+  auto unknown = f.call("POST", "/api/v1/search", std::string("\x89PNG\r\n\x1a\n not a mesh at all", 26));
+  CHECK(unknown.status == 415);
+  CHECK(error_code(unknown) == "unknown_format");
+
+  auto broken = f.call("POST", "/api/v1/describe", "OFF\n3 1 0\n0 0 0\n1 0 zzz\n", {{"Content-Type", "model/x-off"}});
+  CHECK(broken.status == 422);
+  CHECK_FALSE(json::parse(broken.body)["error"]["message"].get<std::string>().empty());
+
+  auto empty = f.call("POST", "/api/v1/search", "");
+  CHECK(empty.status == 422);
+  CHECK(error_code(empty) == "empty_input");
+
+  auto big_mesh = f.call("POST", "/api/v1/search", mesh_off(ShapeKind::torus));
+  CHECK(big_mesh.status == 413);
+  CHECK(error_code(big_mesh) == "mesh_too_large");
+
+  auto big_body = f.call("POST", "/api/v1/search", std::string((1 << 20) + 1, ' '));
+  CHECK(big_body.status == 413);
+  CHECK(error_code(big_body) == "body_too_large");
+
+  auto no_file = f.call("POST", "/api/v1/search",
+                        "--BOUNDARY\r\nContent-Disposition: form-data; name=\"k\"\r\n\r\n3\r\n--BOUNDARY--\r\n",
+                        {multipart_type});
+  CHECK(no_file.status == 400);
+  auto no_boundary = f.call("POST", "/api/v1/search", "x", {{"Content-Type", "multipart/form-data"}});
+  CHECK(no_boundary.status == 400);
+}
+
+TEST_CASE("describe returns the descriptor of an upload and stores nothing", "[api][service]") {
+  Fixture f;
+  auto response = f.call("POST", "/api/v1/describe", multipart("file", "torus.off", mesh_off(ShapeKind::torus)),
+                         {multipart_type});
+  REQUIRE(response.status == 200);
+  auto body = json::parse(response.body);
+  CHECK(body["mesh"]["genus"] == 1);
+  CHECK(body["descriptor"]["points"].size() > 0);
+  CHECK(body["d2"].size() > 0);
+  CHECK(json::parse(f.call("GET", "/api/v1/healthz").body)["models"] == 0);
+}
+
+TEST_CASE("classify tells the server which requests are heavy", "[api][service]") {
+  CHECK(classify("POST", "/api/v1/search?k=3").heavy);
+  CHECK(classify("POST", "/api/v1/search?k=3").endpoint == "search");
+  CHECK(classify("GET", "/api/v1/models/3/similar").heavy);
+  CHECK_FALSE(classify("GET", "/api/v1/healthz").heavy);
+  CHECK(classify("GET", "/nope").endpoint == "unmatched");
+  CHECK(classify("GET", "bad target").endpoint == "unmatched");
+}
