@@ -1,0 +1,187 @@
+#include "cli_run.hpp"
+#include "ingest_fixtures.hpp"
+#include "test_support.hpp"
+#include "topomatch/storage/store.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <fcntl.h>
+#include <random>
+#include <map>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char** environ;
+
+using namespace topomatch;
+using namespace topomatch::testing;
+namespace st = topomatch::storage;
+
+namespace {
+
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+st::Store open_store(const std::filesystem::path& db) {
+  auto s = st::Store::open(db);
+  if (!s) FAIL("open " << db << ": " << s.error().message);
+  return std::move(*s);
+}
+
+/// Starts `topomatch ARGS...` with stdout appended to `out` and stderr to /dev/null.
+pid_t spawn_topomatch(const std::vector<std::string>& args, const std::filesystem::path& out) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  const std::string binary = topomatch_binary().string();
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(binary.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+}  // namespace
+
+TEST_CASE("ingest stores files, reports bad ones and skips what is stored", "[server][ingest]") {
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 6);
+  write_file(dir / "meshes" / "broken.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n");
+  write_file(dir / "labels.csv", "file,class\nmeshes/shape_0.off,egg\nmeshes/shape_1.off,ball\n");
+  const auto db = dir / "models.db";
+
+  auto first = run_topomatch(dir, "ingest --db " + quoted(db) + " --jobs 2 --labels " + quoted(dir / "labels.csv") +
+                                      " " + quoted(dir / "meshes"));
+  INFO(first.err);
+  CHECK(first.exit_code == 1);  // one file failed; the batch still went on
+  const auto committed = ingest_lines(first.out, "committed");
+  CHECK(committed.size() == 6);
+  const auto failed = ingest_lines(first.out, "failed");
+  REQUIRE(failed.size() == 1);
+  CHECK(failed[0][3].find("broken.off") != std::string::npos);
+  CHECK(first.err.find("broken.off: parse_error") != std::string::npos);
+  CHECK(first.err.find("6 ingested, 0 skipped (already stored), 1 failed") != std::string::npos);
+  CHECK(first.err.find("/s") != std::string::npos);  // the progress line shows a rate
+
+  {
+    st::Store store = open_store(db);
+    CHECK(store.count().value() == 6);
+    for (const auto& row : committed) {
+      REQUIRE(row.size() == 4);
+      auto id = store.find_by_sha256(row[2]);
+      REQUIRE(id);
+      REQUIRE(id->has_value());
+      CHECK(std::to_string(**id) == row[1]);
+      auto record = store.get(**id);
+      REQUIRE(record);
+      CHECK(record->has_mesh);
+      CHECK(record->metadata.find("\"source\"") != std::string::npos);
+      const std::string name = record->name;
+      if (name == "shape_0.off") CHECK(record->label == std::optional<std::string>("egg"));
+      else if (name == "shape_1.off") CHECK(record->label == std::optional<std::string>("ball"));
+      else CHECK_FALSE(record->label.has_value());
+      auto d = store.descriptor(**id);
+      REQUIRE(d);
+      CHECK_FALSE(d->points.empty());
+      CHECK(store.d2(**id).value().has_value());
+    }
+  }
+
+  auto again = run_topomatch(dir, "ingest --db " + quoted(db) + " " + quoted(files[0]) + " " + quoted(files[3]));
+  INFO(again.err);
+  CHECK(again.exit_code == 0);
+  CHECK(ingest_lines(again.out, "committed").empty());
+  CHECK(ingest_lines(again.out, "exists").size() == 2);
+  CHECK(again.err.find("0 ingested, 2 skipped") != std::string::npos);
+}
+
+TEST_CASE("ingest --no-keep-mesh stores no mesh bytes; missing inputs are refused", "[server][ingest]") {
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 1);
+  const auto db = dir / "models.db";
+  auto run = run_topomatch(dir, "ingest --no-keep-mesh --db " + quoted(db) + " " + quoted(files[0]));
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  {
+    st::Store store = open_store(db);
+    CHECK_FALSE(store.mesh_bytes(1).value().has_value());
+  }
+  auto missing = run_topomatch(dir, "ingest --db " + quoted(db) + " " + quoted(dir / "nope"));
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.err.find("io_error") != std::string::npos);
+}
+
+// The reliability test of issue 5: SIGKILL an ingest at random moments, at
+// least 20 times; after each kill the database opens, passes integrity_check,
+// and every model the killed run reported as committed is there and decodes.
+TEST_CASE("a killed ingest never loses or damages what it reported committed", "[server][ingest][crash]") {
+  TempDir dir;
+  const auto files = generated_meshes(dir / "meshes", 48);
+  const auto db = dir / "models.db";
+  const auto out = dir / "ingest.out";
+  std::mt19937 rng(20261214);
+  std::map<std::string, std::string> committed;  // sha256 -> id, over all runs
+  int kills = 0, runs = 0;
+  std::size_t killed_with_commits = 0;
+
+  while (kills < 24 && runs < 60) {
+    ++runs;
+    const pid_t pid = spawn_topomatch({"ingest", "--db", db.string(), "--jobs", "2", "--quiet", (dir / "meshes").string()}, out);
+    // Kill anywhere from process start-up (before the schema exists) to deep
+    // inside the batch.
+    const int delay_ms = static_cast<int>(rng() % 400);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    const bool sent = kill(pid, SIGKILL) == 0;
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    const bool was_killed = sent && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+    if (was_killed) ++kills;
+
+    const auto lines = ingest_lines(read_file(out), "committed");
+    if (was_killed && !lines.empty()) ++killed_with_commits;
+    for (const auto& row : lines) {
+      REQUIRE(row.size() == 4);
+      committed[row[2]] = row[1];
+    }
+
+    st::Store store = open_store(db);
+    REQUIRE(store.integrity_check().value() == "ok");
+    for (const auto& [sha, id] : committed) {
+      auto found = store.find_by_sha256(sha);
+      REQUIRE(found);
+      INFO("run " << runs << " (killed after " << delay_ms << " ms): model " << id << " " << sha);
+      REQUIRE(found->has_value());
+      CHECK(std::to_string(**found) == id);
+      auto d = store.descriptor(**found);
+      REQUIRE(d);
+      CHECK_FALSE(d->points.empty());
+      REQUIRE(store.d2(**found));
+      REQUIRE(store.get(**found));
+    }
+    // Keep work for the next run once everything is in: remove a few models
+    // (their files get re-ingested under new ids).
+    if (store.count().value() >= files.size() - 4) {
+      auto ids = store.ids().value();
+      for (int r = 0; r < 6 && !ids.empty(); ++r) {
+        const std::size_t pick = rng() % ids.size();
+        const auto record = store.get(ids[pick]).value();
+        REQUIRE(store.remove(ids[pick]));
+        committed.erase(record.sha256);  // deliberately gone, no longer expected
+        ids.erase(ids.begin() + static_cast<std::ptrdiff_t>(pick));
+      }
+    }
+  }
+  CHECK(kills >= 20);
+  // The kills must land while models are being committed, not only before.
+  CHECK(killed_with_commits >= 5);
+  INFO(committed.size() << " models reported committed over " << runs << " runs");
+  CHECK(committed.size() >= 10);
+}
