@@ -83,6 +83,16 @@ TEST_CASE("rank gives the same list on one thread and on several", "[core][rank]
     REQUIRE(one[i].score == four[i].score);
   }
   REQUIRE(rank(query, {}, RankOptions{}).empty());
+  // The pruned top-k (bounds, one heap per thread) is the head of the full list.
+  for (unsigned threads : {1u, 2u, 3u}) {
+    const auto top = rank(query, collection, RankOptions{{0.3, 0.6}, 25, threads});
+    const auto full = rank(query, collection, RankOptions{{0.3, 0.6}, 0, 1});
+    REQUIRE(top.size() == 25);
+    for (std::size_t i = 0; i < top.size(); ++i) {
+      REQUIRE(top[i].index == full[i].index);
+      REQUIRE(top[i].score == full[i].score);
+    }
+  }
 }
 
 TEST_CASE("rank_d2 orders by D2 similarity", "[core][rank]") {

@@ -20,9 +20,9 @@ public:
 private:
   friend double max_weight_assignment(std::span<const double>, std::size_t, std::size_t,
                                       std::span<std::int32_t>, AssignmentWorkspace&);
-  std::vector<double> transposed_, u_, v_, min_slack_;
-  std::vector<std::int32_t> row_of_column_, way_;
-  std::vector<char> used_;
+  std::vector<double> transposed_, u_, v_, path_cost_;
+  std::vector<std::int32_t> column_of_row_, row_of_column_, path_, remaining_;
+  std::vector<char> row_in_tree_, column_in_tree_;
 };
 
 /// Maximum-weight assignment of min(rows, cols) disjoint (row, column) pairs:

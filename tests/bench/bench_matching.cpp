@@ -1,0 +1,90 @@
+// Matching speed (issue 4 goals): one Sim_model at about 20 topological points
+// per model (target median < 5 us) and ranking 10,000 stored signatures
+// (target < 20 ms). Synthetic signatures with the point mix of real models
+// (about 60% maxima), 20 curvature bands as in the paper.
+#include "topomatch/rank.hpp"
+#include "topomatch/similarity.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+namespace {
+
+using namespace topomatch;
+
+Signature synthetic_signature(std::mt19937_64& rng, std::size_t points) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Descriptor d;
+  d.options.bands = 20;
+  for (std::size_t i = 0; i < points; ++i) {
+    TopoPoint p;
+    p.kind = i * 5 < points * 3 ? PointKind::maximum : PointKind::saddle;
+    p.g_norm = unit(rng);
+    p.curvature.resize(20);
+    for (auto& c : p.curvature) c = unit(rng);
+    d.points.push_back(p);
+  }
+  return signature(d);
+}
+
+std::vector<Signature> collection(std::size_t models, std::size_t points, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Signature> out;
+  out.reserve(models);
+  // Real collections vary in size around the mean: +-50%.
+  for (std::size_t i = 0; i < models; ++i) out.push_back(synthetic_signature(rng, points / 2 + rng() % (points + 1)));
+  return out;
+}
+
+void BM_match_pair(benchmark::State& state) {
+  const auto points = static_cast<std::size_t>(state.range(0));
+  std::mt19937_64 rng(1);
+  std::vector<Signature> pool;
+  for (int i = 0; i < 64; ++i) pool.push_back(synthetic_signature(rng, points));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ModelMatch m = model_similarity(pool[i % 64], pool[(i * 7 + 1) % 64]);
+    benchmark::DoNotOptimize(m.score);
+    ++i;
+  }
+  state.counters["points"] = static_cast<double>(points);
+}
+BENCHMARK(BM_match_pair)->Arg(10)->Arg(20)->Arg(60)->Unit(benchmark::kMicrosecond);
+
+void BM_rank_10000(benchmark::State& state) {
+  const auto stored = collection(10'000, 20, 2);
+  const auto queries = collection(16, 20, 3);
+  RankOptions options;
+  options.k = 10;
+  options.threads = static_cast<unsigned>(state.range(0));
+  std::size_t q = 0;
+  for (auto _ : state) {
+    auto hits = rank(queries[q++ % queries.size()], stored, options);
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.counters["threads"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_rank_10000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_rank_d2_10000(benchmark::State& state) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<D2Descriptor> stored(10'000);
+  for (auto& d : stored) {
+    d.histogram.resize(64);
+    for (auto& x : d.histogram) x = unit(rng) / 32.0f;
+  }
+  RankOptions options;
+  options.k = 10;
+  options.threads = 2;
+  for (auto _ : state) {
+    auto hits = rank_d2(stored[17], stored, options);
+    benchmark::DoNotOptimize(hits.data());
+  }
+}
+BENCHMARK(BM_rank_d2_10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
