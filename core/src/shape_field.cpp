@@ -171,10 +171,10 @@ struct Slot {
 constexpr std::array<Slot, 8> slots{{
     {1.0, {1.0, 0.0, 0.6}, {0.0, 0.0, -1.0}, 0.75, 1.3},     // neck and head, bends down
     {-1.0, {-1.0, 0.0, 0.4}, {0.0, 0.0, 1.0}, 1.10, 0.8},    // tail, curls up
-    {0.6, {0.0, 0.45, -1.0}, {1.0, 0.0, 0.0}, 1.00, 1.0},    // front left leg
-    {0.6, {0.0, -0.45, -1.0}, {1.0, 0.0, 0.0}, 1.00, 1.0},   // front right leg
-    {-0.6, {0.0, 0.45, -1.0}, {-1.0, 0.0, 0.0}, 1.00, 1.0},  // back left leg
-    {-0.6, {0.0, -0.45, -1.0}, {-1.0, 0.0, 0.0}, 1.00, 1.0}, // back right leg
+    {0.6, {0.0, 0.8, -1.0}, {1.0, 0.0, 0.0}, 1.00, 1.0},     // front left leg
+    {0.6, {0.0, -0.8, -1.0}, {1.0, 0.0, 0.0}, 1.00, 1.0},    // front right leg
+    {-0.6, {0.0, 0.8, -1.0}, {-1.0, 0.0, 0.0}, 1.00, 1.0},   // back left leg
+    {-0.6, {0.0, -0.8, -1.0}, {-1.0, 0.0, 0.0}, 1.00, 1.0},  // back right leg
     {0.1, {0.0, 1.0, 0.7}, {1.0, 0.0, 0.0}, 0.85, 0.9},      // left arm
     {0.1, {0.0, -1.0, 0.7}, {1.0, 0.0, 0.0}, 0.85, 0.9},     // right arm
 }};
@@ -233,18 +233,35 @@ Limb posed_limb(const Capsule& body, const Slot& slot, const LimbShape& shape, c
   return limb;
 }
 
-/// True when `limb` keeps clear of the body (beyond its own junction) and of
-/// every limb in `others`, with a gap that the smooth-min blends cannot bridge.
+/// The part of a limb that must keep clear of other limbs: all of it but
+/// the first two radii of the upper segment, where limbs that sit side by side
+/// on the body share its surface anyway.
+std::array<std::pair<Vec3, Vec3>, 2> free_segments(const Limb& limb) {
+  const Vec3 upper = limb.elbow - limb.attachment;
+  const double skip = std::min(2.0 * limb.radius / norm(upper), 0.5);
+  return {{{limb.attachment + skip * upper, limb.elbow}, {limb.elbow, limb.end}}};
+}
+
+/// True when `limb` cannot fold back to the body or touch a limb in `others`
+/// with gaps that the smooth-min blends (one radius wide) cannot bridge, so
+/// that the union keeps genus 0:
+/// - the elbow is out of the body by more than the limb radius;
+/// - the lower segment never comes nearer the body axis than the elbow does
+///   (or than body radius + 2 limb radii, if that is nearer);
+/// - attachments do not overlap, and away from the body the limbs stay a
+///   radius and a half apart.
 bool limb_is_clear(const Capsule& body, const Limb& limb, const std::vector<Limb>& others) {
-  const double body_gap = body.radius + 2.0 * limb.radius;
-  if (distance_to_segment(limb.elbow, body.a, body.b) < body_gap + limb.radius) return false;
-  if (segment_distance(limb.elbow, limb.end, body.a, body.b) < body_gap + limb.radius) return false;
+  const double elbow_clearance = distance_to_segment(limb.elbow, body.a, body.b);
+  if (elbow_clearance < body.radius + limb.radius) return false;
+  const double lower_clearance = segment_distance(limb.elbow, limb.end, body.a, body.b);
+  if (lower_clearance < std::min(elbow_clearance, body.radius + 2.0 * limb.radius) - 1e-9) return false;
+  const auto mine = free_segments(limb);
   for (const Limb& other : others) {
-    const double gap = limb.radius + other.radius + 1.5 * std::max(limb.radius, other.radius);
-    const std::array<std::pair<Vec3, Vec3>, 2> mine{{{limb.attachment, limb.elbow}, {limb.elbow, limb.end}}};
-    const std::array<std::pair<Vec3, Vec3>, 2> theirs{{{other.attachment, other.elbow}, {other.elbow, other.end}}};
+    const double wider = std::max(limb.radius, other.radius);
+    if (norm(limb.attachment - other.attachment) < limb.radius + other.radius + 0.5 * wider) return false;
+    const double gap = limb.radius + other.radius + 1.5 * wider;
     for (const auto& [p0, p1] : mine)
-      for (const auto& [q0, q1] : theirs)
+      for (const auto& [q0, q1] : free_segments(other))
         if (segment_distance(p0, p1, q0, q1) < gap) return false;
   }
   return true;

@@ -22,7 +22,12 @@
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh_default_criteria_3.h>
-#include <CGAL/Surface_mesh_default_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_with_circumcenter_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Robust_circumcenter_traits_3.h>
+#include <CGAL/Surface_mesh_cell_base_3.h>
+#include <CGAL/Surface_mesh_vertex_base_3.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/make_surface_mesh.h>
 
@@ -41,7 +46,32 @@ using detail::ShapeField;
 using detail::ShapeSpec;
 using detail::Vec3;
 
-using Triangulation = CGAL::Surface_mesh_default_triangulation_3;
+/// A vertex or cell base that carries a time stamp: CGAL then orders and
+/// hashes handles by creation order instead of memory address (as Mesh_3
+/// does), which makes the surface mesher's refinement order, and so its
+/// output, the same on every call.
+template <class Base>
+struct WithTimeStamp : Base {
+  template <class Tds>
+  struct Rebind_TDS {
+    using Other = WithTimeStamp<typename Base::template Rebind_TDS<Tds>::Other>;
+  };
+  using Base::Base;
+  using Has_timestamp = CGAL::Tag_true;
+  std::size_t time_stamp() const { return time_stamp_; }
+  void set_time_stamp(const std::size_t& stamp) { time_stamp_ = stamp; }
+
+private:
+  std::size_t time_stamp_ = static_cast<std::size_t>(-1);
+};
+
+// Surface_mesh_default_triangulation_3 with time-stamped elements.
+using MesherKernel = CGAL::Robust_circumcenter_traits_3<CGAL::Exact_predicates_inexact_constructions_kernel>;
+using MesherVertexBase = WithTimeStamp<CGAL::Surface_mesh_vertex_base_3<MesherKernel>>;
+using MesherCellBase = WithTimeStamp<CGAL::Delaunay_triangulation_cell_base_with_circumcenter_3<
+    MesherKernel, CGAL::Surface_mesh_cell_base_3<MesherKernel>>>;
+using Triangulation = CGAL::Delaunay_triangulation_3<
+    MesherKernel, CGAL::Triangulation_data_structure_3<MesherVertexBase, MesherCellBase>>;
 using Complex = CGAL::Complex_2_in_triangulation_3<Triangulation>;
 using MesherTraits = Triangulation::Geom_traits;
 using MesherPoint = MesherTraits::Point_3;
@@ -83,8 +113,10 @@ Mesh initial_mesh(const ShapeSpec& spec, double radius_bound) {
     for (const MesherPoint& q : seeds) far = far && CGAL::squared_distance(p, q) >= min_gap2;
     if (far) seeds.push_back(p);
   }
+  // One by one: the range insert shuffles with CGAL's process-wide random
+  // generator, which would make a second call in a process differ.
   Triangulation triangulation;
-  triangulation.insert(seeds.begin(), seeds.end());
+  for (const MesherPoint& p : seeds) triangulation.insert(p);
   Complex complex(triangulation);
   const MesherPoint centre(spec.inside_point[0], spec.inside_point[1], spec.inside_point[2]);
   const ImplicitSurface surface(MesherFunction{&spec.field},
