@@ -1,7 +1,11 @@
 // Extraction with a content-addressed cache. A cache entry is named by the
 // SHA-256 of the file's bytes and of everything that changes the features
-// (variant, descriptor and D2 options, their format versions), so a stale
-// entry can never be read back: changing any of them changes the name. The
+// (variant, descriptor and D2 options, their format versions, and the
+// topomatch executable itself), so a stale entry can never be read back:
+// changing any of them changes the name. The executable is part of the key
+// because extraction code changes far more often than its format version is
+// bumped while the method is being tuned; a rebuild costs one re-extraction,
+// a stale cache would cost wrong figures. The
 // entry holds the storage blob encodings (storage/blob.hpp) of the descriptor
 // and the D2 histogram, so a corrupt entry is detected and re-extracted.
 #include "eval_extract.hpp"
@@ -46,10 +50,21 @@ std::span<const std::byte> as_bytes(std::string_view s) {
   return {reinterpret_cast<const std::byte*>(s.data()), s.size()};
 }
 
+/// SHA-256 of the running executable, computed once ("unknown" when it cannot be read).
+const std::string& executable_fingerprint() {
+  static const std::string fingerprint = [] {
+    auto exe = file_bytes("/proc/self/exe");
+    return exe ? sha256_hex(as_bytes(*exe)) : std::string("unknown");
+  }();
+  return fingerprint;
+}
+
 std::string cache_key(std::string_view bytes, Variant variant, const AnalyzeOptions& o) {
   std::ostringstream k;
-  k << sha256_hex(as_bytes(bytes)) << '|' << to_string(variant) << "|topo" << Descriptor::current_format_version
-    << '|' << o.descriptor.bands << '|' << o.descriptor.depth_first_check << '|' << static_cast<int>(o.descriptor.g_sum)
+  k.precision(17);
+  k << executable_fingerprint() << '|' << sha256_hex(as_bytes(bytes)) << '|' << to_string(variant) << "|topo" << Descriptor::current_format_version
+    << '|' << o.descriptor.bands << '|' << o.descriptor.depth_first_check << '|'
+    << o.descriptor.min_branch_length << '|' << o.descriptor.min_branch_area << '|' << static_cast<int>(o.descriptor.g_sum)
     << "|d2" << D2Descriptor::current_format_version << '|' << o.d2.pairs << '|' << o.d2.bins << '|' << o.d2.seed
     << "|read" << o.read.keep_largest_component;
   return sha256_hex(as_bytes(k.str()));
