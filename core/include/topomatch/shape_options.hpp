@@ -23,10 +23,10 @@ std::optional<ShapeKind> shape_kind_from_name(std::string_view name) noexcept;
 struct ShapeOptions {
   ShapeKind kind = ShapeKind::creature;
   int limbs = 4;                        ///< creature only: 1..8
-  int species = 0;                      ///< creature only: limb lengths/thickness family, 0..N-1
+  int species = 0;                      ///< creature only: limb lengths/thickness family, 0..5 (docs/shapes.md)
   int pose = 0;                         ///< creature only: joint angles, any int (deterministic per value)
   std::size_t target_vertices = 5000;   ///< the mesh has this many vertices within 10%
-  std::uint64_t seed = 0;               ///< extra variation; equal options give equal meshes
+  std::uint64_t seed = 0;               ///< creature only: extra variation; equal options give equal meshes
 };
 
 /// A feature point known by construction: a position on (or within a small
