@@ -36,11 +36,15 @@ asan:
 	cmake --build build-asan -j $(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS) --timeout 1200
 
-# libFuzzer on the mesh reader for FUZZ_SECONDS seconds (clang 14).
+# libFuzzer on the mesh reader for FUZZ_SECONDS seconds. clang 16, not 14:
+# libstdc++ 12 offers std::expected only when __cpp_concepts >= 202002L, which
+# no clang before 19 announces; clang 16 implements what <expected> needs
+# (conditionally trivial special members), so the macro is raised by hand.
 fuzz:
 	@./.ci/install-packages docker/packages-build.txt docker/packages-fuzz.txt
 	cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_CXX_COMPILER=clang++-14 -DTOPOMATCH_FUZZ=ON -DTOPOMATCH_BUILD_TESTS=OFF
+	  -DCMAKE_CXX_COMPILER=clang++-16 "-DCMAKE_CXX_FLAGS=-D__cpp_concepts=202002L -Wno-macro-redefined" \
+	  -DTOPOMATCH_FUZZ=ON -DTOPOMATCH_BUILD_TESTS=OFF
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_read_mesh
 	./tests/fuzz/run build-fuzz $(FUZZ_SECONDS)
 
