@@ -1,0 +1,228 @@
+// `topomatch serve` over real loopback sockets: uploads (raw and multipart),
+// auth, limits, malformed HTTP, busy answers, shutdown and restart.
+#include "serve_support.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+
+using namespace topomatch;
+using namespace topomatch::testing;
+using json = nlohmann::json;
+
+namespace {
+const std::string& small_creature() {
+  static const std::string bytes = generated_off(ShapeKind::creature, 0, 700);
+  return bytes;
+}
+const std::string& small_torus() {
+  static const std::string bytes = generated_off(ShapeKind::torus, 0, 700);
+  return bytes;
+}
+const std::string& big_creature() {
+  static const std::string bytes = generated_off(ShapeKind::creature, 2, 5000);
+  return bytes;
+}
+std::string multipart_body(const std::string& bytes) {
+  return "--XB\r\nContent-Disposition: form-data; name=\"mesh\"; filename=\"cat.off\"\r\n"
+         "Content-Type: application/octet-stream\r\n\r\n" +
+         bytes + "\r\n--XB--\r\n";
+}
+const std::pair<std::string, std::string> multipart_type{"Content-Type", "multipart/form-data; boundary=XB"};
+const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
+
+std::string error_code(const HttpReply& reply) {
+  auto body = json::parse(reply.body, nullptr, false);
+  return body.is_discarded() ? "(not json)" : body["error"]["code"].get<std::string>();
+}
+}  // namespace
+
+TEST_CASE("serve: raw and multipart uploads, admin auth, listing and logs", "[server][serve]") {
+  TempDir dir;
+  write_file(dir / "token", "let-me-in\n");
+  ServerProcess server(dir / "models.db", dir / "serve.log", {"--admin-token-file", (dir / "token").string()});
+  const int port = server.port();
+
+  auto no_token = http_call(port, "POST", "/api/v1/admin/models", small_torus());
+  CHECK(no_token.status == 401);
+  CHECK(error_code(no_token) == "unauthorized");
+  auto wrong = http_call(port, "POST", "/api/v1/admin/models", small_torus(), {{"Authorization", "Bearer nope"}});
+  CHECK(wrong.status == 403);
+
+  auto raw = http_call(port, "POST", "/api/v1/admin/models?name=torus&label=ring", small_torus(), {bearer});
+  REQUIRE(raw.status == 201);
+  auto torus_id = json::parse(raw.body)["id"].get<int>();
+  auto multi = http_call(port, "POST", "/api/v1/admin/models?label=animal", multipart_body(small_creature()),
+                         {bearer, multipart_type});
+  REQUIRE(multi.status == 201);
+  CHECK(json::parse(multi.body)["name"] == "cat.off");
+  auto again = http_call(port, "POST", "/api/v1/admin/models", small_torus(), {bearer});
+  CHECK(again.status == 200);
+  CHECK(json::parse(again.body)["id"] == torus_id);
+
+  auto by_raw = http_call(port, "POST", "/api/v1/search?k=5", small_torus(), {{"Content-Type", "model/x-off"}});
+  REQUIRE(by_raw.status == 200);
+  auto results = json::parse(by_raw.body)["results"];
+  REQUIRE(results.size() == 2);
+  CHECK(results[0]["id"] == torus_id);
+  auto by_form = http_call(port, "POST", "/api/v1/search?k=1&explain=1", multipart_body(small_creature()), {multipart_type});
+  REQUIRE(by_form.status == 200);
+  CHECK(json::parse(by_form.body)["results"][0]["name"] == "cat.off");
+  CHECK(json::parse(by_form.body)["results"][0]["pairs"].size() > 0);
+
+  auto similar = http_call(port, "GET", "/api/v1/models/" + std::to_string(torus_id) + "/similar?k=3");
+  REQUIRE(similar.status == 200);
+  CHECK(json::parse(similar.body)["results"].size() == 1);
+  auto described = http_call(port, "POST", "/api/v1/describe?format=off", small_torus());
+  REQUIRE(described.status == 200);
+  CHECK(json::parse(described.body)["mesh"]["genus"] == 1);
+  auto listed = json::parse(http_call(port, "GET", "/api/v1/models?label=ring").body);
+  CHECK(listed["total"] == 1);
+  CHECK(json::parse(http_call(port, "GET", "/api/v1/healthz").body)["models"] == 2);
+  auto metrics = http_call(port, "GET", "/api/v1/metrics");
+  REQUIRE(metrics.status == 200);
+  CHECK(metrics.body.find("topomatch_http_requests_total{endpoint=\"search\",status=\"200\"} 2") != std::string::npos);
+  CHECK(metrics.body.find("topomatch_models_stored 2") != std::string::npos);
+
+  auto removed = http_call(port, "DELETE", "/api/v1/admin/models/" + std::to_string(torus_id), "", {bearer});
+  CHECK(removed.status == 200);
+  CHECK(http_call(port, "GET", "/api/v1/models/" + std::to_string(torus_id)).status == 404);
+
+  CHECK(server.stop() == 0);
+  // One log line per request: method, path, status, bytes, milliseconds.
+  std::string log = server.log_text();
+  CHECK(occurrences(log, "POST /api/v1/search 200 ") == 2);
+  CHECK(occurrences(log, "POST /api/v1/admin/models 401 ") == 1);
+  CHECK(occurrences(log, "GET /api/v1/healthz 200 ") == 1);
+  CHECK(log.find("ms\n") != std::string::npos);
+}
+
+TEST_CASE("serve: admin disabled without a token file, and says so at start", "[server][serve]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  auto reply = http_call(server.port(), "POST", "/api/v1/admin/models", small_torus(), {bearer});
+  CHECK(reply.status == 403);
+  CHECK(error_code(reply) == "forbidden");
+  CHECK(server.log_text().find("admin endpoints are disabled") != std::string::npos);
+}
+
+TEST_CASE("serve: limits on bodies, meshes and headers; malformed HTTP", "[server][serve]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log",
+                       {"--max-body-bytes", "1000000", "--max-vertices", "2000", "--max-header-count", "20"});
+  const int port = server.port();
+
+  auto big_body = http_call(port, "POST", "/api/v1/search", std::string(1100000, 'x'));
+  CHECK(big_body.status == 413);
+  CHECK(error_code(big_body) == "body_too_large");
+
+  // With Expect: 100-continue the refusal comes before any body byte is sent.
+  {
+    Connection c(port);
+    REQUIRE(c.send_all("POST /api/v1/search HTTP/1.1\r\nHost: x\r\nContent-Length: 1100000\r\nExpect: 100-continue\r\n\r\n"));
+    auto reply = c.read_reply();
+    CHECK(reply.status == 413);
+  }
+  {
+    Connection c(port);
+    std::string mesh = small_torus();
+    REQUIRE(c.send_all("POST /api/v1/describe HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Length: " +
+                       std::to_string(mesh.size()) + "\r\nExpect: 100-continue\r\n\r\n"));
+    auto interim = c.read_reply();
+    CHECK(interim.status == 100);
+    REQUIRE(c.send_all(mesh));
+    CHECK(c.read_reply().status == 200);
+  }
+
+  auto big_mesh = http_call(port, "POST", "/api/v1/search", generated_off(ShapeKind::sphere, 0, 2600));
+  CHECK(big_mesh.status == 413);
+  CHECK(error_code(big_mesh) == "mesh_too_large");
+  auto unknown = http_call(port, "POST", "/api/v1/search", "this is no mesh\n");
+  CHECK(unknown.status == 415);
+  auto unreadable = http_call(port, "POST", "/api/v1/search", "OFF\n4 4 0\n0 0 0\n1 0 0\n", {{"Content-Type", "model/x-off"}});
+  CHECK(unreadable.status == 422);
+  CHECK(json::parse(unreadable.body)["error"]["message"].get<std::string>().size() > 0);
+  CHECK(http_call(port, "GET", "/api/v1/search").status == 405);
+  CHECK(http_call(port, "GET", "/api/v1/nothing").status == 404);
+  CHECK(http_call(port, "POST", "/api/v1/search?k=zero", small_torus()).status == 400);
+
+  std::vector<std::pair<std::string, std::string>> many;
+  for (int i = 0; i < 30; ++i) many.emplace_back("X-Filler-" + std::to_string(i), "1");
+  auto too_many = http_call(port, "GET", "/api/v1/healthz", "", many);
+  CHECK(too_many.status == 400);
+  auto too_long = http_call(port, "GET", "/api/v1/healthz", "", {{"X-Big", std::string(20000, 'a')}});
+  CHECK(too_long.status == 400);
+
+  for (const std::string& garbage : std::vector<std::string>{"GARBAGE\r\n\r\n", "GET / HTTP/9.9\r\n\r\n", "GET /api/v1/healthz HTTP/1.1\r\nBad Header\r\n\r\n",
+                              "POST /api/v1/search HTTP/1.1\r\nContent-Length: -5\r\n\r\n",
+                              std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03", 11) + "\r\n\r\n"}) {
+    Connection c(port);
+    REQUIRE(c.send_all(garbage));
+    auto reply = c.read_reply();
+    INFO(garbage);
+    CHECK(reply.status == 400);
+    CHECK(c.closed_by_peer());
+  }
+  // Still serving after all of that.
+  CHECK(http_call(port, "GET", "/api/v1/healthz").status == 200);
+  CHECK(server.stop() == 0);
+}
+
+TEST_CASE("serve: a full worker queue answers 503 with Retry-After at once", "[server][serve]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log", {"--threads", "1", "--queue", "1"});
+  const int port = server.port();
+  const std::string& mesh = big_creature();
+  std::vector<HttpReply> replies(6);
+  std::vector<std::thread> clients;
+  for (auto& reply : replies) {
+    clients.emplace_back([&, port] { reply = http_call(port, "POST", "/api/v1/search", mesh); });
+  }
+  for (auto& c : clients) c.join();
+  int ok = 0, busy = 0;
+  for (const auto& reply : replies) {
+    if (reply.status == 200) ++ok;
+    if (reply.status == 503) {
+      ++busy;
+      CHECK(reply.headers.count("retry-after") == 1);
+      CHECK(error_code(reply) == "busy");
+    }
+  }
+  CHECK(ok + busy == 6);
+  CHECK(ok >= 1);
+  CHECK(busy >= 1);
+  CHECK(http_call(port, "GET", "/api/v1/metrics").body.find("topomatch_busy_rejections_total " + std::to_string(busy)) !=
+        std::string::npos);
+}
+
+TEST_CASE("serve: SIGTERM finishes the request in flight; a restart keeps every model", "[server][serve]") {
+  TempDir dir;
+  write_file(dir / "token", "let-me-in");
+  std::vector<std::string> args = {"--admin-token-file", (dir / "token").string()};
+  std::vector<std::string> names;
+  {
+    ServerProcess server(dir / "models.db", dir / "serve.log", args);
+    for (int pose = 0; pose < 3; ++pose) {
+      auto reply = http_call(server.port(), "POST", "/api/v1/admin/models?name=pose" + std::to_string(pose),
+                             generated_off(ShapeKind::creature, pose + 10, 600), {bearer});
+      REQUIRE(reply.status == 201);
+      names.push_back("pose" + std::to_string(pose));
+    }
+    // A 5k-vertex search takes a few hundred ms of extraction: signal mid-way.
+    Connection c(server.port());
+    REQUIRE(c.send_all(http_request_bytes("POST", "/api/v1/search?k=3", big_creature())));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ::kill(server.pid(), SIGTERM);
+    auto reply = c.read_reply();
+    CHECK(reply.status == 200);
+    CHECK(json::parse(reply.body)["results"].size() == 3);
+    CHECK(server.stop(0) == 0);  // signal 0: just reap
+  }
+  ServerProcess restarted(dir / "models.db", dir / "serve2.log", args);
+  CHECK(restarted.log_text().find("(3 models") != std::string::npos);
+  auto listed = json::parse(http_call(restarted.port(), "GET", "/api/v1/models").body);
+  REQUIRE(listed["total"] == 3);
+  for (std::size_t i = 0; i < names.size(); ++i) CHECK(listed["models"][i]["name"] == names[i]);
+  auto similar = http_call(restarted.port(), "GET", "/api/v1/models/" + listed["models"][0]["id"].dump() + "/similar");
+  CHECK(json::parse(similar.body)["results"].size() == 2);
+}
