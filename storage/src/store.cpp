@@ -24,11 +24,7 @@ using detail::Transaction;
 
 namespace {
 
-constexpr std::string_view signature_method = "topo_signature";
-
 std::optional<MeshFormat> format_from_column(std::string_view text) noexcept { return mesh_format_from_name(text); }
-
-Expected<std::string> signature_blob(const Descriptor& topo) { return encode_signature(signature(topo)); }
 
 }  // namespace
 
@@ -68,7 +64,7 @@ struct Store::Impl {
 
   Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
       count_all, count_label, delete_model, select_mesh, model_exists, select_descriptor, descriptor_infos,
-      delete_descriptors, select_ids, scan;
+      delete_descriptors, insert_ranking, select_ids, scan;
 
   ~Impl() { sqlite3_close_v2(db); }
 
@@ -104,11 +100,12 @@ struct Store::Impl {
         {&descriptor_infos,
          "SELECT method, format_version, length(blob) FROM descriptors WHERE model_id = ?1 ORDER BY method"},
         {&delete_descriptors, "DELETE FROM descriptors WHERE model_id = ?1"},
+        {&insert_ranking,
+         "INSERT OR REPLACE INTO ranking(model_id, format_version, signature, d2) VALUES(?1, ?2, ?3, ?4)"},
         {&select_ids, "SELECT id FROM models ORDER BY id"},
         {&scan,
-         "SELECT m.id, m.name, m.label, s.blob, d.blob FROM models AS m "
-         "LEFT JOIN descriptors AS s ON s.model_id = m.id AND s.method = 'topo_signature' "
-         "LEFT JOIN descriptors AS d ON d.model_id = m.id AND d.method = 'd2' ORDER BY m.id"},
+         "SELECT m.id, m.name, m.label, r.signature, r.d2 FROM models AS m "
+         "LEFT JOIN ranking AS r ON r.model_id = m.id ORDER BY m.id"},
     };
     for (const Item& item : items) {
       auto s = Statement::prepare(db, item.sql);
@@ -145,15 +142,26 @@ struct Store::Impl {
     return {};
   }
 
+  /// The snapshot's row: signature (derived from `topo`) and the D2 blob.
+  Expected<void> write_ranking(ModelId id, std::uint32_t version, std::string_view signature,
+                               const std::optional<std::string>& d2) {
+    StatementUse use(insert_ranking);
+    use.bind(1, id);
+    use.bind(2, static_cast<std::int64_t>(version));
+    use.bind_blob(3, signature);
+    if (d2) use.bind_blob(4, *d2);
+    if (use.step() != SQLITE_DONE) return sqlite_error(db, "insert ranking row");
+    return {};
+  }
+
   Expected<void> write_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2) {
     if (auto ok = write_descriptor(id, "topo", topo.format_version, encode_descriptor(topo)); !ok) return ok;
-    auto sig = signature_blob(topo);
-    if (!sig) return std::unexpected(sig.error());
-    if (auto ok = write_descriptor(id, signature_method, topo.format_version, *sig); !ok) return ok;
+    std::optional<std::string> d2_blob;
     if (d2) {
-      if (auto ok = write_descriptor(id, "d2", d2->format_version, encode_d2(*d2)); !ok) return ok;
+      d2_blob = encode_d2(*d2);
+      if (auto ok = write_descriptor(id, "d2", d2->format_version, *d2_blob); !ok) return ok;
     }
-    return {};
+    return write_ranking(id, topo.format_version, encode_signature(signature(topo)), d2_blob);
   }
 
   /// The blob of one descriptor row; nullopt when the row is missing.
@@ -209,30 +217,37 @@ Expected<void> Store::Impl::create_or_migrate() {
     if (auto ok = execute(db, std::string(schema::v2).c_str()); !ok) return ok;
   } else if (*version == 1) {
     if (auto ok = execute(db, std::string(schema::migrate_v1_to_v2).c_str()); !ok) return ok;
-    // v2 ranks from a stored signature: derive it for every v1 model. A v1 topo
-    // blob that fails validation stays as it is: that model is reported as
-    // corrupt when read, rather than failing the whole migration.
-    auto ids = Statement::prepare(db, "SELECT model_id, blob, format_version FROM descriptors WHERE method = 'topo'");
-    if (!ids) return std::unexpected(ids.error());
-    StatementUse use(*ids);
+    // v2 ranks from the `ranking` table: derive it for every v1 model. A v1
+    // topo blob that fails validation gets no ranking row: that model is
+    // reported as corrupt when read, rather than failing the whole migration.
+    auto rows = Statement::prepare(db,
+                                   "SELECT t.model_id, t.format_version, t.blob, d.blob FROM descriptors AS t "
+                                   "LEFT JOIN descriptors AS d ON d.model_id = t.model_id AND d.method = 'd2' "
+                                   "WHERE t.method = 'topo'");
+    if (!rows) return std::unexpected(rows.error());
     struct Pending {
       ModelId id;
       std::uint32_t version;
-      std::string blob;
+      std::string signature;
+      std::optional<std::string> d2;
     };
     std::vector<Pending> pending;
-    int rc;
-    while ((rc = use.step()) == SQLITE_ROW) {
-      auto topo = decode_descriptor(use.blob(1));
-      if (!topo) continue;
-      auto sig = signature_blob(*topo);
-      if (!sig) continue;
-      pending.push_back({use.int64(0), static_cast<std::uint32_t>(use.int64(2)), std::move(*sig)});
+    {
+      StatementUse use(*rows);
+      int rc;
+      while ((rc = use.step()) == SQLITE_ROW) {
+        auto topo = decode_descriptor(use.blob(2));
+        if (!topo) continue;
+        std::optional<std::string> d2;
+        if (!use.is_null(3)) d2 = std::string(use.blob(3));
+        pending.push_back({use.int64(0), static_cast<std::uint32_t>(use.int64(1)), encode_signature(signature(*topo)),
+                           std::move(d2)});
+      }
+      if (rc != SQLITE_DONE) return sqlite_error(db, "migrate v1");
     }
-    if (rc != SQLITE_DONE) return sqlite_error(db, "migrate v1");
     if (auto ok = prepare_all(); !ok) return ok;
     for (const Pending& p : pending) {
-      if (auto ok = write_descriptor(p.id, signature_method, p.version, p.blob); !ok) return ok;
+      if (auto ok = write_ranking(p.id, p.version, p.signature, p.d2); !ok) return ok;
     }
   } else if (*version != schema_version) {
     return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(*version));
@@ -260,7 +275,10 @@ Expected<Store> Store::open(const std::filesystem::path& path, const StoreOption
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_busy_timeout(impl->db, static_cast<int>(options.busy_timeout.count()));
   if (!options.read_only && !memory) {
-    if (auto ok = execute(impl->db, "PRAGMA journal_mode = WAL"); !ok) return std::unexpected(ok.error());
+    // page_size only takes effect on a new, empty file (schema.hpp says why 16 KiB).
+    for (const char* pragma : {"PRAGMA page_size = 16384", "PRAGMA journal_mode = WAL"}) {
+      if (auto ok = execute(impl->db, pragma); !ok) return std::unexpected(ok.error());
+    }
   }
   for (const char* pragma : {"PRAGMA foreign_keys = ON", "PRAGMA synchronous = FULL"}) {
     if (auto ok = execute(impl->db, pragma); !ok) return std::unexpected(ok.error());

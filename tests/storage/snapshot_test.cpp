@@ -130,7 +130,7 @@ TEST_CASE("load reads every stored model and skips corrupt ones", "[storage][sna
   {
     sqlite3* db = nullptr;
     REQUIRE(sqlite3_open(path.string().c_str(), &db) == SQLITE_OK);
-    const std::string sql = "UPDATE descriptors SET blob = x'00ff' WHERE method = 'topo_signature' AND model_id = " +
+    const std::string sql = "UPDATE ranking SET signature = x'00ff' WHERE model_id = " +
                             std::to_string(ids[4]);
     REQUIRE(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
     sqlite3_close(db);

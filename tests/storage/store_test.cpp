@@ -85,7 +85,7 @@ TEST_CASE("put, get, descriptors and mesh bytes round-trip", "[storage][store]")
   REQUIRE(infos);
   std::vector<std::string> methods;
   for (const auto& i : *infos) methods.push_back(i.method);
-  CHECK(methods == std::vector<std::string>{"d2", "topo", "topo_signature"});
+  CHECK(methods == std::vector<std::string>{"d2", "topo"});
   for (const auto& i : *infos) {
     CHECK(i.format_version == 1);
     CHECK(i.bytes > 0);

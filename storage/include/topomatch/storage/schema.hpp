@@ -34,8 +34,12 @@ PRAGMA user_version = 1;
 
 /// Version 2 (current), as a fresh database gets it: v1 plus free-form
 /// metadata, a label index for the paged label filter, the uploaded mesh bytes
-/// (for reindex) and a "topo_signature" descriptor row per model (what the
-/// ranking snapshot loads).
+/// (for reindex) and the `ranking` table: per model exactly what the snapshot
+/// loads (the Signature and a copy of the D2 histogram), derived from the
+/// descriptors in the same transaction. It is its own small table so that
+/// start-up reads ~2 KB per model sequentially instead of walking the large
+/// topo blobs; 16 KiB pages keep a topo blob (~4 KB at 20 points) off overflow
+/// chains.
 inline constexpr std::string_view v2 = R"sql(
 CREATE TABLE models(
   id INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -61,17 +65,29 @@ CREATE TABLE meshes(
   model_id INTEGER PRIMARY KEY REFERENCES models(id) ON DELETE CASCADE,
   bytes BLOB NOT NULL
 );
+CREATE TABLE ranking(
+  model_id INTEGER PRIMARY KEY REFERENCES models(id) ON DELETE CASCADE,
+  format_version INTEGER NOT NULL,
+  signature BLOB NOT NULL,
+  d2 BLOB
+);
 PRAGMA user_version = 2;
 )sql";
 
-/// v1 -> v2 in SQL; the Store then adds the "topo_signature" rows from the
-/// stored "topo" blobs in the same transaction.
+/// v1 -> v2 in SQL; the Store then fills `ranking` from the stored "topo" and
+/// "d2" blobs in the same transaction.
 inline constexpr std::string_view migrate_v1_to_v2 = R"sql(
 ALTER TABLE models ADD COLUMN metadata TEXT NOT NULL DEFAULT '';
 CREATE INDEX models_label ON models(label, id);
 CREATE TABLE meshes(
   model_id INTEGER PRIMARY KEY REFERENCES models(id) ON DELETE CASCADE,
   bytes BLOB NOT NULL
+);
+CREATE TABLE ranking(
+  model_id INTEGER PRIMARY KEY REFERENCES models(id) ON DELETE CASCADE,
+  format_version INTEGER NOT NULL,
+  signature BLOB NOT NULL,
+  d2 BLOB
 );
 PRAGMA user_version = 2;
 )sql";

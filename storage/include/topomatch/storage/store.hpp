@@ -1,6 +1,7 @@
 // The persistent model index (issue 5): one SQLite database holding, per model,
-// its metadata, mesh report, descriptors ("topo", "topo_signature", "d2") and,
-// unless turned off, the uploaded mesh bytes so that descriptors can be rebuilt.
+// its metadata, mesh report, descriptors ("topo", "d2"), a compact ranking row
+// (the Signature and D2 histogram the snapshot loads) and, unless turned off,
+// the uploaded mesh bytes so that descriptors can be rebuilt. Schema: schema.hpp.
 //
 // Thread rule: a Store owns one SQLite connection guarded by an internal mutex,
 // so one Store may be shared by several threads, but its calls run one at a
@@ -112,7 +113,7 @@ struct ModelPage {
 
 /// One stored descriptor row, as stored (not decoded).
 struct DescriptorInfo {
-  std::string method;             ///< "topo", "topo_signature", "d2"
+  std::string method;             ///< "topo", "d2"
   std::uint32_t format_version = 0;
   std::uint64_t bytes = 0;        ///< blob size
 };
@@ -178,7 +179,7 @@ public:
   Expected<std::vector<ModelId>> ids();
   /// Calls `row` once per model, ascending id, inside one read transaction (a
   /// consistent view even while another connection writes). Returns the number
-  /// of rows visited. Errors: database_error.
+  /// of rows visited. `row` must not call this Store. Errors: database_error.
   Expected<std::uint64_t> scan_index(const std::function<void(const IndexRow&)>& row);
 
   /// PRAGMA integrity_check: "ok", or SQLite's list of problems.
