@@ -1,0 +1,96 @@
+// Descriptor extraction speed (issue 3): generated creatures at 5k..100k
+// vertices and real TOSCA meshes, one thread and two. Targets on one core:
+// 5k vertices in 50 ms, 50k in 0.5 s. Each stage's mean share is reported as
+// a counter (ms), so the table shows where the time goes.
+#include "topomatch/describe.hpp"
+#include "topomatch/read_mesh.hpp"
+#include "topomatch/shapes.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+using namespace topomatch;
+
+/// ../shared/data or $TOPOMATCH_SHARED_DATA (test_support's helper would pull
+/// Catch2's main into a benchmark).
+std::optional<std::filesystem::path> shared_data() {
+  const char* env = std::getenv("TOPOMATCH_SHARED_DATA");
+  std::filesystem::path dir = env ? env : TOPOMATCH_SHARED_DATA;
+  if (std::filesystem::is_directory(dir)) return dir;
+  return std::nullopt;
+}
+
+const Mesh& creature_mesh(std::size_t vertices) {
+  static std::map<std::size_t, Mesh> cache;
+  auto it = cache.find(vertices);
+  if (it == cache.end()) {
+    ShapeOptions o;
+    o.kind = ShapeKind::creature;
+    o.limbs = 6;
+    o.species = 0;
+    o.pose = 3;
+    o.target_vertices = vertices;
+    auto s = generate_shape(o);
+    if (!s) throw std::runtime_error(s.error().message);
+    it = cache.emplace(vertices, std::move(s->mesh)).first;
+  }
+  return it->second;
+}
+
+void run(benchmark::State& state, const Mesh& mesh, unsigned threads, bool plain = false) {
+  DescriptorOptions o;
+  o.threads = threads;
+  o.depth_first_check = !plain;
+  std::map<std::string, double> stage_ms;
+  std::size_t points = 0;
+  for (auto _ : state) {
+    auto d = describe(mesh, MeshReport{}, o);
+    if (!d) throw std::runtime_error(d.error().message);
+    for (const auto& t : d->timings) stage_ms[t.stage] += t.ms;
+    points = d->points.size();
+  }
+  for (const auto& [stage, ms] : stage_ms) state.counters[stage + "_ms"] = ms / static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["vertices"] = static_cast<double>(mesh.number_of_vertices());
+}
+
+void BM_describe_creature_1thread(benchmark::State& state) { run(state, creature_mesh(static_cast<std::size_t>(state.range(0))), 1); }
+void BM_describe_creature_2threads(benchmark::State& state) { run(state, creature_mesh(static_cast<std::size_t>(state.range(0))), 2); }
+void BM_describe_creature_plain_lsd(benchmark::State& state) {
+  run(state, creature_mesh(static_cast<std::size_t>(state.range(0))), 2, true);
+}
+
+void BM_describe_tosca(benchmark::State& state, const char* file, unsigned threads) {
+  const auto dir = shared_data();
+  if (!dir) {
+    state.SkipWithError("../shared/data absent");
+    return;
+  }
+  static std::map<std::string, Mesh> cache;
+  auto it = cache.find(file);
+  if (it == cache.end()) {
+    auto loaded = read_mesh_file(*dir / "tosca_r5k" / file);
+    if (!loaded) throw std::runtime_error(loaded.error().message);
+    it = cache.emplace(file, std::move(loaded->mesh)).first;
+  }
+  run(state, it->second, threads);
+}
+
+BENCHMARK(BM_describe_creature_1thread)->Arg(5000)->Arg(20000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_describe_creature_2threads)->Arg(5000)->Arg(20000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_describe_creature_plain_lsd)->Arg(5000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_describe_tosca, cat0_1thread, "cat0.off", 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_describe_tosca, david0_1thread, "david0.off", 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_describe_tosca, david0_2threads, "david0.off", 2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
