@@ -590,25 +590,26 @@ Expected<PolygonSoup> ply_soup(std::string_view bytes, const ReadOptions& option
       for (std::size_t k = 0; k < element.properties.size(); ++k) {
         const PlyProperty& p = element.properties[k];
         if (p.is_list) {
-          const std::string where = values.where();
           auto count = values.next(p.count_type);
           if (!count) return std::unexpected(count.error());
           const std::uint64_t item_bytes = header->encoding == PlyEncoding::ascii ? 2 : ply_size(p.type);
           if (*count < 0 || *count != std::floor(*count) ||
               *count > static_cast<double>(values.remaining() / item_bytes + 1))
-            return make_error(ErrorCode::parse_error, where + "list length " + std::to_string(static_cast<long long>(*count)) +
+            return make_error(ErrorCode::parse_error, values.where() + element.name + " " + std::to_string(i) +
+                                                          ": list length " + std::to_string(*count) +
                                                           " is negative or longer than the remaining data");
           const bool keep = is_face && static_cast<int>(k) == indices;
           const auto n = static_cast<std::size_t>(*count);
           if (keep) polygon.reserve(n);
           for (std::size_t j = 0; j < n; ++j) {
-            const std::string item_where = keep ? values.where() : std::string();
             auto item = values.next(p.type);
             if (!item) return std::unexpected(item.error());
             if (!keep) continue;
             // Indices are range-checked once every vertex is known.
             if (*item != std::floor(*item) || *item < 0 || *item > 4294967295.0)
-              return make_error(ErrorCode::index_out_of_range, item_where + "vertex index " + std::to_string(*item) + " is not a valid index");
+              return make_error(ErrorCode::index_out_of_range, values.where() + "face " + std::to_string(i) +
+                                                                   ": vertex index " + std::to_string(*item) +
+                                                                   " is not a valid index");
             polygon.push_back(static_cast<std::size_t>(*item));
           }
         } else {
@@ -815,17 +816,14 @@ bool starts_with_word(std::string_view text, std::string_view word) {
   return text.starts_with(word) && (text.size() == word.size() || is_space(text[word.size()]) || text[word.size()] == '\n');
 }
 
-bool looks_like_obj(std::string_view bytes) {
-  constexpr std::size_t max_lines = 200;
-  Lines lines(bytes.substr(0, std::min<std::size_t>(bytes.size(), 1 << 16)), 0, '#');
+/// OBJ has no magic: the first statement (after comments) must be an OBJ one.
+bool looks_like_obj(std::string_view text) {
+  Lines lines(text.substr(0, std::min<std::size_t>(text.size(), 1 << 16)), 0, '#');
   std::string_view line;
-  for (std::size_t n = 0; n < max_lines && lines.next(line); ++n) {
-    const std::string_view keyword = Tokens(line).next();
-    if (keyword == "v" || keyword == "f" || keyword == "vt" || keyword == "vn" || keyword == "vp" || keyword == "o" ||
-        keyword == "g" || keyword == "s" || keyword == "l" || keyword == "p" || keyword == "mtllib" || keyword == "usemtl")
-      return true;
-    return false;
-  }
+  if (!lines.next(line)) return false;
+  const std::string_view keyword = Tokens(line).next();
+  for (const std::string_view k : {"v", "f", "vt", "vn", "vp", "o", "g", "s", "l", "p", "mtllib", "usemtl"})
+    if (keyword == k) return true;
   return false;
 }
 

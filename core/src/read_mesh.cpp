@@ -18,6 +18,7 @@
 #include <CGAL/exceptions.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <numeric>
@@ -90,6 +91,87 @@ std::size_t merge_seam_duplicates(Points& points, Polygons& polygons) {
   for (auto& polygon : polygons)
     for (std::size_t& v : polygon) v = target[v];
   return merged;
+}
+
+/// Drops triangles that repeat another's corners, in either orientation;
+/// returns how many. (CGAL's merge_duplicate_polygons_in_polygon_soup does the
+/// same for any polygon, with tree sets: several times slower.)
+std::size_t drop_duplicate_triangles(Polygons& triangles) {
+  std::vector<std::pair<std::array<std::size_t, 3>, std::size_t>> keys(triangles.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    std::array<std::size_t, 3> key{triangles[f][0], triangles[f][1], triangles[f][2]};
+    std::sort(key.begin(), key.end());
+    keys[f] = {key, f};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<bool> duplicate(triangles.size(), false);
+  std::size_t count = 0;
+  for (std::size_t k = 1; k < keys.size(); ++k)
+    if (keys[k].first == keys[k - 1].first) {
+      duplicate[keys[k].second] = true;
+      ++count;
+    }
+  if (count == 0) return 0;
+  std::size_t f = 0;
+  std::erase_if(triangles, [&](const auto&) { return duplicate[f++]; });
+  return count;
+}
+
+/// True when the triangles already form a consistently oriented manifold
+/// (each directed edge once, the faces around each vertex one fan), so that
+/// CGAL's orient_polygon_soup can be skipped. O(F log F), no tree sets.
+bool is_oriented_manifold(std::size_t point_count, const Polygons& triangles) {
+  std::vector<std::uint64_t> directed;
+  directed.reserve(triangles.size() * 3);
+  for (const auto& t : triangles)
+    for (std::size_t k = 0; k < 3; ++k) directed.push_back(std::uint64_t{t[k]} * point_count + t[(k + 1) % 3]);
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
+
+  // Corners grouped by vertex: (next corner, previous corner) of each triangle.
+  std::vector<std::size_t> start(point_count + 1, 0);
+  for (const auto& t : triangles)
+    for (const std::size_t v : t) ++start[v + 1];
+  for (std::size_t v = 0; v < point_count; ++v) start[v + 1] += start[v];
+  std::vector<std::pair<std::size_t, std::size_t>> corners(start.back());
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (const auto& t : triangles)
+    for (std::size_t k = 0; k < 3; ++k) corners[fill[t[k]]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
+
+  for (std::size_t v = 0; v < point_count; ++v) {
+    const auto first = corners.begin() + static_cast<std::ptrdiff_t>(start[v]);
+    const auto last = corners.begin() + static_cast<std::ptrdiff_t>(start[v + 1]);
+    const auto degree = static_cast<std::size_t>(last - first);
+    if (degree == 0) continue;
+    std::sort(first, last);  // by the outgoing neighbour, unique per vertex
+    // The corner after (out, in) around v is the one whose out is `in`.
+    const auto after = [&](std::size_t in) {
+      const auto it = std::lower_bound(first, last, std::pair<std::size_t, std::size_t>{in, 0});
+      return (it != last && it->first == in) ? it : last;
+    };
+    // A fan that ends at a boundary starts at the corner no other corner leads to.
+    auto walk_start = first;
+    std::size_t fan_starts = 0;
+    std::vector<bool> reached(degree, false);
+    for (auto c = first; c != last; ++c) {
+      const auto next = after(c->second);
+      if (next != last) reached[static_cast<std::size_t>(next - first)] = true;
+    }
+    for (std::size_t i = 0; i < degree; ++i)
+      if (!reached[i]) {
+        ++fan_starts;
+        walk_start = first + static_cast<std::ptrdiff_t>(i);
+      }
+    if (fan_starts > 1) return false;
+    std::size_t visited = 0;
+    for (auto c = walk_start; c != last && visited <= degree;) {
+      ++visited;
+      c = after(c->second);
+      if (c == walk_start) break;
+    }
+    if (visited != degree) return false;
+  }
+  return true;
 }
 
 /// Splits polygons into triangles: quads along their shorter diagonal, larger
@@ -243,9 +325,17 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   report.degenerate_faces_removed = soup.short_polygons_dropped;
   report.warnings = std::move(soup.warnings);
 
+  // Squared lengths and cross products of larger coordinates overflow to
+  // infinity, and no scanned or modelled object needs them.
+  constexpr double max_coordinate = 1e100;
   Points points;
   points.reserve(soup.points.size());
-  for (const auto& p : soup.points) points.emplace_back(p[0], p[1], p[2]);
+  for (const auto& p : soup.points) {
+    if (std::abs(p[0]) > max_coordinate || std::abs(p[1]) > max_coordinate || std::abs(p[2]) > max_coordinate)
+      return make_error(ErrorCode::non_finite_coordinates,
+                        "vertex " + std::to_string(points.size()) + " has a coordinate beyond 1e100");
+    points.emplace_back(p[0], p[1], p[2]);
+  }
   soup.points = {};
   Polygons polygons = std::move(soup.polygons);
   if (polygons.empty())
@@ -253,7 +343,6 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
 
   report.duplicate_vertices_merged = merge_seam_duplicates(points, polygons);
   report.degenerate_faces_removed += drop_collapsed_polygons(polygons);
-  report.duplicate_faces_removed = PMP::merge_duplicate_polygons_in_polygon_soup(points, polygons);
 
   std::uint64_t triangles = 0;
   for (const auto& polygon : polygons) triangles += polygon.size() - 2;
@@ -268,7 +357,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   if (polygons.empty()) return make_error(ErrorCode::zero_area, "every face has zero area");
   // Not PMP::repair_polygon_soup: it merges every duplicate point, which glues
   // touching sheets together (see merge_seam_duplicates).
-  report.duplicate_faces_removed += PMP::merge_duplicate_polygons_in_polygon_soup(points, polygons);
+  report.duplicate_faces_removed = drop_duplicate_triangles(polygons);
   drop_unused_points(points, polygons);
   {
     // Input vertices that no face uses any more (as opposed to merged duplicates).
@@ -276,15 +365,21 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     report.isolated_vertices_removed = report.input_vertices > kept ? report.input_vertices - kept : 0;
   }
 
-  const Points points_before = points;
-  const Polygons polygons_before = polygons;
-  PMP::orient_polygon_soup(points, polygons);
-  report.non_manifold_vertices_split = points.size() - points_before.size();
-  if (polygons.size() == polygons_before.size()) {
-    for (std::size_t f = 0; f < polygons.size() && !report.reoriented; ++f)
-      report.reoriented = !same_orientation(points_before, polygons_before[f], points, polygons[f]);
-  } else {
-    report.reoriented = true;
+  // Most files are already consistently oriented manifolds; orienting is the
+  // costliest step, so it runs only when the soup is not one.
+  if (!is_oriented_manifold(points.size(), polygons)) {
+    const Points points_before = points;
+    const Polygons polygons_before = polygons;
+    PMP::orient_polygon_soup(points, polygons);
+    report.non_manifold_vertices_split = points.size() - points_before.size();
+    if (polygons.size() == polygons_before.size()) {
+      for (std::size_t f = 0; f < polygons.size() && !report.reoriented; ++f)
+        report.reoriented = !same_orientation(points_before, polygons_before[f], points, polygons[f]);
+    } else {
+      report.reoriented = true;
+    }
+    if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+      return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
   }
 
   auto [component, component_count] = triangle_components(points.size(), polygons);
@@ -305,8 +400,6 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     drop_unused_points(points, polygons);
   }
 
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
-    return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
   PMP::polygon_soup_to_polygon_mesh(points, polygons, loaded.mesh);
   Mesh& mesh = loaded.mesh;
   report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);

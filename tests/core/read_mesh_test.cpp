@@ -206,6 +206,7 @@ TEST_CASE("refusals carry the right code and say where", "[core][read_mesh]") {
   check_refusal(read("OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "line 4");
   check_refusal(read("OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "line 4");
   check_refusal(read("OFF\n3 1 0\n0 0 0\n1 0 1e999\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates);
+  check_refusal(read("OFF\n3 1 0\n0 0 0\n1 0 1e200\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "1e100");
   check_refusal(read("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), ErrorCode::index_out_of_range, "line 6");
   check_refusal(read("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), ErrorCode::too_few_faces);
   check_refusal(read("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "end of file");
