@@ -30,6 +30,7 @@ struct EvalArgs {
   fs::path out = "eval-out";
   std::string cache;
   bool no_cache = false;
+  std::string title;
   unsigned jobs = 2;
 };
 
@@ -60,7 +61,9 @@ MethodResult evaluate(const std::string& method, const std::vector<Model>& model
   MethodResult result;
   result.method = method;
   std::vector<RetrievalMetrics> all;
-  std::map<std::string, std::vector<RetrievalMetrics>> by_class;
+  std::map<std::string, std::vector<RetrievalMetrics>> by_class, by_variant;
+  std::map<std::string, std::pair<double, std::size_t>> self;
+  std::pair<double, std::size_t> within{0.0, 0}, between{0.0, 0};
   RankOptions rank_options;
   rank_options.match = match;
   rank_options.k = 0;
@@ -71,16 +74,36 @@ MethodResult evaluate(const std::string& method, const std::vector<Model>& model
     const auto hits = method == "topo" ? rank(signatures[q], signatures, rank_options)
                                        : rank_d2(histograms[q], histograms, rank_options);
     std::size_t n = 0;
-    for (const RankedHit& h : hits)
-      if (h.index != q) relevant[n++] = models[h.index].label == models[q].label;
+    for (const RankedHit& h : hits) {
+      if (h.index == q) continue;
+      const Model& other = models[h.index];
+      relevant[n++] = other.label == models[q].label;
+      if (other.source == models[q].source) {
+        if (models[q].variant == Variant::original) {
+          auto& [sum, count] = self[std::string(to_string(other.variant))];
+          sum += h.score;
+          ++count;
+        }
+      } else {
+        auto& [sum, count] = other.label == models[q].label ? within : between;
+        sum += h.score;
+        ++count;
+      }
+    }
     const RetrievalMetrics m = query_metrics(std::span<const bool>(relevant.get(), n));
     all.push_back(m);
     by_class[models[q].label].push_back(m);
+    by_variant[std::string(to_string(models[q].variant))].push_back(m);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.pair_us = models.empty() ? 0.0 : seconds * 1e6 / (static_cast<double>(models.size()) * static_cast<double>(models.size()));
   result.overall = mean_metrics(all);
   for (const auto& [label, ms] : by_class) result.per_class[label] = mean_metrics(ms);
+  if (by_variant.size() > 1)
+    for (const auto& [variant, ms] : by_variant) result.per_variant[variant] = mean_metrics(ms);
+  for (const auto& [variant, sc] : self) result.self_similarity[variant] = sc.first / static_cast<double>(sc.second);
+  if (within.second) result.within_class_similarity = within.first / static_cast<double>(within.second);
+  if (between.second) result.between_class_similarity = between.first / static_cast<double>(between.second);
   return result;
 }
 
@@ -187,10 +210,21 @@ int run_eval(const EvalArgs& args) {
       c.erase("pr");
       per_class[label] = c;
     }
+    if (!r.per_variant.empty()) {
+      auto& per_variant = m["per_variant"] = nlohmann::json::object();
+      for (const auto& [variant, vm] : r.per_variant) {
+        auto c = api::retrieval_metrics_json(vm);
+        c.erase("pr");
+        per_variant[variant] = c;
+      }
+      m["self_similarity"] = r.self_similarity;
+    }
+    m["within_class_similarity"] = r.within_class_similarity;
+    m["between_class_similarity"] = r.between_class_similarity;
     j["methods"][r.method] = m;
   }
-  const std::string title = args.labels.parent_path().filename().string() + " / " + args.labels.filename().string() +
-                            " (" + std::to_string(kept.size()) + " models, " + args.protocol + " protocol)";
+  const std::string title = (args.title.empty() ? args.labels.stem().string() : args.title) + " (" +
+                            std::to_string(kept.size()) + " models, " + args.protocol + " protocol)";
   if (!write_text(args.out / "metrics.json", j.dump(2) + "\n") || !write_text(args.out / "metrics.csv", metrics_csv(results)) ||
       !write_text(args.out / "pr.svg", pr_svg(results, title))) {
     std::cerr << "topomatch eval: io_error: cannot write to " << args.out.string() << "\n";
@@ -227,6 +261,7 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Folder for metrics.json, metrics.csv and pr.svg")->capture_default_str();
   cmd->add_option("--cache", args->cache, "Extraction cache folder (default $XDG_CACHE_HOME/topomatch/eval)");
+  cmd->add_option("--title", args->title, "Title of pr.svg (default: the labels file's name)");
   cmd->add_flag("--no-cache", args->no_cache, "Extract everything, read and write no cache");
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
   cmd->callback([args] { exit_code() = run_eval(*args); });

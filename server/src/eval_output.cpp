@@ -70,6 +70,10 @@ std::string pr_svg(const std::vector<MethodResult>& results, const std::string& 
     << "<text x=\"" << left + width / 2 << "\" y=\"" << top + height + 40 << "\" text-anchor=\"middle\">Recall</text>\n"
     << "<text x=\"20\" y=\"" << top + height / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 20 "
     << top + height / 2 << ")\">Precision</text>\n";
+  // Legend in the upper right, where precision-recall curves rarely pass, on
+  // a white box so that a curve under it does not hide the text.
+  s << "<rect x=\"" << left + width - 250 << "\" y=\"" << top + 6 << "\" width=\"244\" height=\""
+    << 22.0 * static_cast<double>(results.size()) + 6 << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const char* colour = colours[k % std::size(colours)];
     const RetrievalMetrics& m = results[k].overall;
@@ -80,11 +84,10 @@ std::string pr_svg(const std::vector<MethodResult>& results, const std::string& 
     for (std::size_t i = 0; i < pr_levels; ++i)
       s << "<circle cx=\"" << fixed(x_of(static_cast<double>(i) / (pr_levels - 1)), 1) << "\" cy=\""
         << fixed(y_of(m.precision[i]), 1) << "\" r=\"2.5\" fill=\"" << colour << "\"/>\n";
-    // Legend in the upper right, where precision-recall curves rarely pass.
     const double ly = top + 20 + 22.0 * static_cast<double>(k);
-    s << "<line x1=\"" << left + width - 190 << "\" y1=\"" << ly << "\" x2=\"" << left + width - 160 << "\" y2=\"" << ly
+    s << "<line x1=\"" << left + width - 240 << "\" y1=\"" << ly << "\" x2=\"" << left + width - 210 << "\" y2=\"" << ly
       << "\" stroke=\"" << colour << "\" stroke-width=\"3\"/>\n"
-      << "<text x=\"" << left + width - 152 << "\" y=\"" << ly + 4 << "\">" << xml_escaped(results[k].method)
+      << "<text x=\"" << left + width - 202 << "\" y=\"" << ly + 4 << "\">" << xml_escaped(results[k].method)
       << " (P@R1 " << fixed(m.p_at_r1, 2) << ", mAP " << fixed(m.map, 2) << ")</text>\n";
   }
   s << "</svg>\n";

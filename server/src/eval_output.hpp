@@ -15,6 +15,13 @@ struct MethodResult {
   std::string method;                                ///< "topo", "d2"
   RetrievalMetrics overall;                          ///< mean over every query
   std::map<std::string, RetrievalMetrics> per_class; ///< mean over the queries of each class
+  /// Paper protocol: mean over the queries that are each variant ("original", "keep25", ...).
+  std::map<std::string, RetrievalMetrics> per_variant;
+  /// Paper protocol: the mean similarity of each model to its own variant, by
+  /// variant: how invariant the method is to that change.
+  std::map<std::string, double> self_similarity;
+  double within_class_similarity = 0.0;   ///< mean similarity of two different models of one class
+  double between_class_similarity = 0.0;  ///< mean similarity of two models of different classes
   double pair_us = 0.0;                              ///< mean wall time of one comparison, microseconds
 };
 
