@@ -215,7 +215,9 @@ TEST_CASE("replace_descriptors swaps every descriptor of a model", "[storage][st
   REQUIRE(store.replace_descriptors(id, newer, std::nullopt));
   CHECK(store.descriptor(id)->points.size() == 3);
   CHECK_FALSE(store.d2(id).value().has_value());
-  for (const auto& info : store.descriptors(id).value()) CHECK(info.format_version == 2);
+  const auto infos = store.descriptors(id).value();
+  CHECK(infos.size() == 1);
+  for (const auto& info : infos) CHECK(info.format_version == 2);
   CHECK(store.replace_descriptors(id + 100, newer, std::nullopt).error().code == ErrorCode::not_found);
 }
 

@@ -1,0 +1,66 @@
+#include "cli_run.hpp"
+#include "ingest_fixtures.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using namespace topomatch::testing;
+
+namespace {
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST_CASE("models lists, filters and pages; remove deletes by id", "[server][models]") {
+  TempDir dir;
+  generated_meshes(dir / "meshes", 4);
+  write_file(dir / "labels.csv", "file,class\nmeshes/shape_0.off,egg\nmeshes/shape_2.off,egg\n");
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " --labels " + quoted(dir / "labels.csv") + " " +
+                                 quoted(dir / "meshes"))
+              .exit_code == 0);
+
+  auto all = run_topomatch(dir, "models --db " + quoted(db) + " --json");
+  INFO(all.err);
+  REQUIRE(all.exit_code == 0);
+  const auto j = nlohmann::json::parse(all.out);
+  CHECK(j["total"] == 4);
+  REQUIRE(j["models"].size() == 4);
+  // Ids follow commit order, which parallel extraction makes arbitrary.
+  for (const auto& m : j["models"]) {
+    const std::string name = m["name"];
+    if (name == "shape_0.off" || name == "shape_2.off") CHECK(m["label"] == "egg");
+    else CHECK(m["label"].is_null());
+    CHECK(m["sha256"].get<std::string>().size() == 64);
+    CHECK(m["has_mesh"] == true);
+  }
+  CHECK(j["models"][0]["id"] < j["models"][1]["id"]);
+
+  auto eggs = nlohmann::json::parse(run_topomatch(dir, "models --db " + quoted(db) + " --json --label egg").out);
+  CHECK(eggs["total"] == 2);
+  CHECK(eggs["models"].size() == 2);
+  auto page = nlohmann::json::parse(run_topomatch(dir, "models --db " + quoted(db) + " --json --offset 1 --limit 2").out);
+  REQUIRE(page["models"].size() == 2);
+  CHECK(page["models"][0]["id"] == j["models"][1]["id"]);
+  CHECK(page["models"][1]["id"] == j["models"][2]["id"]);
+
+  auto table = run_topomatch(dir, "models --db " + quoted(db));
+  REQUIRE(table.exit_code == 0);
+  CHECK(table.out.find("shape_3.off") != std::string::npos);
+  CHECK(table.err.find("4 of 4 models") != std::string::npos);
+
+  const int id = j["models"][1]["id"];
+  auto removed = run_topomatch(dir, "remove --db " + quoted(db) + " " + std::to_string(id));
+  INFO(removed.err);
+  CHECK(removed.exit_code == 0);
+  CHECK(removed.out == "removed\t" + std::to_string(id) + "\n");
+  auto after = nlohmann::json::parse(run_topomatch(dir, "models --db " + quoted(db) + " --json").out);
+  CHECK(after["total"] == 3);
+
+  auto again = run_topomatch(dir, "remove --db " + quoted(db) + " " + std::to_string(id));
+  CHECK(again.exit_code == 1);
+  CHECK(again.err.find("not_found") != std::string::npos);
+
+  auto no_db = run_topomatch(dir, "models --db " + quoted(dir / "missing.db"));
+  CHECK(no_db.exit_code == 1);
+  CHECK_FALSE(std::filesystem::exists(dir / "missing.db"));  // listing never creates a database
+}

@@ -1,0 +1,59 @@
+#include "cli_run.hpp"
+#include "ingest_fixtures.hpp"
+#include "topomatch/storage/store.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace topomatch::testing;
+namespace st = topomatch::storage;
+
+namespace {
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST_CASE("reindex rebuilds descriptors from stored mesh bytes when options change", "[server][reindex]") {
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 3);
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes")).exit_code == 0);
+  // The meshes are gone: reindex must work from the database alone.
+  std::filesystem::remove_all(dir / "meshes");
+
+  auto same = run_topomatch(dir, "reindex --quiet --db " + quoted(db));
+  INFO(same.err);
+  CHECK(same.exit_code == 0);
+  CHECK(ingest_lines(same.out, "skipped").size() == 3);
+  CHECK(same.err.find("0 rebuilt, 3 skipped, 0 failed") != std::string::npos);
+
+  auto bands = run_topomatch(dir, "reindex --quiet --db " + quoted(db) + " --bands 8");
+  INFO(bands.err);
+  CHECK(bands.exit_code == 0);
+  CHECK(ingest_lines(bands.out, "rebuilt").size() == 3);
+  {
+    auto store = st::Store::open(db);
+    REQUIRE(store);
+    const auto ids = store->ids().value();
+    REQUIRE(ids.size() == 3);
+    for (st::ModelId id : ids) {
+      auto d = store->descriptor(id);
+      INFO((d ? std::string() : d.error().message));
+      REQUIRE(d);
+      CHECK(d->options.bands == 8);
+      for (const auto& p : d->points) CHECK(p.curvature.size() == 8);
+    }
+  }
+  auto forced = run_topomatch(dir, "reindex --quiet --force --bands 8 --db " + quoted(db));
+  CHECK(ingest_lines(forced.out, "rebuilt").size() == 3);
+}
+
+TEST_CASE("reindex skips models stored without mesh bytes", "[server][reindex]") {
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 1);
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --no-keep-mesh --db " + quoted(db) + " " + quoted(files[0])).exit_code == 0);
+  auto run = run_topomatch(dir, "reindex --quiet --force --db " + quoted(db));
+  CHECK(run.exit_code == 0);
+  const auto skipped = ingest_lines(run.out, "skipped");
+  REQUIRE(skipped.size() == 1);
+  CHECK(skipped[0][2].find("no stored mesh bytes") != std::string::npos);
+}
