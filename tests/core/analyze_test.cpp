@@ -1,0 +1,69 @@
+#include "topomatch/analyze.hpp"
+#include "topomatch/shapes.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "test_support.hpp"
+
+#include <numeric>
+
+using namespace topomatch;
+
+TEST_CASE("analyze_file reads, describes and samples D2 in one call", "[core][analyze]") {
+  topomatch::testing::TempDir dir;
+  ShapeOptions shape;
+  shape.kind = ShapeKind::creature;
+  shape.target_vertices = 900;
+  REQUIRE(write_generated_shape(shape, dir / "c.off"));
+
+  const auto a = analyze_file(dir / "c.off");
+  REQUIRE(a);
+  REQUIRE(a->report.vertices > 700);
+  REQUIRE(a->topo.mesh.vertices == a->report.vertices);
+  REQUIRE(a->topo.count(PointKind::maximum) >= 2);
+  REQUIRE(a->d2);
+  REQUIRE(a->d2->histogram.size() == 64);
+  REQUIRE(std::accumulate(a->d2->histogram.begin(), a->d2->histogram.end(), 0.0) == Approx(1.0).epsilon(1e-4));
+  REQUIRE(a->read_ms > 0.0);
+  REQUIRE(a->total_ms >= a->read_ms + a->describe_ms);
+
+  // The bytes path gives the same descriptor as the file path.
+  const std::string bytes = topomatch::testing::read_file(dir / "c.off");
+  AnalyzeOptions no_d2;
+  no_d2.with_d2 = false;
+  const auto b = analyze(std::as_bytes(std::span(bytes.data(), bytes.size())), MeshFormat::off, no_d2);
+  REQUIRE(b);
+  REQUIRE_FALSE(b->d2);
+  REQUIRE(b->d2_ms == 0.0);
+  REQUIRE(b->topo.points.size() == a->topo.points.size());
+  for (std::size_t i = 0; i < a->topo.points.size(); ++i) REQUIRE(b->topo.points[i].g_norm == a->topo.points[i].g_norm);
+}
+
+TEST_CASE("analyze applies the protocol's variants and refuses bad ones", "[core][analyze]") {
+  topomatch::testing::TempDir dir;
+  ShapeOptions shape;
+  shape.kind = ShapeKind::ellipsoid;
+  shape.target_vertices = 800;
+  REQUIRE(write_generated_shape(shape, dir / "e.off"));
+  const auto plain = analyze_file(dir / "e.off");
+  REQUIRE(plain);
+
+  AnalyzeOptions half;
+  half.keep_fraction = 0.5;
+  const auto fewer = analyze_file(dir / "e.off", half);
+  REQUIRE(fewer);
+  // The report stays the file's; the descriptor's mesh is the one described.
+  REQUIRE(fewer->report.vertices == plain->report.vertices);
+
+  AnalyzeOptions stretched;
+  stretched.transform = std::array<double, 9>{2, 0, 0, 0, 1, 0, 0, 0, 1};
+  const auto s = analyze_file(dir / "e.off", stretched);
+  REQUIRE(s);
+  REQUIRE(s->topo.diameter > plain->topo.diameter * 1.2);
+
+  AnalyzeOptions bad;
+  bad.keep_fraction = 0.0;
+  REQUIRE(analyze_file(dir / "e.off", bad).error().code == ErrorCode::bad_parameter);
+  REQUIRE(analyze(std::span<const std::byte>{}, std::nullopt).error().code == ErrorCode::empty_input);
+  REQUIRE(analyze_file(dir / "missing.off").error().code == ErrorCode::io_error);
+}
