@@ -8,6 +8,7 @@
 #include "topomatch/api/json_match.hpp"
 #include "topomatch/rank.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -31,6 +32,7 @@ struct EvalArgs {
   std::string cache;
   bool no_cache = false;
   std::string title;
+  std::vector<std::string> variants;  ///< paper protocol: the variants used; empty = all seven
   unsigned jobs = 2;
 };
 
@@ -131,11 +133,25 @@ int run_eval(const EvalArgs& args) {
   }
 
   const bool paper = args.protocol == "paper";
+  for (const auto& name : args.variants) {
+    bool known = false;
+    for (const Variant v : all_variants) known = known || (v != Variant::original && name == to_string(v));
+    if (!known) {
+      std::cerr << "topomatch eval: bad_parameter: unknown variant '" << name
+                << "' (rotate_xy, rotate_yz, scale_xy, scale_yz, keep75, keep50, keep25)\n";
+      return 1;
+    }
+  }
+  auto wanted = [&](Variant v) {
+    if (v == Variant::original) return true;
+    if (!paper) return false;
+    return args.variants.empty() || std::find(args.variants.begin(), args.variants.end(), to_string(v)) != args.variants.end();
+  };
   std::vector<ExtractJob> jobs;
   std::vector<Model> models;
   for (std::size_t r = 0; r < rows->size(); ++r) {
     for (const Variant v : all_variants) {
-      if (!paper && v != Variant::original) break;
+      if (!wanted(v)) continue;
       jobs.push_back(ExtractJob{(*rows)[r].file, v});
       models.push_back(Model{r, v, (*rows)[r].label, nullptr});
     }
@@ -253,6 +269,8 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--protocol", args->protocol, "plain: the files; paper: each file plus its 7 variants (section 5)")
       ->check(CLI::IsMember({"plain", "paper"}))
       ->capture_default_str();
+  cmd->add_option("--variants", args->variants, "Paper protocol: only these variants (comma-separated; default all)")
+      ->delimiter(',');
   cmd->add_option("--wt", args->match.wt, "W_t: weight of G_norm against curvature in Sim_tp")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
