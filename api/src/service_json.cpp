@@ -1,5 +1,6 @@
 #include "service_json.hpp"
 
+#include "topomatch/api/json_descriptor.hpp"
 #include "topomatch/api/json_match.hpp"
 #include "topomatch/api/json_mesh_report.hpp"
 
@@ -14,13 +15,6 @@ json position_json(const std::array<double, 3>& p) { return json::array({p[0], p
 
 json report_json(const MeshReport& report) { return json(report); }
 
-json point_json(const TopoPoint& point) {
-  return json{{"kind", std::string(to_string(point.kind))},
-              {"vertex", point.vertex},
-              {"position", position_json(point.position)},
-              {"g_norm", point.g_norm},
-              {"curvature", point.curvature}};
-}
 }  // namespace
 
 json summary_json(const storage::ModelSummary& summary) {
@@ -65,7 +59,7 @@ json query_summary_json(const Analysis& analysis) {
 
 json points_json(const Descriptor& descriptor) {
   json points = json::array();
-  for (const auto& point : descriptor.points) points.push_back(point_json(point));
+  for (const auto& point : descriptor.points) points.push_back(json(point));
   return points;
 }
 
@@ -80,14 +74,10 @@ json pairs_json(const ModelMatch& match, const Descriptor* query, const Descript
 }
 
 json analysis_json(const Analysis& analysis) {
+  json descriptor = analysis.topo;
+  descriptor.erase("mesh");  // answered once, at the top level, as in a search's query
   json body{{"mesh", report_json(analysis.report)},
-            {"descriptor",
-             {{"format_version", analysis.topo.format_version},
-              {"bands", analysis.topo.options.bands},
-              {"diameter", analysis.topo.diameter},
-              {"maxima", analysis.topo.count(PointKind::maximum)},
-              {"saddles", analysis.topo.count(PointKind::saddle)},
-              {"points", points_json(analysis.topo)}}},
+            {"descriptor", std::move(descriptor)},
             {"read_ms", analysis.read_ms},
             {"extraction_ms", analysis.total_ms}};
   body["d2"] = analysis.d2 ? json(analysis.d2->histogram) : json(nullptr);
