@@ -138,6 +138,7 @@ bool is_oriented_manifold(std::size_t point_count, const Polygons& triangles) {
   for (const auto& t : triangles)
     for (std::size_t k = 0; k < 3; ++k) corners[fill[t[k]]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
 
+  std::vector<bool> reached;
   for (std::size_t v = 0; v < point_count; ++v) {
     const auto first = corners.begin() + static_cast<std::ptrdiff_t>(start[v]);
     const auto last = corners.begin() + static_cast<std::ptrdiff_t>(start[v + 1]);
@@ -152,7 +153,7 @@ bool is_oriented_manifold(std::size_t point_count, const Polygons& triangles) {
     // A fan that ends at a boundary starts at the corner no other corner leads to.
     auto walk_start = first;
     std::size_t fan_starts = 0;
-    std::vector<bool> reached(degree, false);
+    reached.assign(degree, false);
     for (auto c = first; c != last; ++c) {
       const auto next = after(c->second);
       if (next != last) reached[static_cast<std::size_t>(next - first)] = true;
@@ -367,7 +368,8 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
 
   // Most files are already consistently oriented manifolds; orienting is the
   // costliest step, so it runs only when the soup is not one.
-  if (!is_oriented_manifold(points.size(), polygons)) {
+  const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
+  if (!oriented_manifold) {
     const Points points_before = points;
     const Polygons polygons_before = polygons;
     PMP::orient_polygon_soup(points, polygons);
@@ -402,7 +404,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
 
   PMP::polygon_soup_to_polygon_mesh(points, polygons, loaded.mesh);
   Mesh& mesh = loaded.mesh;
-  report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
+  if (!oriented_manifold) report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
   if (CGAL::is_closed(mesh) && !PMP::is_outward_oriented(mesh)) {
     PMP::reverse_face_orientations(mesh);
     report.reoriented = true;
