@@ -155,10 +155,19 @@ struct Store::Impl {
   }
 
   Expected<void> write_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2) {
-    if (auto ok = write_descriptor(id, "topo", topo.format_version, encode_descriptor(topo)); !ok) return ok;
+    // Refuse at write what could not be read back (a NaN from extraction, a
+    // point with the wrong band count), instead of storing a corrupt record.
+    const std::string topo_blob = encode_descriptor(topo);
+    if (auto back = decode_descriptor(topo_blob); !back) {
+      return make_error(ErrorCode::descriptor_failed, "topo descriptor is invalid: " + back.error().message);
+    }
+    if (auto ok = write_descriptor(id, "topo", topo.format_version, topo_blob); !ok) return ok;
     std::optional<std::string> d2_blob;
     if (d2) {
       d2_blob = encode_d2(*d2);
+      if (auto back = decode_d2(*d2_blob); !back) {
+        return make_error(ErrorCode::descriptor_failed, "d2 descriptor is invalid: " + back.error().message);
+      }
       if (auto ok = write_descriptor(id, "d2", d2->format_version, *d2_blob); !ok) return ok;
     }
     return write_ranking(id, topo.format_version, encode_signature(signature(topo)), d2_blob);

@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <limits>
 #include <set>
 #include <thread>
 
@@ -174,6 +175,19 @@ TEST_CASE("remove deletes the model and cascades to descriptors and mesh", "[sto
     sqlite3_finalize(st);
   }
   sqlite3_close(db);
+}
+
+TEST_CASE("a descriptor that would not read back is refused at put", "[storage][store]") {
+  Store store = open_or_fail(":memory:");
+  NewModel m = synthetic_model(20);
+  m.topo.points[1].g_norm = std::numeric_limits<double>::quiet_NaN();
+  auto put = store.put(m);
+  REQUIRE(!put);
+  CHECK(put.error().code == ErrorCode::descriptor_failed);
+  CHECK(store.count().value() == 0);  // the transaction rolled back
+  m = synthetic_model(21);
+  m.topo.points[0].curvature.pop_back();
+  CHECK(store.put(m).error().code == ErrorCode::descriptor_failed);
 }
 
 TEST_CASE("ids are not reused after remove", "[storage][store]") {

@@ -149,7 +149,9 @@ public:
   /// with the same sha256 exists, returns its id with existed = true and changes
   /// nothing (name, label and metadata of the first upload are kept).
   /// Precondition: model.sha256 is the hex SHA-256 of model.mesh_bytes (asserted
-  /// in debug builds).
+  /// in debug builds). Errors: descriptor_failed (a descriptor that would not
+  /// read back: non-finite numbers, curvature sizes differing from bands),
+  /// database_error.
   Expected<PutResult> put(const NewModel& model);
 
   /// Errors: not_found, corrupt_record (the stored mesh report fails validation).
@@ -172,7 +174,7 @@ public:
   Expected<std::vector<DescriptorInfo>> descriptors(ModelId id);
 
   /// Replaces every descriptor of the model in one transaction (reindex).
-  /// Errors: not_found.
+  /// Errors: not_found, descriptor_failed (as put).
   Expected<void> replace_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2);
 
   /// Every model id, ascending.
