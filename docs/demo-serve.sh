@@ -53,7 +53,7 @@ token=$(cat "$token_file")
 base="http://127.0.0.1:$port/api/v1"
 cat <<EOT
 
-topomatch demo: $("$bin" models --db "$db" --count 2>/dev/null || echo "?") models in $db
+topomatch demo: $("$bin" models --db "$db" --json | jq .total) models in $db
 admin token: $token   (in $token_file)
 
 Try, in another terminal:
