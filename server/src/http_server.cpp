@@ -126,6 +126,7 @@ private:
     const auto& header = parser_->get();
     method_ = std::string(header.method_string());
     target_ = std::string(header.target());
+    endpoint_ = api::classify(method_, target_).endpoint;  // so refusals below are counted per route
     auto field_count = static_cast<std::size_t>(std::distance(header.begin(), header.end()));
     if (field_count > config_.max_header_count) {
       disarm();
@@ -164,7 +165,6 @@ private:
     request.body = std::move(message.body());
 
     auto kind = api::classify(request.method, request.target);
-    endpoint_ = kind.endpoint;
     phase_ = Phase::running;
     if (!kind.heavy) return send(server_.service_.handle_request(request), false);
 
