@@ -212,6 +212,7 @@ void add_ingest_command(CLI::App& app) {
   cmd->add_option("--labels", args->labels,
                   "CSV with a header row naming a `file` column (relative to the CSV's folder) and a class "
                   "column; may be given several times")
+      ->allow_extra_args(false)
       ->check(CLI::ExistingFile);
   cmd->add_option("--label-column", args->label_column, "The class column of --labels")->capture_default_str();
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")
