@@ -1,5 +1,6 @@
 // `topomatch eval`: retrieval quality of the methods on a labelled collection
 // (issue 4; the paper's section 5 protocol with --protocol paper).
+#include "cli_common.hpp"
 #include "commands.hpp"
 #include "eval_extract.hpp"
 #include "eval_labels.hpp"
@@ -32,6 +33,7 @@ struct EvalArgs {
   std::string cache;
   bool no_cache = false;
   std::string title;
+  ReadOptions read;
   std::vector<std::string> variants;  ///< paper protocol: the variants used; empty = all seven
   unsigned jobs = 2;
 };
@@ -159,6 +161,7 @@ int run_eval(const EvalArgs& args) {
 
   ExtractOptions extract;
   extract.jobs = std::max(1u, args.jobs);
+  extract.analyze.read = args.read;
   if (!args.no_cache) extract.cache_dir = args.cache.empty() ? default_cache_dir() : fs::path(args.cache);
   extract.progress_label = "extracting";
   const auto extract_start = std::chrono::steady_clock::now();
@@ -282,6 +285,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--title", args->title, "Title of pr.svg (default: the labels file's name)");
   cmd->add_flag("--no-cache", args->no_cache, "Extract everything, read and write no cache");
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
+  add_read_options(*cmd, args->read);
   cmd->callback([args] { exit_code() = run_eval(*args); });
 }
 

@@ -1,5 +1,6 @@
 // `topomatch search`: rank mesh files (or, with --db, a database) by their
 // similarity to a query mesh (issue 4; the database path is issue 5's).
+#include "cli_common.hpp"
 #include "commands.hpp"
 #include "eval_extract.hpp"
 #include "search_db.hpp"
@@ -26,6 +27,7 @@ struct SearchArgs {
   std::string method = "topo";
   bool json = false;
   unsigned jobs = 2;
+  ReadOptions read;
 };
 
 bool is_mesh_file(const fs::path& p) {
@@ -62,13 +64,11 @@ int run_search(const SearchArgs& args) {
   }
   ExtractOptions extract;
   extract.jobs = args.jobs;
+  extract.analyze.read = args.read;
   extract.analyze.with_d2 = args.method == "d2";
   const std::vector<ExtractJob> query_job{ExtractJob{args.query, Variant::original}};
   auto query = extract_all(query_job, extract);
-  if (!query[0]) {
-    std::cerr << "topomatch search: " << refusal_line(args.query, query[0].error()) << "\n";
-    return 1;
-  }
+  if (!query[0]) return refuse(args.query, query[0].error());
   std::vector<ExtractJob> jobs;
   for (const auto& f : *files) jobs.push_back(ExtractJob{f, Variant::original});
   if (jobs.size() > 20) extract.progress_label = "extracting";
@@ -141,6 +141,7 @@ void add_search_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the results as JSON");
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
+  add_read_options(*cmd, args->read);
   cmd->callback([args] {
     if (!args->db.empty()) {
       exit_code() = run_search_db({args->query, args->db, args->k, args->match, args->method, args->json});
