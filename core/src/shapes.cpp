@@ -34,7 +34,9 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -147,6 +149,30 @@ void remesh(Mesh& mesh, const ShapeField& field, double edge_length, unsigned it
   mesh.collect_garbage();
 }
 
+/// Splits the longest edges of `mesh` once each so that it gets `target`
+/// vertices (each split adds one), and moves the new vertices onto the
+/// surface. Only a few percent of the edges are split.
+void topped_up(Mesh& mesh, const ShapeField& field, std::size_t target) {
+  const std::size_t have = mesh.number_of_vertices();
+  if (have >= target) return;
+  std::vector<std::pair<double, Mesh::Edge_index>> by_length;
+  for (const auto e : mesh.edges())
+    by_length.emplace_back(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))), e);
+  const std::size_t count = std::min(target - have, by_length.size() / 4);
+  if (count == 0) return;
+  std::nth_element(by_length.begin(), by_length.begin() + static_cast<std::ptrdiff_t>(count - 1), by_length.end(),
+                   std::greater<>());
+  std::vector<Mesh::Edge_index> longest;
+  for (std::size_t i = 0; i < count; ++i) longest.push_back(by_length[i].second);
+  // Just under the shortest chosen edge, so each chosen edge splits once
+  // (its halves are shorter) and no other edge splits.
+  const double threshold = 0.999 * std::sqrt(by_length[count - 1].first);
+  PMP::split_long_edges(longest, threshold, mesh);
+  const ProjectToField project{&mesh, &field};
+  for (const VertexIndex v : mesh.vertices())
+    if (static_cast<std::size_t>(v.idx()) >= have) mesh.point(v) = project(v);
+}
+
 int euler_genus(const Mesh& mesh) {
   const long long chi = static_cast<long long>(mesh.number_of_vertices()) -
                         static_cast<long long>(mesh.number_of_edges()) +
@@ -215,14 +241,19 @@ Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions&
 
   // Each trial remeshes the mesher's output afresh: remeshing a remeshed
   // mesh again depends on its history (the split and collapse thresholds
-  // leave slack), whereas from the same start the count falls steadily with
-  // the edge length. From a coarse start the remesher settles about 17% above
+  // leave slack). From a coarse start the remesher settles about 17% above
   // the equilateral rule, hence the first factor; further trials take secant
-  // steps in log-log space on the counts measured.
+  // steps in log-log space on the counts measured. From a very coarse start
+  // the count can jump (all edges are split the same number of times), so
+  // when no trial lands within 2% the best one below the target is topped up
+  // by splitting its longest edges.
   const Mesh start = mesh;
   double edge_length = 1.08 * edge_length_for(PMP::area(start), target);
   double slope = -2.0;
   double best_error = std::numeric_limits<double>::infinity();
+  double chosen_length = edge_length;
+  std::optional<Mesh> below;  // the trial with the most vertices under the target
+  double below_length = 0.0;
   double previous_length = 0.0;
   double previous_got = 0.0;
   for (int trial = 0; trial < 4; ++trial) {
@@ -230,8 +261,13 @@ Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions&
     remesh(candidate, spec.field, edge_length, 3);
     const double got = static_cast<double>(candidate.number_of_vertices());
     const double error = std::abs(got - target) / target;
+    if (got < target && (!below || got > static_cast<double>(below->number_of_vertices()))) {
+      below = candidate;
+      below_length = edge_length;
+    }
     if (error < best_error) {
       best_error = error;
+      chosen_length = edge_length;
       mesh = std::move(candidate);
     }
     if (error < 0.02) break;
@@ -243,8 +279,13 @@ Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions&
     previous_got = got;
     edge_length *= std::exp(std::log(target / got) / slope);
   }
+  if (best_error >= 0.02 && below) {
+    mesh = std::move(*below);
+    chosen_length = below_length;
+    topped_up(mesh, spec.field, options.target_vertices);
+  }
   defect = mesh_defect(mesh, spec.genus);
-  if (defect.empty()) defect = missing_tip(mesh, spec, 2.0 * edge_length);
+  if (defect.empty()) defect = missing_tip(mesh, spec, 2.0 * chosen_length);
   if (!defect.empty())
     return make_error(ErrorCode::internal_error, "remeshed " + std::string(to_string(options.kind)) + ": " + defect);
 
