@@ -79,9 +79,10 @@ struct PointSetProblem {
     return trivial() ? trivial_score() : static_cast<double>(std::min(na(), nb())) / static_cast<double>(std::max(na(), nb()));
   }
 
-  /// Fills the Sim_tp matrix and returns an upper bound of Sim_pointset: each
-  /// point is matched at most once, at best to its most similar partner.
-  double fill(std::size_t bands, double wt) {
+  /// Fills the Sim_tp matrix and, with `with_bound`, returns an upper bound of
+  /// Sim_pointset: each point is matched at most once, at best to its most
+  /// similar partner (else 1).
+  double fill(std::size_t bands, double wt, bool with_bound) {
     if (trivial()) return trivial_score();
     const std::size_t n = na(), m = nb(), stride = bands + 1;
     weights.resize(n * m);
@@ -95,6 +96,7 @@ struct PointSetProblem {
       }
       bound_rows += row_best;
     }
+    if (!with_bound) return 1.0;
     // Every weight is >= 0, so the column maxima bound c(M) too; the smaller
     // sum is the tighter bound.
     double bound_cols = 0.0;
@@ -149,10 +151,12 @@ std::optional<ModelMatch> similarity_at_least(const Signature& a, const Signatur
   // Cheapest bound first (point counts), then the matrices' row maxima; the
   // assignment, which dominates the cost, runs only when the model can still
   // reach the floor.
-  if (combined(sd.count_bound(), mx.count_bound()) + bound_slack < floor) return std::nullopt;
-  const double mx_bound = mx.fill(a.bands, options.wt);
-  const double sd_bound = sd.fill(a.bands, options.wt);
-  if (combined(sd_bound, mx_bound) + bound_slack < floor) return std::nullopt;
+  // Every score is >= 0, so a floor <= 0 needs no bound at all.
+  const bool bounded = floor > 0.0;
+  if (bounded && combined(sd.count_bound(), mx.count_bound()) + bound_slack < floor) return std::nullopt;
+  const double mx_bound = mx.fill(a.bands, options.wt, bounded);
+  const double sd_bound = sd.fill(a.bands, options.wt, bounded);
+  if (bounded && combined(sd_bound, mx_bound) + bound_slack < floor) return std::nullopt;
 
   ModelMatch m;
   std::vector<PointMatch>* pairs = with_pairs ? &m.pairs : nullptr;
