@@ -9,7 +9,10 @@
 namespace topomatch {
 
 /// Histogram of distances between area-weighted random surface point pairs,
-/// normalized for scale; deterministic for a given options.seed.
+/// normalized for scale (distances over their mean; bins span [0, 4) means,
+/// longer ones land in the last bin); deterministic for a given options.seed
+/// on every platform. Errors: bad_parameter (options.bins or options.pairs is
+/// 0), descriptor_failed (no triangle of positive area).
 Expected<D2Descriptor> d2_descriptor(const Mesh& mesh, const D2Options& options = {});
 
 }  // namespace topomatch
