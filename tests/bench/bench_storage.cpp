@@ -49,6 +49,13 @@ D2Descriptor random_d2(std::mt19937& rng) {
   return h;
 }
 
+st::StoreOptions read_only() {
+  st::StoreOptions o;
+  o.read_only = true;
+  o.create = false;
+  return o;
+}
+
 void check(int rc, sqlite3* db, const char* what) {
   if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW) {
     throw std::runtime_error(std::string(what) + ": " + sqlite3_errmsg(db));
@@ -60,7 +67,7 @@ void check(int rc, sqlite3* db, const char* what) {
 fs::path synthesized_db(std::size_t count) {
   const fs::path path = fs::temp_directory_path() / ("topomatch_bench_storage_" + std::to_string(count) + ".db");
   if (fs::exists(path)) {
-    auto store = st::Store::open(path, {.keep_mesh = true, .read_only = true, .create = false});
+    auto store = st::Store::open(path, read_only());
     if (store && store->count().value_or(0) == count) return path;
   }
   fs::remove(path);
@@ -128,7 +135,7 @@ void BM_snapshot_load(benchmark::State& state) {
   const fs::path path = synthesized_db(count);
   std::size_t loaded = 0, bytes = 0;
   for (auto _ : state) {
-    auto store = st::Store::open(path, {.keep_mesh = true, .read_only = true, .create = false});
+    auto store = st::Store::open(path, read_only());
     if (!store) {
       state.SkipWithError(store.error().message.c_str());
       return;
@@ -197,9 +204,9 @@ void BM_put(benchmark::State& state) {
       return;
     }
   }
-  state.counters["models_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_put)->Unit(benchmark::kMillisecond)->Iterations(200);
+// Real time is the figure: the fsync of each commit is waiting, not CPU.
+BENCHMARK(BM_put)->Unit(benchmark::kMillisecond)->Iterations(200)->UseRealTime();
 
 }  // namespace
 
