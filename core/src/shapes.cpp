@@ -7,9 +7,10 @@
 // Surface_mesher) on the implicit function at a resolution fine enough for the
 // thinnest tube, so the topology is right; then isotropic remeshing to the edge
 // length that gives the target vertex count, projecting every moved or new
-// vertex back onto the exact implicit surface; one correction pass on the edge
-// length; finally checks that the result is closed, one component, and has the
-// designed genus.
+// vertex back onto the exact implicit surface, with secant trials on the edge
+// length (and edge splits when the count jumps past the target); finally
+// checks that the result is closed, one component, of the designed genus, and
+// has every tip.
 #include "topomatch/shapes.hpp"
 #include "topomatch/write_mesh.hpp"
 
@@ -98,8 +99,8 @@ struct ProjectToField {
   }
 };
 
-/// Vertices per unit area of an equilateral mesh with edge length L: each
-/// vertex takes (sqrt(3)/2) L^2.
+/// Edge length of an equilateral mesh with `vertices` vertices over `area`:
+/// each vertex takes (sqrt(3)/2) L^2.
 double edge_length_for(double area, double vertices) { return std::sqrt(2.0 * area / (std::sqrt(3.0) * vertices)); }
 
 /// The surface mesher's output with a Delaunay-ball radius bound fine enough
