@@ -73,18 +73,18 @@ std::array<double, 3> apply(const Matrix3& m, const std::array<double, 3>& p) {
 }
 
 /// For each point of `a` (positions mapped by `m`), the nearest point of the
-/// same kind in `b`; the largest G_norm difference over those pairs.
-double worst_g_norm_gap(const Descriptor& a, const Descriptor& b, const Matrix3& m) {
-  double worst = 0.0;
+/// same kind in `b`: the G_norm differences of those pairs.
+std::vector<double> g_norm_gaps(const Descriptor& a, const Descriptor& b, const Matrix3& m) {
+  std::vector<double> gaps;
   for (const auto& p : a.points) {
     const auto q = apply(m, p.position);
     const TopoPoint* best = nullptr;
     for (const auto& r : b.points) {
       if (r.kind == p.kind && (!best || distance(r.position, q) < distance(best->position, q))) best = &r;
     }
-    if (best) worst = std::max(worst, std::abs(best->g_norm - p.g_norm));
+    if (best) gaps.push_back(std::abs(best->g_norm - p.g_norm));
   }
-  return worst;
+  return gaps;
 }
 
 }  // namespace
@@ -192,10 +192,10 @@ TEST_CASE("describe: rotation and uniform scaling give the same points", "[core]
 
 TEST_CASE("describe: non-uniform scaling and 50% decimation keep counts and G_norm", "[core][describe]") {
   // Issue 3: point counts within 1 and G_norm of corresponding points within
-  // 0.05 "on most shapes". Measured (docs/method.md): counts on 21/22
-  // variants, the worst G_norm gap of a shape within 0.05 on half of them; the
-  // assertions hold those levels so that a regression shows.
-  int variants = 0, counts_ok = 0, g_ok = 0;
+  // 0.05 "on most shapes". Measured figures are in docs/method.md; the
+  // assertions sit just under them so that a regression shows.
+  int variants = 0, counts_ok = 0;
+  std::vector<double> gaps;
   const auto& set = creature_set();
   for (std::size_t i = 0; i < set.size(); i += 3) {
     const Descriptor d = describe_ok(set[i].mesh);
@@ -209,12 +209,15 @@ TEST_CASE("describe: non-uniform scaling and 50% decimation keep counts and G_no
       ++variants;
       const auto diff = [&](PointKind k) { return std::abs(static_cast<long>(d.count(k)) - static_cast<long>(e.count(k))); };
       counts_ok += diff(PointKind::maximum) <= 1 && diff(PointKind::saddle) <= 1;
-      g_ok += worst_g_norm_gap(d, e, m) <= 0.05;
+      for (double g : g_norm_gaps(d, e, m)) gaps.push_back(g);
     }
   }
-  WARN("invariance: counts within 1 on " << counts_ok << "/" << variants << ", G_norm within 0.05 on " << g_ok << "/" << variants);
-  CHECK(counts_ok >= 0.8 * variants);
-  CHECK(g_ok >= 0.45 * variants);
+  const auto within = std::count_if(gaps.begin(), gaps.end(), [](double g) { return g <= 0.05; });
+  std::sort(gaps.begin(), gaps.end());
+  WARN("invariance: counts within 1 on " << counts_ok << "/" << variants << " variants; G_norm within 0.05 on " << within << "/"
+                                         << gaps.size() << " corresponding points, median gap " << gaps[gaps.size() / 2]);
+  CHECK(counts_ok >= 0.9 * variants);
+  CHECK(within >= 0.65 * static_cast<double>(gaps.size()));
 }
 
 TEST_CASE("describe: the curvature vector survives 50% decimation", "[core][describe]") {
@@ -271,9 +274,7 @@ TEST_CASE("describe: creature tips get maxima and junctions saddles (Table 3)", 
   const auto [checked, plain] = table3(0.25, 0.5);
   WARN(row("paper's method", checked) << "\n" << row("plain LSD", plain));
   CHECK(checked.tips_found >= 0.95 * checked.tips);
-  // Measured 75/93: the saddle of a limb sometimes forms at a neighbouring
-  // limb's base instead (docs/method.md, known weakness).
-  CHECK(checked.junctions_found >= 0.75 * checked.junctions);
+  CHECK(checked.junctions_found >= 0.95 * checked.junctions);
   // The check exists to remove plain LSD's noise.
   CHECK(checked.incorrect + checked.redundant < plain.incorrect + plain.redundant);
   CHECK(checked.missing <= plain.missing + 2);

@@ -6,6 +6,7 @@
 #include "topomatch/geodesic_distance.hpp"
 #include "topomatch/shapes.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,10 +16,10 @@ namespace topomatch::testing {
 /// Which truth features must be found, and how near (docs/method.md):
 /// - every limb tip needs a local maximum point within `tip_tol` x its
 ///   limb length (geodesic);
-/// - every junction needs a saddle within `junction_tolerance` x its limb
-///   length, except the junctions of the limb holding the sweep's source and
-///   of the limb holding the global maximum of f (the target): the waterfront
-///   does not split entering the first limb nor the last;
+/// - every junction needs a saddle within `junction_tol` x its limb
+///   length, except the junction of the limb holding the sweep's source and
+///   the junction the waterfront reaches last (largest distance from the
+///   source): the body above that one grows from its limb, nothing splits;
 /// - a point is redundant when it is near a feature another point already
 ///   captured, incorrect when it is near none.
 struct Table3 {
@@ -74,8 +75,20 @@ inline Table3 score(const Mesh& mesh, const ShapeTruth& truth, const Descriptor&
   for (std::size_t i = 0; i < truth.tips.size(); ++i) {
     features.push_back({PointKind::maximum, tip_dist[i], tip_tol * truth.tips[i].limb_length, true});
   }
-  for (const auto& j : truth.junctions) {
-    const bool exempt = limb_holds(j.limb, source) || limb_holds(j.limb, target);
+  // Exempt: the source limb's junction, and the junction the waterfront
+  // reaches last among the others (largest f): the body region above it grows
+  // from that limb, so nothing splits there.
+  (void)target;
+  const auto f = solver.distances(source);
+  int last = -1;
+  for (std::size_t i = 0; i < truth.junctions.size(); ++i) {
+    const auto& j = truth.junctions[i];
+    if (limb_holds(j.limb, source)) continue;
+    if (last < 0 || f[j.vertex] > f[truth.junctions[static_cast<std::size_t>(last)].vertex]) last = static_cast<int>(i);
+  }
+  for (std::size_t i = 0; i < truth.junctions.size(); ++i) {
+    const auto& j = truth.junctions[i];
+    const bool exempt = limb_holds(j.limb, source) || static_cast<int>(i) == last;
     features.push_back({PointKind::saddle, solver.distances(j.vertex), junction_tol * j.limb_length, !exempt});
   }
   Table3 t;
@@ -84,21 +97,37 @@ inline Table3 score(const Mesh& mesh, const ShapeTruth& truth, const Descriptor&
     if (f.kind == PointKind::maximum) t.tips += 1;
     else t.junctions += f.required;
   }
-  for (const auto& p : d.points) {
-    Feature* near = nullptr;
-    for (auto& f : features) {
-      if (f.kind == p.kind && f.dist[p.vertex] <= f.tolerance && (!near || !near->found)) near = &f;
+  // Greedy matching by distance: each required feature takes its nearest
+  // free point of its kind within tolerance; leftover points are redundant
+  // when near some feature, incorrect otherwise.
+  struct Pair {
+    double dist;
+    std::size_t point, feature;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t pi = 0; pi < d.points.size(); ++pi) {
+    for (std::size_t fi = 0; fi < features.size(); ++fi) {
+      const auto& f = features[fi];
+      const double dist = f.dist[d.points[pi].vertex];
+      if (f.kind == d.points[pi].kind && dist <= f.tolerance) pairs.push_back({dist, pi, fi});
     }
-    if (!near) {
-      ++t.incorrect;
-    } else if (near->found || !near->required) {
-      ++t.redundant;
-    } else {
-      near->found = true;
-      ++t.captured;
-      if (near->kind == PointKind::maximum) ++t.tips_found;
-      else ++t.junctions_found;
-    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
+  std::vector<std::uint8_t> used(d.points.size(), 0), near_any(d.points.size(), 0);
+  for (const auto& pr : pairs) {
+    near_any[pr.point] = 1;
+    auto& f = features[pr.feature];
+    if (used[pr.point] || f.found || !f.required) continue;
+    f.found = true;
+    used[pr.point] = 1;
+    ++t.captured;
+    if (f.kind == PointKind::maximum) ++t.tips_found;
+    else ++t.junctions_found;
+  }
+  for (std::size_t pi = 0; pi < d.points.size(); ++pi) {
+    if (used[pi]) continue;
+    if (near_any[pi]) ++t.redundant;
+    else ++t.incorrect;
   }
   for (const auto& f : features) t.missing += f.required && !f.found;
   return t;
