@@ -203,25 +203,48 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const Signature& query, cons
                                                     const SearchOptions& options) const {
   const auto data = this->data();
   std::vector<SnapshotHit> hits;
+  // rank() requires equal dimensions. A database caught half-way through a
+  // reindex to other bands (or D2 bins) holds both: rank against the rows that
+  // match the query, on a filtered copy, rather than read past a shorter vector.
   if (options.method == Method::d2) {
     if (!query_d2) return make_error(ErrorCode::bad_parameter, "method d2 needs a D2 descriptor of the query");
-    if (!data->d2.empty() && data->d2.front().histogram.size() != query_d2->histogram.size()) {
-      return make_error(ErrorCode::bad_parameter, "query D2 histogram has " +
-                                                      std::to_string(query_d2->histogram.size()) +
-                                                      " bins, the stored ones " +
-                                                      std::to_string(data->d2.front().histogram.size()));
+    const std::size_t bins = query_d2->histogram.size();
+    const bool uniform = std::all_of(data->d2.begin(), data->d2.end(),
+                                     [&](const D2Descriptor& h) { return h.histogram.size() == bins; });
+    if (uniform) {
+      for (const RankedHit& h : rank_d2(*query_d2, data->d2, options.rank)) {
+        hits.push_back(hit_of(*data, data->d2_rows[h.index], h));
+      }
+      return hits;
     }
-    for (const RankedHit& h : rank_d2(*query_d2, data->d2, options.rank)) {
-      hits.push_back(hit_of(*data, data->d2_rows[h.index], h));
+    std::vector<D2Descriptor> same;
+    std::vector<std::uint32_t> rows;
+    for (std::size_t i = 0; i < data->d2.size(); ++i) {
+      if (data->d2[i].histogram.size() != bins) continue;
+      same.push_back(data->d2[i]);
+      rows.push_back(data->d2_rows[i]);
     }
+    for (const RankedHit& h : rank_d2(*query_d2, same, options.rank)) hits.push_back(hit_of(*data, rows[h.index], h));
     return hits;
   }
-  if (!data->signatures.empty() && data->signatures.front().bands != query.bands) {
-    return make_error(ErrorCode::bad_parameter, "query descriptor has " + std::to_string(query.bands) +
-                                                    " bands, the stored ones " +
-                                                    std::to_string(data->signatures.front().bands));
+  const bool uniform = std::all_of(data->signatures.begin(), data->signatures.end(),
+                                   [&](const Signature& s) { return s.bands == query.bands; });
+  if (uniform) {
+    for (const RankedHit& h : rank(query, data->signatures, options.rank)) hits.push_back(hit_of(*data, h.index, h));
+    return hits;
   }
-  for (const RankedHit& h : rank(query, data->signatures, options.rank)) hits.push_back(hit_of(*data, h.index, h));
+  std::vector<Signature> same;
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < data->signatures.size(); ++i) {
+    if (data->signatures[i].bands != query.bands) continue;
+    same.push_back(data->signatures[i]);
+    rows.push_back(i);
+  }
+  if (same.empty()) {
+    return make_error(ErrorCode::bad_parameter, "query descriptor has " + std::to_string(query.bands) +
+                                                    " bands; no stored model has that many");
+  }
+  for (const RankedHit& h : rank(query, same, options.rank)) hits.push_back(hit_of(*data, rows[h.index], h));
   return hits;
 }
 

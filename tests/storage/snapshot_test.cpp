@@ -97,6 +97,20 @@ TEST_CASE("search ranks with core's rank() and maps back to ids", "[storage][sna
   auto wrong_bands = snap.search(signature(synthetic_descriptor(1, 2, 2, 8)), std::nullopt);
   REQUIRE(!wrong_bands);
   CHECK(wrong_bands.error().code == ErrorCode::bad_parameter);
+
+  // Half-way through a reindex to 8 bands: each query ranks against its own kind.
+  snap.insert({30, "eight.off", std::nullopt, signature(synthetic_descriptor(30, 3, 2, 8)), std::nullopt});
+  auto eight = snap.search(signature(synthetic_descriptor(30, 3, 2, 8)), std::nullopt, options(Method::topo, 0));
+  REQUIRE(eight);
+  REQUIRE(eight->size() == 1);
+  CHECK(eight->front().id == 30);
+  auto twenty = snap.search(signature(query.topo), std::nullopt, options(Method::topo, 0));
+  REQUIRE(twenty);
+  CHECK(twenty->size() == 10);
+  auto short_d2 = snap.search(signature(query.topo), topomatch::storage::testing::synthetic_d2(1, 16),
+                              options(Method::d2, 0));
+  REQUIRE(short_d2);
+  CHECK(short_d2->empty());
 }
 
 TEST_CASE("search_similar ranks a stored model against the others", "[storage][snapshot]") {

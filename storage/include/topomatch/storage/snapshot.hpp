@@ -105,8 +105,10 @@ public:
 
   /// The best matches of a query descriptor, best first (rank() / rank_d2()
   /// ties: ascending id). options.method picks which of the two arguments is
-  /// used. Errors: bad_parameter (d2 method without a d2 query, or bands
-  /// differing from the stored signatures').
+  /// used. Only stored models with the query's bands (or D2 bins) are ranked,
+  /// which matters only while a reindex to other options is half done.
+  /// Errors: bad_parameter (d2 method without a d2 query; a non-empty snapshot
+  /// where no model has the query's bands).
   Expected<std::vector<SnapshotHit>> search(const Signature& query, const std::optional<D2Descriptor>& query_d2,
                                             const SearchOptions& options = {}) const;
   /// The best matches of a stored model. Errors: not_found (no such id in the
