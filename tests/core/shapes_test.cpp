@@ -172,7 +172,7 @@ TEST_CASE("creature truth: tips on the surface at limb length from the junction"
   }
 }
 
-TEST_CASE("species set limb lengths; poses keep them", "[core][shapes]") {
+TEST_CASE("species set limb lengths and poses keep them", "[core][shapes]") {
   const GeneratedShape& a = cached_creature(4, 0, 1);
   const GeneratedShape& b = cached_creature(4, 0, 2);
   const GeneratedShape& c = cached_creature(4, 1, 1);
