@@ -405,7 +405,7 @@ ShapeSpec creature_spec(const ShapeOptions& o) {
   double reach = sp.body_half_length + sp.body_radius;
   double finest = sp.body_radius;
   for (const Limb& limb : f.limbs) {
-    reach = std::max(reach, norm(limb.tip));
+    reach = std::max({reach, norm(limb.tip), norm(limb.elbow) + limb.radius});
     finest = std::min(finest, limb.radius);
   }
   spec.bounding_radius = reach + 0.5;
