@@ -301,9 +301,8 @@ std::vector<Limb> creature_limbs(const Capsule& body, const std::vector<LimbShap
   return limbs;
 }
 
-/// Points on the surface near `p` along `direction` from an interior point:
-/// here simply the Newton projection, which converges because the field is
-/// close to a distance function.
+/// Adds the surface point nearest `near` (Newton projection, which converges
+/// because the field is close to a distance function).
 void add_seed(std::vector<Vec3>& seeds, const ShapeField& field, const Vec3& near) {
   seeds.push_back(projected_to_surface(field, near));
 }
