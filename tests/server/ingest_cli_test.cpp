@@ -103,7 +103,7 @@ TEST_CASE("ingest stores files, reports bad ones and skips what is stored", "[se
   CHECK(again.err.find("0 ingested, 2 skipped") != std::string::npos);
 }
 
-TEST_CASE("ingest --no-keep-mesh stores no mesh bytes; missing inputs are refused", "[server][ingest]") {
+TEST_CASE("ingest --no-keep-mesh stores no mesh bytes and missing inputs are refused", "[server][ingest]") {
   TempDir dir;
   auto files = generated_meshes(dir / "meshes", 1);
   const auto db = dir / "models.db";

@@ -10,7 +10,7 @@ namespace {
 std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 }  // namespace
 
-TEST_CASE("models lists, filters and pages; remove deletes by id", "[server][models]") {
+TEST_CASE("models lists, filters and pages and remove deletes by id", "[server][models]") {
   TempDir dir;
   generated_meshes(dir / "meshes", 4);
   write_file(dir / "labels.csv", "file,class\nmeshes/shape_0.off,egg\nmeshes/shape_2.off,egg\n");
