@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -80,13 +81,16 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   std::vector<double> g_of(n_points, 0.0);
   out.points.resize(n_points);
   std::optional<GSumRange> range;
+  std::vector<double> point_distance_sum;  // per vertex: sum of distances to the points
   double search_ms = 0.0;
   const bool exact = options.g_sum == GSumMode::exact;
   const unsigned threads = worker_count(options.threads);
   {
     std::atomic<std::size_t> next{0};
+    std::mutex merge;
     auto work = [&] {
       std::vector<double> scratch(graph.vertex_count());
+      std::vector<double> sum(graph.vertex_count(), 0.0);
       for (std::size_t i; (i = next.fetch_add(1)) < n_points;) {
         const std::uint32_t v = critical[i].vertex;
         std::span<const double> d;
@@ -104,6 +108,13 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
         p.position = graph.positions[v];
         p.curvature = curvature_distribution(d, curvature, options.bands);
         g_of[i] = geodesic_sum(d, graph.areas);
+        for (std::size_t q = 0; q < sum.size(); ++q) sum[q] += d[q];
+      }
+      const std::lock_guard lock(merge);
+      if (point_distance_sum.empty()) {
+        point_distance_sum = std::move(sum);
+      } else {
+        for (std::size_t q = 0; q < sum.size(); ++q) point_distance_sum[q] += sum[q];
       }
     };
     std::vector<std::jthread> pool;
@@ -134,6 +145,18 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
     for (std::size_t i = 0; i < n_points; ++i) {
       if (g_of[i] > range->g_max) range->g_max = g_of[i], range->argmax = critical[i].vertex;
       if (g_of[i] < range->g_min) range->g_min = g_of[i], range->argmin = critical[i].vertex;
+    }
+    // The centre of G can lie off the diameter path (a cat's belly under a
+    // path along its back). The vertex nearest to all topological points on
+    // average is a second guess that costs one more sum.
+    if (!point_distance_sum.empty()) {
+      const auto centre = static_cast<std::uint32_t>(
+          std::min_element(point_distance_sum.begin(), point_distance_sum.end()) - point_distance_sum.begin());
+      const auto tc = Clock::now();
+      const double g = geodesic_sum(solver.distances(centre), graph.areas);
+      ++range->evaluations;
+      if (g < range->g_min) range->g_min = g, range->argmin = centre;
+      search_ms += ms_since(tc);
     }
     out.timings.push_back({"gsum_search", search_ms});
   }
