@@ -224,3 +224,18 @@ TEST_CASE("corrupt blobs are corrupt_record, never a crash", "[storage][blob]") 
     CHECK(refused > 100);
   }
 }
+
+// A tripwire, not a layout rule: the blobs list fields one by one, so a field
+// added to these structs would silently not be stored. When this fails, add
+// the field to storage/src/blob.cpp (and to the round-trip tests above), then
+// update the sizes here.
+TEST_CASE("the blob encoders know every field of the stored structs", "[storage][blob]") {
+  if constexpr (sizeof(void*) == 8) {
+    CHECK(sizeof(MeshReport) == 224);
+    CHECK(sizeof(DescriptorOptions) == 32);
+    CHECK(sizeof(TopoPoint) == 64);
+    CHECK(sizeof(StageTiming) == 40);
+    CHECK(sizeof(D2Descriptor) == 32);
+    CHECK(sizeof(Signature) == 104);
+  }
+}
