@@ -231,6 +231,7 @@ TEST_CASE("corrupt blobs are corrupt_record, never a crash", "[storage][blob]") 
 // update the sizes here.
 TEST_CASE("the blob encoders know every field of the stored structs", "[storage][blob]") {
   if constexpr (sizeof(void*) == 8) {
+    CHECK(sizeof(Descriptor) == 344);
     CHECK(sizeof(MeshReport) == 224);
     CHECK(sizeof(DescriptorOptions) == 32);
     CHECK(sizeof(TopoPoint) == 64);
