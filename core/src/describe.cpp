@@ -35,8 +35,12 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-unsigned worker_count(unsigned requested) {
+/// Below about 20k vertices a distance field takes ~1 ms and a second thread
+/// costs more than it saves (bench_descriptor: 5k vertices 11 ms on one
+/// thread, 20 ms on two), so `0` means one thread there.
+unsigned worker_count(unsigned requested, std::size_t vertices) {
   if (requested > 0) return requested;
+  if (vertices < 20000) return 1;
   return std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
 }
 
@@ -84,7 +88,7 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   std::vector<double> point_distance_sum;  // per vertex: sum of distances to the points
   double search_ms = 0.0;
   const bool exact = options.g_sum == GSumMode::exact;
-  const unsigned threads = worker_count(options.threads);
+  const unsigned threads = worker_count(options.threads, graph.vertex_count());
   {
     std::atomic<std::size_t> next{0};
     std::mutex merge;
