@@ -34,4 +34,21 @@ void add_read_options(CLI::App& command, ReadOptions& options) {
       "refuse meshes with several connected components instead of keeping the largest");
 }
 
+void add_descriptor_options(CLI::App& command, DescriptorOptions& options) {
+  command.add_flag_callback(
+      "--plain-lsd", [&options] { options.depth_first_check = false; },
+      "plain Level Set Diagram, without the depth-first check (Table 3)");
+  command.add_option("--bands", options.bands, "n, the dimension of the curvature vector V(t)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  command.add_option("--min-branch-length", options.min_branch_length,
+                     "depth-first check: a protrusion must reach this fraction of the diameter beyond its saddle")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  command.add_option("--min-branch-area", options.min_branch_area,
+                     "depth-first check: and hold this fraction of the surface area")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+}
+
 }  // namespace topomatch::cli

@@ -4,6 +4,7 @@
 //   topomatch: cat.off: parse_error: line 12: expected 3 coordinates
 #pragma once
 
+#include "topomatch/descriptor.hpp"
 #include "topomatch/error.hpp"
 #include "topomatch/mesh_report.hpp"
 #include "topomatch/read_options.hpp"
@@ -36,5 +37,10 @@ std::optional<MeshReport> check_mesh_or_refuse(const std::filesystem::path& path
 /// Adds --max-bytes, --max-vertices, --max-faces and --single-component to
 /// `command`, bound to `options` (defaults shown in --help are ReadOptions').
 void add_read_options(CLI::App& command, ReadOptions& options);
+
+/// Adds the extraction thresholds --plain-lsd, --bands, --min-branch-length
+/// and --min-branch-area to `command`, bound to `options` (defaults shown in
+/// --help are DescriptorOptions'; --plain-lsd clears depth_first_check).
+void add_descriptor_options(CLI::App& command, DescriptorOptions& options);
 
 }  // namespace topomatch::cli

@@ -6,6 +6,7 @@
 #include "eval_labels.hpp"
 #include "eval_output.hpp"
 
+#include "topomatch/api/json_descriptor.hpp"
 #include "topomatch/api/json_match.hpp"
 #include "topomatch/rank.hpp"
 
@@ -29,6 +30,7 @@ struct EvalArgs {
   std::vector<std::string> methods{"topo", "d2"};
   std::string protocol = "plain";
   MatchOptions match;
+  DescriptorOptions descriptor;  ///< extraction thresholds; part of the cache key
   fs::path out = "eval-out";
   std::string cache;
   bool no_cache = false;
@@ -162,6 +164,7 @@ int run_eval(const EvalArgs& args) {
   ExtractOptions extract;
   extract.jobs = std::max(1u, args.jobs);
   extract.analyze.read = args.read;
+  extract.analyze.descriptor = args.descriptor;
   if (!args.no_cache) extract.cache_dir = args.cache.empty() ? default_cache_dir() : fs::path(args.cache);
   extract.progress_label = "extracting";
   const auto extract_start = std::chrono::steady_clock::now();
@@ -214,6 +217,7 @@ int run_eval(const EvalArgs& args) {
                   {"models", kept.size()},          {"files", rows->size()},
                   {"classes", classes},             {"skipped", skipped}};
   j["options"] = api::match_options_json(args.match);
+  j["descriptor_options"] = args.descriptor;
   j["extraction"] = {{"models_extracted", extracted},
                      {"models_cached", cached},
                      {"mean_extract_ms", extracted ? extract_ms / static_cast<double>(extracted) : 0.0},
@@ -285,6 +289,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--title", args->title, "Title of pr.svg (default: the labels file's name)");
   cmd->add_flag("--no-cache", args->no_cache, "Extract everything, read and write no cache");
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
+  add_descriptor_options(*cmd, args->descriptor);
   add_read_options(*cmd, args->read);
   cmd->callback([args] { exit_code() = run_eval(*args); });
 }

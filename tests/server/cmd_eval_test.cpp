@@ -100,3 +100,43 @@ TEST_CASE("eval refuses bad labels and skips unreadable models", "[server][eval]
   REQUIRE(run.err.find("io_error") != std::string::npos);  // missing.off
   REQUIRE(run.err.find("fewer than two usable models") != std::string::npos);
 }
+
+TEST_CASE("eval passes the extraction thresholds to the descriptor and keys its cache by them", "[server][eval]") {
+  TempDir dir;
+  write_collection(dir);
+  const std::string common = "eval '" + dir.path().string() + "' --labels '" + (dir / "labels.csv").string() +
+                             "' --method topo --cache '" + (dir / "cache").string() + "' --out '" + (dir / "out").string() + "'";
+  auto metrics = [&] { return nlohmann::json::parse(topomatch::testing::read_file(dir / "out" / "metrics.json")); };
+  const auto base = run_topomatch(dir, common);
+  INFO(base.err);
+  REQUIRE(base.exit_code == 0);
+  const auto j = metrics();
+  const double points = j.at("extraction").at("mean_points");
+  REQUIRE(j.at("descriptor_options").at("depth_first_check") == true);
+  REQUIRE(j.at("descriptor_options").at("min_branch_length") == 0.05);
+
+  // Plain LSD keeps the noise the depth-first check folds away: more points, none from the default's cache.
+  const auto plain = run_topomatch(dir, common + " --plain-lsd");
+  INFO(plain.err);
+  REQUIRE(plain.exit_code == 0);
+  REQUIRE(plain.err.find("6 models (0 from the cache") != std::string::npos);
+  const auto jp = metrics();
+  REQUIRE(jp.at("descriptor_options").at("depth_first_check") == false);
+  REQUIRE(jp.at("extraction").at("mean_points").get<double>() > points);
+
+  // A protrusion must reach 60% of the diameter beyond its saddle: only the two diameter ends are left.
+  const auto strict = run_topomatch(dir, common + " --min-branch-length 0.6 --min-branch-area 0.002 --bands 8");
+  INFO(strict.err);
+  REQUIRE(strict.exit_code == 0);
+  REQUIRE(strict.err.find("6 models (0 from the cache") != std::string::npos);
+  const auto js = metrics();
+  REQUIRE(js.at("descriptor_options").at("bands") == 8);
+  REQUIRE(js.at("descriptor_options").at("min_branch_area") == 0.002);
+  REQUIRE(js.at("extraction").at("mean_points").get<double>() < points);
+  REQUIRE(js.at("extraction").at("mean_saddles") == 0.0);
+
+  // The default thresholds again: all six come from the first run's entries.
+  const auto again = run_topomatch(dir, common);
+  REQUIRE(again.err.find("6 models (6 from the cache") != std::string::npos);
+  REQUIRE(metrics().at("extraction").at("mean_points") == points);
+}
