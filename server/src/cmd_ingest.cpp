@@ -70,7 +70,9 @@ Expected<std::vector<fs::path>> input_files(const std::vector<fs::path>& inputs)
   std::vector<fs::path> unique;
   std::vector<fs::path> seen;
   for (const auto& f : files) {
-    const fs::path key = fs::weakly_canonical(f);
+    std::error_code ec;
+    fs::path key = fs::weakly_canonical(f, ec);
+    if (ec) key = f.lexically_normal();
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
     unique.push_back(f);
@@ -86,7 +88,7 @@ public:
     auto rows = labeled_files(csv, csv.parent_path(), column);
     if (!rows) return std::unexpected(rows.error());
     for (const auto& row : *rows) {
-      by_path_[fs::weakly_canonical(row.file).string()] = row.label;
+      by_path_[canonical_key(row.file)] = row.label;
       const std::string name = row.file.filename().string();
       auto [it, inserted] = by_name_.try_emplace(name, row.label);
       if (!inserted && it->second != row.label) ambiguous_.push_back(name);
@@ -95,7 +97,7 @@ public:
   }
 
   std::optional<std::string> label(const fs::path& file) const {
-    if (auto it = by_path_.find(fs::weakly_canonical(file).string()); it != by_path_.end()) return it->second;
+    if (auto it = by_path_.find(canonical_key(file)); it != by_path_.end()) return it->second;
     const std::string name = file.filename().string();
     if (std::find(ambiguous_.begin(), ambiguous_.end(), name) != ambiguous_.end()) return std::nullopt;
     if (auto it = by_name_.find(name); it != by_name_.end()) return it->second;
@@ -103,6 +105,13 @@ public:
   }
 
 private:
+  // Never throws (label() runs on ingest's worker threads): a path that cannot
+  // be resolved is keyed by its lexical form.
+  static std::string canonical_key(const fs::path& file) {
+    std::error_code ec;
+    fs::path key = fs::weakly_canonical(file, ec);
+    return (ec ? file.lexically_normal() : key).string();
+  }
   std::map<std::string, std::string> by_path_, by_name_;
   std::vector<std::string> ambiguous_;
 };
@@ -138,8 +147,27 @@ Outcome ingest_one(const fs::path& file, st::Store& store, const LabelIndex& lab
   auto analysis = analyze(std::as_bytes(std::span(bytes->data(), bytes->size())),
                           mesh_format_from_name(file.extension().string()), options);
   if (!analysis) return analysis.error();
-  const nlohmann::json metadata = {{"source", fs::absolute(file).lexically_normal().string()}};
-  return st::new_model(file.filename().string(), std::move(*bytes), *analysis, labels.label(file), metadata.dump());
+  std::error_code ec;
+  fs::path source = fs::absolute(file, ec);
+  if (ec) source = file;
+  // File names are bytes, not necessarily UTF-8: the strict dump would throw.
+  const nlohmann::json metadata = {{"source", source.lexically_normal().string()}};
+  return st::new_model(file.filename().string(), std::move(*bytes), *analysis, labels.label(file),
+                       metadata.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+/// ingest_one, with any exception (allocation failure, a third-party throw)
+/// turned into that file's failure: it runs on a worker thread, where an
+/// escaping exception would end the process, and the batch should go on.
+Outcome ingest_one_safely(const fs::path& file, st::Store& store, const LabelIndex& labels,
+                          const AnalyzeOptions& options) {
+  try {
+    return ingest_one(file, store, labels, options);
+  } catch (const std::exception& e) {
+    return Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()};
+  } catch (...) {
+    return Error{ErrorCode::internal_error, "unexpected exception"};
+  }
 }
 
 void print_line(std::string_view what, std::optional<st::ModelId> id, std::string_view sha, const fs::path& file) {
@@ -172,7 +200,7 @@ int run_ingest(const IngestArgs& args) {
   {
     RateProgress progress("ingest", files->size(), !args.quiet);
     run_pipeline<Outcome>(
-        files->size(), args.jobs, [&](std::size_t i) { return ingest_one((*files)[i], *store, labels, options); },
+        files->size(), args.jobs, [&](std::size_t i) { return ingest_one_safely((*files)[i], *store, labels, options); },
         [&](std::size_t i, Outcome&& outcome) {
           const fs::path& file = (*files)[i];
           if (auto* model = std::get_if<st::NewModel>(&outcome)) {

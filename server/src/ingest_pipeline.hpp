@@ -3,10 +3,12 @@
 // a progress line with rate and ETA runs on stderr.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -40,7 +42,11 @@ private:
 /// Runs `produce(i)` for every i in [0, count) on `jobs` threads and hands each
 /// result to `consume(i, result)` on the calling thread, in completion order.
 /// At most `2 * jobs` results wait at a time, so that memory stays bounded when
-/// committing is slower than producing. `produce` must not throw.
+/// committing is slower than producing. Callers should turn per-item failures
+/// into results; if `produce` or `consume` throws anyway, the pipeline stops
+/// handing out items, joins its threads and rethrows the first exception on the
+/// calling thread (an exception escaping a worker would be std::terminate, and
+/// a consumer that stops draining would leave the workers blocked forever).
 template <class Result>
 void run_pipeline(std::size_t count, unsigned jobs, const std::function<Result(std::size_t)>& produce,
                   const std::function<void(std::size_t, Result&&)>& consume) {
@@ -51,6 +57,15 @@ void run_pipeline(std::size_t count, unsigned jobs, const std::function<Result(s
   std::condition_variable ready, space;
   std::deque<std::pair<std::size_t, Result>> queue;
   std::size_t next = 0;
+  bool stop = false;
+  std::exception_ptr failure;
+  const auto fail = [&](std::exception_ptr e) {
+    std::lock_guard lock(mutex);
+    if (!failure) failure = std::move(e);
+    stop = true;
+    ready.notify_all();
+    space.notify_all();
+  };
   std::vector<std::jthread> workers;
   for (unsigned w = 0; w < jobs && w < count; ++w) {
     workers.emplace_back([&] {
@@ -58,26 +73,41 @@ void run_pipeline(std::size_t count, unsigned jobs, const std::function<Result(s
         std::size_t i;
         {
           std::unique_lock lock(mutex);
-          if (next >= count) return;
+          if (stop || next >= count) return;
           i = next++;
         }
-        Result r = produce(i);
+        std::optional<Result> r;
+        try {
+          r.emplace(produce(i));
+        } catch (...) {
+          fail(std::current_exception());
+          return;
+        }
         std::unique_lock lock(mutex);
-        space.wait(lock, [&] { return queue.size() < capacity; });
-        queue.emplace_back(i, std::move(r));
+        space.wait(lock, [&] { return stop || queue.size() < capacity; });
+        if (stop) return;
+        queue.emplace_back(i, std::move(*r));
         ready.notify_one();
       }
     });
   }
   for (std::size_t done = 0; done < count; ++done) {
     std::unique_lock lock(mutex);
-    ready.wait(lock, [&] { return !queue.empty(); });
+    ready.wait(lock, [&] { return failure || !queue.empty(); });
+    if (failure) break;
     auto item = std::move(queue.front());
     queue.pop_front();
     space.notify_one();
     lock.unlock();
-    consume(item.first, std::move(item.second));
+    try {
+      consume(item.first, std::move(item.second));
+    } catch (...) {
+      fail(std::current_exception());
+      break;
+    }
   }
+  workers.clear();  // joins; every worker has returned or finds stop set
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace topomatch::cli

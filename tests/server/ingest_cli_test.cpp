@@ -185,3 +185,20 @@ TEST_CASE("a killed ingest never loses or damages what it reported committed", "
   INFO(committed.size() << " models reported committed over " << runs << " runs");
   CHECK(committed.size() >= 10);
 }
+
+TEST_CASE("ingest takes file names that are not UTF-8", "[server][ingest]") {
+  // A file name is bytes: "bad\xff.off" once made the JSON metadata throw on a
+  // worker thread (std::terminate, the whole batch lost).
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 3);
+  std::filesystem::rename(files[2], dir / "meshes" / "bad\xff.off");
+  const auto db = dir / "models.db";
+
+  auto run = run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " --jobs 2 " + quoted(dir / "meshes"));
+  INFO(run.err);
+  CHECK(run.exit_code == 0);
+  CHECK(ingest_lines(run.out, "committed").size() == 3);
+  CHECK(run.err.find("3 ingested, 0 skipped (already stored), 0 failed") != std::string::npos);
+  st::Store store = open_store(db);
+  CHECK(store.count().value() == 3);
+}
