@@ -3,7 +3,9 @@
 // so each decoder reads straight through and checks once at the end.
 #include "topomatch/storage/blob.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
@@ -133,6 +135,8 @@ public:
     return s;
   }
 
+  std::size_t position() const noexcept { return pos_; }
+
   /// The decoded value, or corrupt_record when any read failed or bytes remain.
   template <class T>
   Expected<T> finish(T&& value) {
@@ -219,15 +223,38 @@ MeshReport read_report(Reader& in) {
 
 }  // namespace
 
+namespace {
+
+void write_options(Writer& w, const DescriptorOptions& o) {
+  w.boolean(o.depth_first_check);
+  w.u32(static_cast<std::uint32_t>(o.bands));
+  w.u8(static_cast<std::uint8_t>(o.g_sum));
+  w.u32(o.threads);
+  w.f64(o.min_branch_length);
+  w.f64(o.min_branch_area);
+}
+
+DescriptorOptions read_options(Reader& in) {
+  DescriptorOptions o;
+  o.depth_first_check = in.boolean();
+  const std::uint32_t bands = in.u32();
+  if (bands > max_blob_bands) in.fail("bands over the limit");
+  o.bands = static_cast<int>(bands);
+  const std::uint8_t g_sum = in.u8();
+  if (g_sum > static_cast<std::uint8_t>(GSumMode::exact)) in.fail("unknown g_sum mode");
+  o.g_sum = static_cast<GSumMode>(g_sum);
+  o.threads = in.u32();
+  o.min_branch_length = in.f64();
+  o.min_branch_area = in.f64();
+  return o;
+}
+
+}  // namespace
+
 std::string encode_descriptor(const Descriptor& d) {
   Writer w(descriptor_magic);
   w.u32(d.format_version);
-  w.boolean(d.options.depth_first_check);
-  w.u32(static_cast<std::uint32_t>(d.options.bands));
-  w.u8(static_cast<std::uint8_t>(d.options.g_sum));
-  w.u32(d.options.threads);
-  w.f64(d.options.min_branch_length);
-  w.f64(d.options.min_branch_area);
+  write_options(w, d.options);
   write_report(w, d.mesh);
   w.f64(d.diameter);
   w.f64(d.g_min);
@@ -254,16 +281,8 @@ Expected<Descriptor> decode_descriptor(std::span<const std::byte> bytes) {
   Reader in(bytes, descriptor_magic, "descriptor");
   Descriptor d;
   d.format_version = in.u32();
-  d.options.depth_first_check = in.boolean();
-  const std::uint32_t bands = in.u32();
-  if (bands > max_blob_bands) in.fail("bands over the limit");
-  d.options.bands = static_cast<int>(bands);
-  const std::uint8_t g_sum = in.u8();
-  if (g_sum > static_cast<std::uint8_t>(GSumMode::exact)) in.fail("unknown g_sum mode");
-  d.options.g_sum = static_cast<GSumMode>(g_sum);
-  d.options.threads = in.u32();
-  d.options.min_branch_length = in.f64();
-  d.options.min_branch_area = in.f64();
+  d.options = read_options(in);
+  const auto bands = static_cast<std::uint32_t>(d.options.bands);
   d.mesh = read_report(in);
   d.diameter = in.f64();
   d.g_min = in.f64();
@@ -299,6 +318,15 @@ Expected<Descriptor> decode_descriptor(std::span<const std::byte> bytes) {
 }
 
 Expected<Descriptor> decode_descriptor(std::string_view bytes) { return decode_descriptor(as_bytes(bytes)); }
+
+Expected<DescriptorOptions> decode_descriptor_options(std::string_view head) {
+  head = head.substr(0, std::min(head.size(), descriptor_options_head_bytes));
+  Reader in(as_bytes(head), descriptor_magic, "descriptor");
+  in.u32();  // format_version
+  DescriptorOptions o = read_options(in);
+  assert(!in.ok() || in.position() == descriptor_options_head_bytes);
+  return in.finish(std::move(o));
+}
 
 std::string encode_d2(const D2Descriptor& d) {
   Writer w(d2_magic);

@@ -1,7 +1,8 @@
 // The SQLite model index of store.hpp (issue 5). Schema text: schema.hpp.
 // Durability: WAL with synchronous=FULL, so a put() that returned has reached
 // the disk; a process killed at any moment leaves either the whole model or
-// nothing (SQLite's atomic commit), which tests/storage/crash_test.cpp checks.
+// nothing (SQLite's atomic commit), which the crash test of
+// tests/server/ingest_cli_test.cpp checks by killing `topomatch ingest`.
 #include "topomatch/storage/store.hpp"
 
 #include "sqlite_handle.hpp"
@@ -11,6 +12,7 @@
 #include "topomatch/storage/blob.hpp"
 #include "topomatch/storage/schema.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <mutex>
 
@@ -486,6 +488,54 @@ Expected<void> Store::replace_descriptors(ModelId id, const Descriptor& topo, co
   }
   if (auto ok = s.write_descriptors(id, topo, d2); !ok) return ok;
   return tx->commit();
+}
+
+Expected<std::optional<CollectionOptions>> Store::collection_options() {
+  std::lock_guard lock(impl_->mutex);
+  // Only the heads: the points of a large collection are never decoded here.
+  auto s = Statement::prepare(impl_->db,
+                              "SELECT substr(blob, 1, ?1), count(*), min(model_id) FROM descriptors "
+                              "WHERE method = 'topo' GROUP BY 1");
+  if (!s) return std::unexpected(s.error());
+  struct Group {
+    DescriptorOptions options;
+    std::uint64_t models = 0;
+    ModelId first = 0;
+  };
+  const auto same = [](const DescriptorOptions& a, const DescriptorOptions& b) {
+    return a.depth_first_check == b.depth_first_check && a.bands == b.bands && a.g_sum == b.g_sum &&
+           a.min_branch_length == b.min_branch_length && a.min_branch_area == b.min_branch_area;
+  };
+  std::vector<Group> groups;
+  StatementUse use(*s);
+  use.bind(1, static_cast<std::int64_t>(descriptor_options_head_bytes));
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) {
+    // An unreadable head is a corrupt model, reported when it is read.
+    auto options = decode_descriptor_options(use.blob(0));
+    if (!options) continue;
+    options->threads = 0;
+    const auto models = static_cast<std::uint64_t>(use.int64(1));
+    const ModelId first = use.int64(2);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return same(g.options, *options); });
+    if (it == groups.end()) {
+      groups.push_back({*options, models, first});
+    } else {
+      it->models += models;
+      it->first = std::min(it->first, first);
+    }
+  }
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "collection options");
+  if (groups.empty()) return std::optional<CollectionOptions>();
+  const auto best = std::min_element(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
+    return a.models != b.models ? a.models > b.models : a.first < b.first;
+  });
+  CollectionOptions out;
+  out.options = best->options;
+  out.models = best->models;
+  for (const Group& g : groups) out.others += g.models;
+  out.others -= best->models;
+  return std::optional<CollectionOptions>(out);
 }
 
 Expected<std::vector<ModelId>> Store::ids() {

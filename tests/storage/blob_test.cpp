@@ -225,18 +225,138 @@ TEST_CASE("corrupt blobs are corrupt_record, never a crash", "[storage][blob]") 
   }
 }
 
-// A tripwire, not a layout rule: the blobs list fields one by one, so a field
-// added to these structs would silently not be stored. When this fails, add
-// the field to storage/src/blob.cpp (and to the round-trip tests above), then
-// update the sizes here.
-TEST_CASE("the blob encoders know every field of the stored structs", "[storage][blob]") {
-  if constexpr (sizeof(void*) == 8) {
-    CHECK(sizeof(Descriptor) == 344);
-    CHECK(sizeof(MeshReport) == 224);
-    CHECK(sizeof(DescriptorOptions) == 32);
-    CHECK(sizeof(TopoPoint) == 64);
-    CHECK(sizeof(StageTiming) == 40);
-    CHECK(sizeof(D2Descriptor) == 32);
-    CHECK(sizeof(Signature) == 104);
+TEST_CASE("every field of the stored structs survives encode and decode", "[storage][blob]") {
+  // Each field differs from its default, so a field the encoder forgot comes
+  // back as the default and fails here, wherever the struct has padding.
+  const DescriptorOptions defaults;
+  DescriptorOptions o;
+  o.depth_first_check = false;
+  o.bands = 7;
+  o.g_sum = GSumMode::exact;
+  o.threads = 3;
+  o.min_branch_length = 0.125;
+  o.min_branch_area = 0.0625;
+  CHECK(o.depth_first_check != defaults.depth_first_check);
+  CHECK(o.bands != defaults.bands);
+  CHECK(o.g_sum != defaults.g_sum);
+  CHECK(o.threads != defaults.threads);
+  CHECK(o.min_branch_length != defaults.min_branch_length);
+  CHECK(o.min_branch_area != defaults.min_branch_area);
+
+  const MeshReport r = full_report(), empty_report;
+  CHECK(r.format != empty_report.format);
+  CHECK(r.binary != empty_report.binary);
+  CHECK(r.input_bytes != empty_report.input_bytes);
+  CHECK(r.input_vertices != empty_report.input_vertices);
+  CHECK(r.input_faces != empty_report.input_faces);
+  CHECK(r.vertices != empty_report.vertices);
+  CHECK(r.faces != empty_report.faces);
+  CHECK(r.edges != empty_report.edges);
+  CHECK(r.boundary_loops != empty_report.boundary_loops);
+  CHECK(r.genus != empty_report.genus);
+  CHECK(r.bbox_min != empty_report.bbox_min);
+  CHECK(r.bbox_max != empty_report.bbox_max);
+  CHECK(r.area != empty_report.area);
+  CHECK(r.components_dropped != empty_report.components_dropped);
+  CHECK(r.dropped_area != empty_report.dropped_area);
+  CHECK(r.duplicate_vertices_merged != empty_report.duplicate_vertices_merged);
+  CHECK(r.isolated_vertices_removed != empty_report.isolated_vertices_removed);
+  CHECK(r.degenerate_faces_removed != empty_report.degenerate_faces_removed);
+  CHECK(r.duplicate_faces_removed != empty_report.duplicate_faces_removed);
+  CHECK(r.non_manifold_vertices_split != empty_report.non_manifold_vertices_split);
+  CHECK(r.polygons_triangulated != empty_report.polygons_triangulated);
+  CHECK(r.reoriented != empty_report.reoriented);
+  CHECK(r.warnings != empty_report.warnings);
+
+  Descriptor d;
+  d.format_version = Descriptor::current_format_version + 4;
+  d.mesh = r;
+  d.options = o;
+  const TopoPoint default_point;
+  TopoPoint saddle;  // kind, vertex, position, g_norm and curvature all non-default
+  saddle.kind = PointKind::saddle;
+  saddle.vertex = 4242;
+  saddle.position = {0.5, -1.25, 2.0};
+  saddle.g_norm = 0.375;
+  saddle.curvature = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 1.0};
+  CHECK(saddle.kind != default_point.kind);
+  CHECK(saddle.vertex != default_point.vertex);
+  CHECK(saddle.position != default_point.position);
+  CHECK(saddle.g_norm != default_point.g_norm);
+  CHECK(saddle.curvature != default_point.curvature);
+  d.points = {saddle};
+  d.diameter = 2.5;
+  d.g_min = 0.5;
+  d.g_max = 3.25;
+  d.g_evaluations = 11;
+  d.timings = {{"lsd", 1.5}, {"curvature", 2.75}};
+  const Descriptor empty;
+  CHECK(d.format_version != empty.format_version);
+  CHECK(d.diameter != empty.diameter);
+  CHECK(d.g_min != empty.g_min);
+  CHECK(d.g_max != empty.g_max);
+  CHECK(d.g_evaluations != empty.g_evaluations);
+
+  const std::string blob = encode_descriptor(d);
+  auto back = decode_descriptor(blob);
+  REQUIRE(back);
+  CHECK(back->format_version == d.format_version);
+  CHECK(back->options.depth_first_check == o.depth_first_check);
+  CHECK(back->options.bands == o.bands);
+  CHECK(back->options.g_sum == o.g_sum);
+  CHECK(back->options.threads == o.threads);
+  CHECK(back->options.min_branch_length == o.min_branch_length);
+  CHECK(back->options.min_branch_area == o.min_branch_area);
+  check_same(back->mesh, r);
+  REQUIRE(back->points.size() == 1);
+  CHECK(back->points[0].kind == saddle.kind);
+  CHECK(back->points[0].vertex == saddle.vertex);
+  CHECK(back->points[0].position == saddle.position);
+  CHECK(back->points[0].g_norm == saddle.g_norm);
+  CHECK(back->points[0].curvature == saddle.curvature);
+  CHECK(back->diameter == d.diameter);
+  CHECK(back->g_min == d.g_min);
+  CHECK(back->g_max == d.g_max);
+  CHECK(back->g_evaluations == d.g_evaluations);
+  REQUIRE(back->timings.size() == 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(back->timings[i].stage == d.timings[i].stage);
+    CHECK(back->timings[i].ms == d.timings[i].ms);
   }
+
+  // The head alone gives the options (what Store::collection_options reads).
+  auto head = decode_descriptor_options(std::string_view(blob).substr(0, descriptor_options_head_bytes));
+  REQUIRE(head);
+  CHECK(head->depth_first_check == o.depth_first_check);
+  CHECK(head->bands == o.bands);
+  CHECK(head->g_sum == o.g_sum);
+  CHECK(head->threads == o.threads);
+  CHECK(head->min_branch_length == o.min_branch_length);
+  CHECK(head->min_branch_area == o.min_branch_area);
+  CHECK(decode_descriptor_options(blob));  // a whole blob is a head too
+  auto short_head = decode_descriptor_options(std::string_view(blob).substr(0, descriptor_options_head_bytes - 1));
+  REQUIRE(!short_head);
+  CHECK(short_head.error().code == ErrorCode::corrupt_record);
+  CHECK(!decode_descriptor_options(encode_d2(testing::synthetic_d2(1))));
+
+  auto report = decode_mesh_report(encode_mesh_report(r));
+  REQUIRE(report);
+  check_same(*report, r);
 }
+
+#if defined(__GLIBCXX__) && defined(__x86_64__)
+// A tripwire for libstdc++ on x86-64 only (sizes are ABI-dependent, and a
+// field that fits in padding does not change them): the blobs list fields one
+// by one, so a field added to these structs would silently not be stored. When
+// this fails, add the field to storage/src/blob.cpp and to the round-trip test
+// above, then update the sizes here.
+TEST_CASE("the stored structs have the sizes the blob encoders were written for", "[storage][blob]") {
+  CHECK(sizeof(Descriptor) == 344);
+  CHECK(sizeof(MeshReport) == 224);
+  CHECK(sizeof(DescriptorOptions) == 32);
+  CHECK(sizeof(TopoPoint) == 64);
+  CHECK(sizeof(StageTiming) == 40);
+  CHECK(sizeof(D2Descriptor) == 32);
+  CHECK(sizeof(Signature) == 104);
+}
+#endif

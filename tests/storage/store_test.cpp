@@ -235,6 +235,47 @@ TEST_CASE("replace_descriptors swaps every descriptor of a model", "[storage][st
   CHECK(store.replace_descriptors(id + 100, newer, std::nullopt).error().code == ErrorCode::not_found);
 }
 
+TEST_CASE("collection_options gives the options most stored descriptors were made with", "[storage][store]") {
+  Store store = open_or_fail(":memory:");
+  CHECK_FALSE(store.collection_options().value().has_value());  // nothing stored: no options to follow
+
+  std::vector<ModelId> ids;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    NewModel m = synthetic_model(seed);
+    m.topo.options.threads = seed;  // threads only set speed: the same options
+    ids.push_back(store.put(m).value().id);
+  }
+  auto all_default = store.collection_options().value();
+  REQUIRE(all_default);
+  CHECK(all_default->options.bands == 20);
+  CHECK(all_default->options.threads == 0);
+  CHECK(all_default->models == 3);
+  CHECK(all_default->others == 0);
+
+  // A reindex with 30 bands that has done two of the three models so far.
+  for (std::size_t i = 0; i < 2; ++i) {
+    Descriptor d = topomatch::storage::testing::synthetic_descriptor(static_cast<std::uint32_t>(10 + i), 5, 3, 30);
+    d.options.depth_first_check = false;
+    d.options.min_branch_area = 0.002;
+    REQUIRE(store.replace_descriptors(ids[i], d, std::nullopt));
+  }
+  auto mixed = store.collection_options().value();
+  REQUIRE(mixed);
+  CHECK(mixed->options.bands == 30);
+  CHECK(mixed->options.depth_first_check == false);
+  CHECK(mixed->options.min_branch_area == 0.002);
+  CHECK(mixed->models == 2);
+  CHECK(mixed->others == 1);
+
+  // A tie goes to the options of the lowest model id.
+  REQUIRE(store.remove(ids[1]));
+  auto tie = store.collection_options().value();
+  REQUIRE(tie);
+  CHECK(tie->options.bands == 30);
+  CHECK(tie->models == 1);
+  CHECK(tie->others == 1);
+}
+
 TEST_CASE("a corrupt stored blob is corrupt_record for that model only", "[storage][store]") {
   topomatch::testing::TempDir dir;
   const auto path = dir / "models.db";

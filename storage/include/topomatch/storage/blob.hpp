@@ -49,6 +49,15 @@ std::string encode_descriptor(const Descriptor& descriptor);
 Expected<Descriptor> decode_descriptor(std::span<const std::byte> bytes);
 Expected<Descriptor> decode_descriptor(std::string_view bytes);
 
+/// Bytes of a descriptor blob's head (magic, layout, format_version and the
+/// options): what decode_descriptor_options needs, so that the options of a
+/// whole collection are read without decoding the points.
+inline constexpr std::size_t descriptor_options_head_bytes = 38;
+/// The DescriptorOptions of a blob from encode_descriptor, from its first
+/// descriptor_options_head_bytes (more are ignored). Errors: corrupt_record
+/// (as decode_descriptor, for the head).
+Expected<DescriptorOptions> decode_descriptor_options(std::string_view head);
+
 /// The D2 histogram as bytes: format_version, then the bins as float32.
 std::string encode_d2(const D2Descriptor& descriptor);
 /// Errors: corrupt_record (as above; also an empty histogram).

@@ -128,6 +128,15 @@ struct IndexRow {
   std::optional<std::string_view> d2_blob;
 };
 
+/// The extraction options of a collection's topo descriptors: a query must be
+/// described with them to be matched at all (ranking compares only
+/// descriptors of equal bands).
+struct CollectionOptions {
+  DescriptorOptions options;  ///< the options most models were extracted with; threads is 0 (it only sets speed)
+  std::uint64_t models = 0;   ///< models whose descriptor has these options
+  std::uint64_t others = 0;   ///< models whose descriptor has other options (a partial reindex)
+};
+
 class Store {
 public:
   /// Schema version written to PRAGMA user_version by this build. Opening an
@@ -176,6 +185,12 @@ public:
   /// Replaces every descriptor of the model in one transaction (reindex).
   /// Errors: not_found, descriptor_failed (as put).
   Expected<void> replace_descriptors(ModelId id, const Descriptor& topo, const std::optional<D2Descriptor>& d2);
+
+  /// The options the stored topo descriptors were made with (threads aside),
+  /// read from each blob's head in one read transaction; the most common ones
+  /// when they differ (ties: the ones of the lowest model id). nullopt when no
+  /// model has a readable topo descriptor. Errors: database_error.
+  Expected<std::optional<CollectionOptions>> collection_options();
 
   /// Every model id, ascending.
   Expected<std::vector<ModelId>> ids();
