@@ -3,6 +3,7 @@
 #pragma once
 
 #include "topomatch/analyze.hpp"
+#include "topomatch/api/json_model_summary.hpp"
 #include "topomatch/descriptor.hpp"
 #include "topomatch/similarity.hpp"
 #include "topomatch/storage/snapshot.hpp"
@@ -14,8 +15,6 @@
 
 namespace topomatch::api {
 
-/// {id, name, label, format, sha256, vertices, faces, created, has_mesh}
-nlohmann::json summary_json(const storage::ModelSummary& summary);
 /// summary_json plus metadata (parsed when it is JSON), the mesh report and the points.
 nlohmann::json model_json(const storage::ModelRecord& record, const Descriptor& descriptor);
 /// {id, name, label, score, saddle_score, maximum_score}

@@ -3,6 +3,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include "topomatch/api/json_model_summary.hpp"
 #include "topomatch/storage/store.hpp"
 
 #include <nlohmann/json.hpp>
@@ -34,18 +35,6 @@ Expected<st::Store> open_existing(const fs::path& db, bool read_only) {
   return st::Store::open(db, options);
 }
 
-nlohmann::json summary_json(const st::ModelSummary& m) {
-  return {{"id", m.id},
-          {"name", m.name},
-          {"label", m.label ? nlohmann::json(*m.label) : nlohmann::json(nullptr)},
-          {"format", std::string(to_string(m.format))},
-          {"sha256", m.sha256},
-          {"vertices", m.vertices},
-          {"faces", m.faces},
-          {"created", m.created},
-          {"has_mesh", m.has_mesh}};
-}
-
 int run_models(const ModelsArgs& args) {
   auto store = open_existing(args.db, true);
   if (!store) return refuse(args.db, store.error());
@@ -72,8 +61,9 @@ int run_models(const ModelsArgs& args) {
     j["total"] = total;
     j["offset"] = args.offset;
     auto& list = j["models"] = nlohmann::json::array();
-    for (const auto& m : models) list.push_back(summary_json(m));
-    std::cout << j.dump(2) << "\n";
+    for (const auto& m : models) list.push_back(api::summary_json(m));
+    // Names and paths are bytes, not necessarily UTF-8: replace, never throw.
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   std::printf("%-6s  %-12s  %8s  %8s  %-24s  %s\n", "id", "label", "vertices", "faces", "created", "name");

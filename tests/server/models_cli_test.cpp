@@ -64,3 +64,35 @@ TEST_CASE("models lists, filters and pages and remove deletes by id", "[server][
   CHECK(no_db.exit_code == 1);
   CHECK_FALSE(std::filesystem::exists(dir / "missing.db"));  // listing never creates a database
 }
+
+TEST_CASE("JSON output of models and search survives names that are not UTF-8", "[server][models]") {
+  // Stored names and file paths are bytes: the strict JSON dump threw on them.
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 2);
+  std::filesystem::rename(files[1], dir / "meshes" / "odd\xff.off");
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes")).exit_code == 0);
+  const std::string replaced = "odd\xef\xbf\xbd.off";  // U+FFFD in place of the bad byte
+
+  const auto has_name = [&](const nlohmann::json& list, const char* field) {
+    for (const auto& m : list) {
+      const std::string name = m[field];
+      if (name.find(replaced) != std::string::npos) return true;
+    }
+    return false;
+  };
+  auto models = run_topomatch(dir, "models --db " + quoted(db) + " --json");
+  INFO(models.err);
+  REQUIRE(models.exit_code == 0);
+  CHECK(has_name(nlohmann::json::parse(models.out)["models"], "name"));
+
+  auto by_db = run_topomatch(dir, "search " + quoted(files[0]) + " --db " + quoted(db) + " -k 0 --json");
+  INFO(by_db.err);
+  REQUIRE(by_db.exit_code == 0);
+  CHECK(has_name(nlohmann::json::parse(by_db.out)["results"], "name"));
+
+  auto by_files = run_topomatch(dir, "search " + quoted(files[0]) + " " + quoted(dir / "meshes") + " -k 0 --json");
+  INFO(by_files.err);
+  REQUIRE(by_files.exit_code == 0);
+  CHECK(has_name(nlohmann::json::parse(by_files.out)["results"], "file"));
+}
