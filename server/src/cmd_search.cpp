@@ -111,7 +111,8 @@ int run_search(const SearchArgs& args) {
       results.push_back(hit);
     }
     j["skipped"] = skipped;
-    std::cout << j.dump(2) << "\n";
+    // Names and paths are bytes, not necessarily UTF-8: replace, never throw.
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::printf("rank  score   saddle  maxima  file\n");
     for (std::size_t r = 0; r < hits.size(); ++r)
@@ -143,8 +144,12 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
   add_read_options(*cmd, args->read);
   cmd->callback([args] {
-    if (!args->db.empty()) {
-      exit_code() = run_search_db({args->query, args->db, args->k, args->match, args->method, args->json});
+    if (!args->db.empty() && !args->targets.empty()) {
+      std::cerr << "topomatch search: give target files or --db, not both\n";
+      exit_code() = 1;
+    } else if (!args->db.empty()) {
+      exit_code() = run_search_db(
+          {args->query, args->db, args->k, args->match, args->method, args->json, args->read});
     } else if (args->targets.empty()) {
       std::cerr << "topomatch search: give target files or folders, or --db\n";
       exit_code() = 1;

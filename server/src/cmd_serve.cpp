@@ -92,6 +92,21 @@ int serve(ServeArgs args) {
     spdlog::error("cannot load the index of {}: {}", args.db, snapshot.error().message);
     return 1;
   }
+  // Queries and uploads are described as the stored models were (after
+  // `reindex --bands 30`, a default query would match nothing).
+  auto collection = store->collection_options();
+  if (!collection) {
+    spdlog::error("cannot read the descriptor options of {}: {}", args.db, collection.error().message);
+    return 1;
+  }
+  if (*collection) {
+    options.analyze.descriptor = (*collection)->options;
+    options.analyze.descriptor.threads = args.extract_threads;
+    if ((*collection)->others > 0) {
+      spdlog::warn("{} models have descriptors of other options than the {} queries are described like (run reindex)",
+                   (*collection)->others, (*collection)->models);
+    }
+  }
   auto data = snapshot->data();
   for (auto id : data->corrupt) spdlog::warn("model {} left out of the index: its stored descriptor is corrupt", id);
 
@@ -172,7 +187,7 @@ void add_serve_command(CLI::App& app) {
       ->envname("TOPOMATCH_MAX_VERTICES")->capture_default_str();
   cmd->add_option("--max-faces", args->max_faces, "largest uploaded mesh, faces")
       ->envname("TOPOMATCH_MAX_FACES")->capture_default_str();
-  cmd->add_option("--extract-threads", args->extract_threads, "threads inside one extraction (0 = all cores)")
+  cmd->add_option("--extract-threads", args->extract_threads, "threads inside one extraction (0 = one below 20k vertices, else up to 8)")
       ->envname("TOPOMATCH_EXTRACT_THREADS")->capture_default_str();
   cmd->add_option("--max-header-bytes", args->config.max_header_bytes, "request line plus headers")
       ->envname("TOPOMATCH_MAX_HEADER_BYTES")->capture_default_str();

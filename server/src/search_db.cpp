@@ -33,7 +33,19 @@ int run_search_db(const DbSearchArgs& args) {
     std::cerr << "topomatch search: " << data->corrupt.size() << " stored model(s) failed validation and are left out\n";
   }
 
+  // The query is described as the stored models were (reindex --bands and the
+  // like): descriptors of other bands are never compared.
+  auto collection = store->collection_options();
+  if (!collection) return refuse(args.db, collection.error());
   AnalyzeOptions analyze_options;
+  if (*collection) {
+    analyze_options.descriptor = (*collection)->options;
+    if ((*collection)->others > 0) {
+      std::cerr << "topomatch search: " << (*collection)->others << " stored model(s) have descriptors of other "
+                << "options than the " << (*collection)->models << " the query is described like (run reindex)\n";
+    }
+  }
+  analyze_options.read = args.read;
   analyze_options.with_d2 = args.method == "d2";
   auto query = analyze_file(args.query, analyze_options);
   if (!query) return refuse(args.query, query.error());
@@ -64,7 +76,8 @@ int run_search_db(const DbSearchArgs& args) {
                          {"saddle_score", h.saddle_score},
                          {"maximum_score", h.maximum_score}});
     }
-    std::cout << j.dump(2) << "\n";
+    // Names and paths are bytes, not necessarily UTF-8: replace, never throw.
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::printf("rank  score   saddle  maxima  id      label       name\n");
     for (std::size_t r = 0; r < hits->size(); ++r) {

@@ -3,6 +3,7 @@
 // --db is given.
 #pragma once
 
+#include "topomatch/read_options.hpp"
 #include "topomatch/similarity.hpp"
 
 #include <cstddef>
@@ -18,6 +19,7 @@ struct DbSearchArgs {
   MatchOptions match;
   std::string method = "topo";  ///< "topo" or "d2"
   bool json = false;
+  ReadOptions read;             ///< limits and cleaning for reading the query
 };
 
 /// Extracts the query, loads the database's snapshot and prints the ranking

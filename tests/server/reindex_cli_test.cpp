@@ -3,6 +3,7 @@
 #include "topomatch/storage/store.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 using namespace topomatch::testing;
 namespace st = topomatch::storage;
@@ -56,4 +57,24 @@ TEST_CASE("reindex skips models stored without mesh bytes", "[server][reindex]")
   const auto skipped = ingest_lines(run.out, "skipped");
   REQUIRE(skipped.size() == 1);
   CHECK(skipped[0][2].find("no stored mesh bytes") != std::string::npos);
+}
+
+TEST_CASE("after reindex --bands, search --db describes the query like the stored models", "[server][reindex]") {
+  // The bands were not persisted: every query was described with 20 and
+  // refused with "no stored model has that many bands".
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 4);
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes")).exit_code == 0);
+  REQUIRE(run_topomatch(dir, "reindex --quiet --bands 30 --db " + quoted(db)).exit_code == 0);
+
+  auto run = run_topomatch(dir, "search " + quoted(files[1]) + " --db " + quoted(db) + " -k 0 --json");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const auto j = nlohmann::json::parse(run.out);
+  REQUIRE(j["results"].size() == 4);
+  CHECK(j["results"][0]["name"] == "shape_1.off");  // the stored query is its own best match
+  CHECK(j["results"][0]["score"].get<double>() == Approx(1.0));
+  for (std::size_t r = 1; r < 4; ++r) CHECK(j["results"][r - 1]["score"] >= j["results"][r]["score"]);
+  CHECK(run.err.find("other options") == std::string::npos);
 }

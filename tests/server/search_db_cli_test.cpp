@@ -43,3 +43,23 @@ TEST_CASE("search --db ranks the stored models", "[server][search_db]") {
   auto neither = run_topomatch(dir, "search " + quoted(files[2]));
   CHECK(neither.exit_code == 1);
 }
+
+TEST_CASE("search --db applies the read limits and refuses target files", "[server][search_db]") {
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 2);
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes")).exit_code == 0);
+
+  // The query has 600 vertices: a limit of 100 must refuse it, as without --db.
+  auto limited = run_topomatch(dir, "search " + quoted(files[0]) + " --db " + quoted(db) + " --max-vertices 100");
+  CHECK(limited.exit_code == 1);
+  CHECK(limited.err.find("mesh_too_large") != std::string::npos);
+  auto small = run_topomatch(dir, "search " + quoted(files[0]) + " --db " + quoted(db) + " --max-bytes 10");
+  CHECK(small.exit_code == 1);
+  CHECK(small.err.find("input_too_large") != std::string::npos);
+
+  auto both = run_topomatch(dir, "search " + quoted(files[0]) + " " + quoted(files[1]) + " --db " + quoted(db));
+  CHECK(both.exit_code == 1);
+  CHECK(both.out.empty());
+  CHECK(both.err == "topomatch search: give target files or --db, not both\n");
+}
