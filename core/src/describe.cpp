@@ -11,6 +11,8 @@
 #include "topomatch/mesh_graph.hpp"
 #include "topomatch/topological_points.hpp"
 
+#include "run_on_threads.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -121,22 +123,17 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
         for (std::size_t q = 0; q < sum.size(); ++q) point_distance_sum[q] += sum[q];
       }
     };
-    std::vector<std::jthread> pool;
-    if (!exact && threads == 1) {
-      const auto ts = Clock::now();
-      range = approximate_gsum_range(graph, solver, dia.path, {});
-      search_ms = ms_since(ts);
-    } else if (!exact) {
-      // The min-G search is sequential: one thread runs it, then helps with the points.
-      pool.emplace_back([&] {
+    // The min-G search is sequential: one thread (the caller's when it is
+    // alone) runs it, then helps with the points.
+    const unsigned search_thread = threads > 1 ? 1 : 0;
+    detail::run_on_threads(threads, [&](unsigned t) {
+      if (!exact && t == search_thread) {
         const auto ts = Clock::now();
         range = approximate_gsum_range(graph, solver, dia.path, {});
         search_ms = ms_since(ts);
-        work();
-      });
-    }
-    for (unsigned t = (exact || threads == 1) ? 1 : 2; t < threads; ++t) pool.emplace_back(work);
-    work();
+      }
+      work();
+    });
   }
   stage("points", t0);
   if (exact) {

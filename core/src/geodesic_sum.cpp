@@ -2,12 +2,13 @@
 // (exact, or the paper's search along the diameter path), and G_norm.
 #include "topomatch/geodesic_sum.hpp"
 
+#include "run_on_threads.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <cmath>
 #include <map>
-#include <thread>
 
 namespace topomatch {
 
@@ -24,18 +25,13 @@ GSumRange exact_gsum_range(const MeshGraph& graph, const DistanceSolver& solver,
   const std::size_t n = graph.vertex_count();
   std::vector<double> g(n, 0.0);
   std::atomic<std::uint32_t> next{0};
-  auto work = [&] {
+  detail::run_on_threads(threads, [&](unsigned) {
     std::vector<double> d(n);
     for (std::uint32_t v; (v = next.fetch_add(1)) < n;) {
       solver.distances(v, d);
       g[v] = geodesic_sum(d, graph.areas);
     }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(work);
-    work();
-  }
+  });
   GSumRange r;
   r.evaluations = static_cast<int>(n);
   const auto [lo, hi] = std::minmax_element(g.begin(), g.end());

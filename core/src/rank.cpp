@@ -6,6 +6,7 @@
 // (similarity_bound.hpp); the result is the same as scoring everything.
 #include "topomatch/rank.hpp"
 
+#include "run_on_threads.hpp"
 #include "similarity_bound.hpp"
 
 #include <algorithm>
@@ -71,12 +72,7 @@ std::vector<RankedHit> ranked(std::size_t n, const RankOptions& options, ScoreOn
     }
   };
   const std::size_t chunk = (n + threads - 1) / threads;
-  {
-    std::vector<std::jthread> workers;
-    for (unsigned t = 1; t < threads; ++t)
-      workers.emplace_back(score_range, t, std::min(n, t * chunk), std::min(n, (t + 1) * chunk));
-    score_range(0, 0, std::min(n, chunk));
-  }
+  detail::run_on_threads(threads, [&](unsigned t) { score_range(t, std::min(n, t * chunk), std::min(n, (t + 1) * chunk)); });
   std::vector<RankedHit> hits = std::move(best[0].hits());
   for (unsigned t = 1; t < threads; ++t) hits.insert(hits.end(), best[t].hits().begin(), best[t].hits().end());
   std::sort(hits.begin(), hits.end(), better);

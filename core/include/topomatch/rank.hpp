@@ -25,7 +25,12 @@ struct RankedHit {
 };
 
 /// The k most similar entries of `collection`, best first; equal scores are
-/// ordered by ascending index.
+/// ordered by ascending index. Returns no Error: the only failure is running
+/// out of memory (or threads), and then the std::bad_alloc / std::system_error
+/// of whichever worker thread failed first is rethrown on the calling thread
+/// once all have been joined, never std::terminate. Callers that must not
+/// throw catch it; the server's request path does, in
+/// api::Service::handle_request.
 std::vector<RankedHit> rank(const Signature& query, std::span<const Signature> collection,
                             const RankOptions& options = {});
 
