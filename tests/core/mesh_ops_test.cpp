@@ -93,6 +93,38 @@ TEST_CASE("decimation to 50% keeps a closed mesh with about half the vertices", 
   CHECK(same->number_of_vertices() == mesh.number_of_vertices());
 }
 
+TEST_CASE("decimating a mesh of 4 vertices or fewer removes nothing and never underflows", "[core][mesh_ops]") {
+  // One triangle: 3 vertices, below the 4 that decimation always keeps. The
+  // vertex count to remove must not wrap round; the result is refused, not a crash.
+  topomatch::Mesh triangle;
+  triangle.add_face(triangle.add_vertex({0, 0, 0}), triangle.add_vertex({1, 0, 0}), triangle.add_vertex({0, 1, 0}));
+  for (const double keep : {0.25, 0.5, 1.0}) {
+    INFO("keep " << keep);
+    const auto result = topomatch::decimated(triangle, keep);
+    if (keep == 1.0) {
+      REQUIRE(result.has_value());
+      CHECK(result->number_of_vertices() == 3);
+    } else {
+      REQUIRE_FALSE(result.has_value());
+      CHECK(result.error().code == topomatch::ErrorCode::descriptor_failed);
+    }
+  }
+  // A tetrahedron is already as small as decimation goes: it comes back whole.
+  topomatch::Mesh tetra;
+  const auto a = tetra.add_vertex({0, 0, 0}), b = tetra.add_vertex({1, 0, 0}), c = tetra.add_vertex({0, 1, 0}),
+             d = tetra.add_vertex({0, 0, 1});
+  tetra.add_face(a, c, b);
+  tetra.add_face(a, b, d);
+  tetra.add_face(b, c, d);
+  tetra.add_face(c, a, d);
+  REQUIRE(CGAL::is_closed(tetra));
+  const auto kept = topomatch::decimated(tetra, 0.25);
+  REQUIRE(kept.has_value());
+  CHECK(kept->number_of_vertices() == 4);
+  CHECK(kept->number_of_faces() == 4);
+  CHECK(CGAL::is_closed(*kept));
+}
+
 TEST_CASE("decimating a real mesh keeps it readable and closed", "[core][mesh_ops][data]") {
   const auto data = topomatch::testing::shared_data_or_skip("decimating an evaluation mesh");
   if (!data) return;
