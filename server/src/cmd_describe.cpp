@@ -4,17 +4,15 @@
 // mesh is refused or no descriptor can be computed.
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "topomatch/analyze.hpp"
 #include "topomatch/api/json_descriptor.hpp"
-#include "topomatch/describe.hpp"
-#include "topomatch/read_mesh.hpp"
+#include "topomatch/export_points.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <vector>
 
 namespace topomatch::cli {
 namespace {
@@ -28,29 +26,6 @@ struct DescribeArgs {
   DescriptorOptions descriptor;
   ReadOptions read;
 };
-
-/// ASCII PLY point set: every mesh vertex grey, local maximum points red,
-/// saddles blue, so a viewer shows where the points fell.
-Expected<bool> write_points_ply(const std::filesystem::path& path, const Mesh& mesh, const Descriptor& d) {
-  std::vector<std::array<unsigned, 3>> colour(mesh.number_of_vertices(), {170, 170, 170});
-  for (const auto& p : d.points) {
-    colour[p.vertex] = p.kind == PointKind::maximum ? std::array<unsigned, 3>{230, 30, 30} : std::array<unsigned, 3>{30, 60, 230};
-  }
-  std::ofstream out(path);
-  if (!out) return make_error(ErrorCode::io_error, "cannot open " + path.string() + " for writing");
-  out << "ply\nformat ascii 1.0\ncomment topomatch describe: red = local maximum points, blue = saddles\n"
-      << "element vertex " << mesh.number_of_vertices() << "\nproperty double x\nproperty double y\nproperty double z\n"
-      << "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n"
-      << std::setprecision(9);
-  for (auto v : mesh.vertices()) {
-    const auto& p = mesh.point(v);
-    const auto& c = colour[v.idx()];
-    out << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << c[0] << ' ' << c[1] << ' ' << c[2] << '\n';
-  }
-  out.flush();
-  if (!out) return make_error(ErrorCode::io_error, "writing " + path.string() + " failed");
-  return true;
-}
 
 void print_text(const std::filesystem::path& path, const Descriptor& d) {
   std::cout << path.string() << ": " << d.count(PointKind::maximum) << " local maximum points, " << d.count(PointKind::saddle)
@@ -91,23 +66,25 @@ void add_describe_command(CLI::App& app) {
   cmd->add_option("--export", args->export_ply, "also write the vertices as a coloured PLY point set (red maxima, blue saddles)");
   add_read_options(*cmd, args->read);
   cmd->callback([args] {
-    auto loaded = value_or_refuse(args->mesh, read_mesh_file(args->mesh, args->read));
-    if (!loaded) return;
-    DescriptorOptions options = args->descriptor;
-    options.depth_first_check = !args->plain_lsd;
-    if (args->exact_gsum) options.g_sum = GSumMode::exact;
-    auto d = value_or_refuse(args->mesh, describe(loaded->mesh, loaded->report, options));
-    if (!d) return;
+    AnalyzeOptions options;
+    options.read = args->read;
+    options.descriptor = args->descriptor;
+    options.descriptor.depth_first_check = !args->plain_lsd;
+    if (args->exact_gsum) options.descriptor.g_sum = GSumMode::exact;
+    options.with_d2 = false;
+    auto analysis = value_or_refuse(args->mesh, analyze_file(args->mesh, options));
+    if (!analysis) return;
+    const Descriptor& d = analysis->topo;
     if (!args->export_ply.empty()) {
-      if (auto written = write_points_ply(args->export_ply, loaded->mesh, *d); !written) {
+      if (auto written = write_points_ply(args->mesh, args->read, d, args->export_ply); !written) {
         refuse(args->export_ply, written.error());
         return;
       }
     }
     if (args->json) {
-      std::cout << nlohmann::json(*d).dump(2) << "\n";
+      std::cout << nlohmann::json(d).dump(2) << "\n";
     } else {
-      print_text(args->mesh, *d);
+      print_text(args->mesh, d);
     }
     exit_code() = 0;
   });
