@@ -24,7 +24,8 @@ TEST_CASE("analyze_file reads, describes and samples D2 in one call", "[core][an
   REQUIRE(a->d2);
   REQUIRE(a->d2->histogram.size() == 64);
   REQUIRE(std::accumulate(a->d2->histogram.begin(), a->d2->histogram.end(), 0.0) == Approx(1.0).epsilon(1e-4));
-  REQUIRE(a->read_ms > 0.0);
+  // A clock reading, not a speed: a fast read of a small mesh may round to 0.
+  REQUIRE(a->read_ms >= 0.0);
   REQUIRE(a->total_ms >= a->read_ms + a->describe_ms);
 
   // The bytes path gives the same descriptor as the file path.
