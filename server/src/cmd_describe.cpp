@@ -62,7 +62,7 @@ void add_describe_command(CLI::App& app) {
                   "depth-first check: and hold this fraction of the surface area")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_option("--threads", args->descriptor.threads, "worker threads; 0 = all cores")->capture_default_str();
+  cmd->add_option("--threads", args->descriptor.threads, "worker threads; 0 = one below 20k vertices, else all cores up to 8")->capture_default_str();
   cmd->add_option("--export", args->export_ply, "also write the vertices as a coloured PLY point set (red maxima, blue saddles)");
   add_read_options(*cmd, args->read);
   cmd->callback([args] {

@@ -29,7 +29,7 @@ struct DescriptorOptions {
   bool depth_first_check = true;           ///< false: plain LSD (no depth-first check), as in Table 3
   int bands = 20;                          ///< n, the dimension of the curvature vector V(t)
   GSumMode g_sum = GSumMode::approximate;
-  unsigned threads = 0;                    ///< worker threads for per-point work; 0 = one below 20k vertices, else hardware concurrency
+  unsigned threads = 0;                    ///< worker threads for per-point work; 0 = one below 20k vertices, else hardware concurrency capped at 8
   /// Depth-first check (section 3.1): a protrusion beyond a saddle counts
   /// (case A) only when it reaches at least this fraction of the geodesic
   /// diameter beyond the saddle ...
