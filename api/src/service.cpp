@@ -18,6 +18,7 @@
 #include <exception>
 #include <filesystem>
 #include <initializer_list>
+#include <mutex>
 
 namespace topomatch::api {
 
@@ -171,8 +172,13 @@ namespace {
 class Handlers {
 public:
   Handlers(storage::Store& store, storage::Snapshot& snapshot, const ServiceOptions& options, Metrics& metrics,
-           const std::atomic<std::uint64_t>& queue_depth)
-      : store_(store), snapshot_(snapshot), options_(options), metrics_(metrics), queue_depth_(queue_depth) {}
+           const std::atomic<std::uint64_t>& queue_depth, std::mutex& write_mutex)
+      : store_(store),
+        snapshot_(snapshot),
+        options_(options),
+        metrics_(metrics),
+        queue_depth_(queue_depth),
+        write_mutex_(write_mutex) {}
 
   Expected<Response> run(RouteId id, const Request& request, const Target& target, const RouteMatch& match) {
     switch (id) {
@@ -355,6 +361,12 @@ private:
     if (!upload->filename.empty()) metadata["filename"] = upload->filename;
     auto model = storage::new_model(std::move(name), std::move(bytes), *analysis, std::move(label),
                                     metadata.dump(-1, ' ', false, json::error_handler_t::replace));
+    // Store and snapshot change together: a DELETE of the new (guessable) id
+    // between put and insert would otherwise erase nothing and the insert
+    // would bring the deleted model back into every search. The summary is
+    // read under the lock too, so that such a DELETE cannot turn a done
+    // ingest into a 404.
+    std::lock_guard lock(write_mutex_);
     auto put = store_.put(model);
     if (!put) return std::unexpected(put.error());
     if (!put->existed) snapshot_.insert(storage::snapshot_entry(put->id, model));
@@ -372,8 +384,11 @@ private:
     if (auto ok = only_params(target, {}); !ok) return std::unexpected(ok.error());
     auto id = model_id(match);
     if (!id) return std::unexpected(id.error());
-    if (auto removed = store_.remove(*id); !removed) return std::unexpected(removed.error());
-    snapshot_.erase(*id);
+    {
+      std::lock_guard lock(write_mutex_);  // see admin_ingest
+      if (auto removed = store_.remove(*id); !removed) return std::unexpected(removed.error());
+      snapshot_.erase(*id);
+    }
     return json_response(200, json{{"id", *id}, {"removed", true}});
   }
 
@@ -397,6 +412,7 @@ private:
   const ServiceOptions& options_;
   Metrics& metrics_;
   const std::atomic<std::uint64_t>& queue_depth_;
+  std::mutex& write_mutex_;
 };
 
 }  // namespace
@@ -416,7 +432,7 @@ Response Service::dispatch(const Request& request) {
     }
     return response;
   }
-  Handlers handlers(store_, snapshot_, options_, metrics_, queue_depth_);
+  Handlers handlers(store_, snapshot_, options_, metrics_, queue_depth_, write_mutex_);
   auto response = handlers.run(match->route->id, request, *target, *match);
   if (!response) return error_response(response.error());
   return std::move(*response);

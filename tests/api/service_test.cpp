@@ -8,7 +8,11 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <atomic>
 #include <map>
+#include <set>
+#include <thread>
 
 using namespace topomatch;
 using namespace topomatch::api;
@@ -242,6 +246,61 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     CHECK(json::parse(f.call("GET", "/api/v1/healthz").body)["models"] == 2);
     CHECK(f.call("GET", "/api/v1/metrics").body.find("topomatch_models_stored 2\n") != std::string::npos);
   }
+}
+
+TEST_CASE("concurrent ingest and delete leave the snapshot holding exactly the stored models",
+          "[api][service][concurrency]") {
+  // The deleter waits on the next id (ids are sequential and guessable), so
+  // its DELETE lands right after the store commits the ingest: if put+insert
+  // and remove+erase were not one step each, the insert would resurrect a
+  // removed model in the snapshot. Odd ids are deleted, even ones kept.
+  Fixture f;
+  constexpr int ingests = 48;
+  const std::string& base = mesh_off(ShapeKind::torus);
+  std::atomic<bool> ingesting{true};
+  std::vector<unsigned> ingest_status;
+  std::vector<unsigned> delete_status;
+
+  std::thread ingester([&] {
+    for (int i = 0; i < ingests; ++i) {
+      // Trailing blank lines: distinct bytes (no "existed" shortcut), same mesh.
+      auto response = f.admin("POST", "/api/v1/admin/models?name=m" + std::to_string(i), base + std::string(i + 1, '\n'));
+      ingest_status.push_back(response.status);
+    }
+    ingesting = false;
+  });
+  std::thread deleter([&] {
+    std::int64_t next = 1;
+    while (next <= ingests) {
+      if (next % 2 == 0) {
+        ++next;
+        continue;
+      }
+      bool done = !ingesting.load();
+      auto response = f.admin("DELETE", "/api/v1/admin/models/" + std::to_string(next));
+      if (response.status == 200) {
+        delete_status.push_back(response.status);
+        ++next;
+      } else if (response.status != 404 || done) {
+        delete_status.push_back(response.status);  // 404 after all ingests: a failed ingest
+        ++next;
+      }
+    }
+  });
+  ingester.join();
+  deleter.join();
+
+  CHECK(std::count(ingest_status.begin(), ingest_status.end(), 201u) == ingests);
+  CHECK(std::count(delete_status.begin(), delete_status.end(), 200u) == ingests / 2);
+
+  auto listed = json::parse(f.call("GET", "/api/v1/models?limit=1000").body);
+  std::set<std::int64_t> stored;
+  for (const auto& model : listed["models"]) stored.insert(model["id"].get<std::int64_t>());
+  const auto data = f.snapshot.data();
+  std::set<std::int64_t> ranked(data->ids.begin(), data->ids.end());
+  CHECK(ranked == stored);
+  CHECK(stored.size() == ingests / 2);
+  CHECK(std::all_of(stored.begin(), stored.end(), [](std::int64_t id) { return id % 2 == 0; }));
 }
 
 TEST_CASE("search parameters are validated and named", "[api][service]") {

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -62,6 +63,10 @@ private:
   ServiceOptions options_;
   Metrics metrics_;
   std::atomic<std::uint64_t> queue_depth_{0};
+  /// Held across store put + snapshot insert and store remove + snapshot erase,
+  /// so that the snapshot always holds exactly the stored models (docs/storage.md).
+  /// Writes are rare and SQLite serializes them anyway; searches never take it.
+  std::mutex write_mutex_;
 };
 
 }  // namespace topomatch::api
