@@ -173,6 +173,31 @@ TEST_CASE("describe: exact and approximate G ranges agree within 4%", "[core][de
   for (std::size_t i = 0; i < approx.points.size(); ++i) CHECK(approx.points[i].g_norm == Approx(exact.points[i].g_norm).margin(0.05));
 }
 
+TEST_CASE("describe: the same descriptor on one thread and on three", "[core][describe]") {
+  // Three threads take the other branch of the work split: the min-G search
+  // on a worker, the points shared out (core/src/run_on_threads.hpp).
+  const auto c = creature(4, 1, 3, 1500);
+  for (const GSumMode mode : {GSumMode::approximate, GSumMode::exact}) {
+    INFO("exact " << (mode == GSumMode::exact));
+    DescriptorOptions o;
+    o.g_sum = mode;
+    o.threads = 1;
+    const Descriptor one = describe_ok(c.mesh, o);
+    o.threads = 3;
+    const Descriptor three = describe_ok(c.mesh, o);
+    REQUIRE(one.points.size() == three.points.size());
+    CHECK(one.g_max == three.g_max);
+    // The per-thread distance totals that pick the second min-G guess are
+    // added in another order, so only the last bits may differ.
+    CHECK(one.g_min == Approx(three.g_min).epsilon(1e-9));
+    for (std::size_t i = 0; i < one.points.size(); ++i) {
+      CHECK(one.points[i].vertex == three.points[i].vertex);
+      CHECK(one.points[i].curvature == three.points[i].curvature);
+      CHECK(one.points[i].g_norm == Approx(three.points[i].g_norm).margin(1e-9));
+    }
+  }
+}
+
 TEST_CASE("describe: rotation and uniform scaling give the same points", "[core][describe]") {
   const auto& c = creature_set()[12];
   const Descriptor d = describe_ok(c.mesh);
