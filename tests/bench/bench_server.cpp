@@ -7,6 +7,7 @@
 // counts x 5 poses), each analysed once and stored 40 times under distinct
 // bytes (an OFF comment), so that setup takes seconds instead of 1,000
 // extractions; ranking cost depends on the point sets, which are real.
+#include "http_client.hpp"
 #include "topomatch/analyze.hpp"
 #include "topomatch/shapes.hpp"
 #include "topomatch/storage/store.hpp"
@@ -14,12 +15,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <arpa/inet.h>
 #include <fcntl.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,7 +39,7 @@ using namespace topomatch;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
-// Not test_support's helpers: they pull in Catch2's main.
+// Not test_support's file helpers: they pull in Catch2's main (http_client.hpp does not).
 std::string file_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream out;
@@ -70,57 +67,6 @@ std::string generated(int limbs, int pose, std::size_t vertices) {
   if (!shape) throw std::runtime_error("generate_shape: " + shape.error().message);
   return mesh_bytes(shape->mesh, MeshFormat::off);
 }
-
-/// A keep-alive HTTP/1.1 connection that reads Content-Length framed answers.
-class Client {
-public:
-  explicit Client(int port) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<std::uint16_t>(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (fd_ < 0 || ::connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-      throw std::runtime_error("cannot connect to the server");
-    }
-    int one = 1;
-    ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-  }
-  ~Client() { ::close(fd_); }
-
-  /// Sends `request` and returns the status of the answer (0 on failure).
-  int call(const std::string& request) {
-    for (std::string_view rest = request; !rest.empty();) {
-      auto n = ::send(fd_, rest.data(), rest.size(), MSG_NOSIGNAL);
-      if (n <= 0) return 0;
-      rest.remove_prefix(static_cast<std::size_t>(n));
-    }
-    std::size_t end;
-    while ((end = buffer_.find("\r\n\r\n")) == std::string::npos) {
-      if (!fill()) return 0;
-    }
-    std::string head = buffer_.substr(0, end);
-    buffer_.erase(0, end + 4);
-    std::size_t length = 0;
-    if (auto at = head.find("Content-Length: "); at != std::string::npos) length = std::stoul(head.substr(at + 16));
-    while (buffer_.size() < length) {
-      if (!fill()) return 0;
-    }
-    buffer_.erase(0, length);
-    return head.size() > 12 ? std::stoi(head.substr(9, 3)) : 0;
-  }
-
-private:
-  bool fill() {
-    char chunk[65536];
-    auto n = ::recv(fd_, chunk, sizeof chunk, 0);
-    if (n <= 0) return false;
-    buffer_.append(chunk, static_cast<std::size_t>(n));
-    return true;
-  }
-  int fd_ = -1;
-  std::string buffer_;
-};
 
 /// The database, the server process and the query mesh, made once.
 class Bench {
@@ -208,12 +154,13 @@ void run_burst(benchmark::State& state, int per_client, MakeRequest make_request
     std::vector<std::thread> threads;
     for (int c = 0; c < clients; ++c) {
       threads.emplace_back([&, c] {
-        Client client(port);
+        // Uploads queue behind each other on 2 cores: wait far longer than the tests do.
+        testing::Connection client(port, std::chrono::seconds(600));
         std::mt19937 rng(static_cast<unsigned>(c + 1));
         for (int i = 0; i < per_client; ++i) {
           std::string request = make_request(rng);
           auto t0 = Clock::now();
-          if (client.call(request) != 200) ++errors[c];
+          if (!client.send_all(request) || client.read_reply().status != 200) ++errors[c];
           latencies[c].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         }
       });
