@@ -11,23 +11,31 @@ TEST_CASE("http: a client sending headers one byte a second is cut off with 408"
   ServerProcess server(dir / "models.db", dir / "serve.log", {"--read-timeout-ms", "1500"});
   Connection c(server.port());
   const std::string request = "GET /api/v1/healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nUser-Agent: slow\r\n\r\n";
+  // One byte, then up to a second waiting for the server to answer or close.
+  // Without the read timeout the whole request (~70 s) would go through and
+  // the answer would be a 200; the generous bound only keeps a broken server
+  // from stalling the suite and is no speed test.
+  constexpr std::size_t bytes_within_timeout_plus_slack = 1 + 1 + 10;
   std::size_t sent = 0;
   bool cut_off = false;
-  for (; sent < request.size(); ++sent) {
+  while (sent < request.size() && sent < bytes_within_timeout_plus_slack) {
     if (!c.send_all(request.substr(sent, 1))) {
       cut_off = true;
       break;
     }
-    std::this_thread::sleep_for(std::chrono::seconds(1));
-    // The answer arrives while the client is still trickling.
-    if (sent >= 2) break;
+    ++sent;
+    if (c.readable_within(std::chrono::seconds(1))) {
+      cut_off = true;
+      break;
+    }
   }
+  INFO("bytes sent before the server reacted: " << sent);
+  REQUIRE(cut_off);
+  CHECK(sent < request.size());
   auto reply = c.read_reply();
   CHECK(reply.status == 408);
   CHECK(reply.body.find("\"timeout\"") != std::string::npos);
   CHECK(c.closed_by_peer());
-  CHECK(sent < request.size());
-  (void)cut_off;
   CHECK(server.log_text().find(" 408 ") != std::string::npos);
 }
 
