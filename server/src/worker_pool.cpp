@@ -22,11 +22,6 @@ bool WorkerPool::try_submit(std::function<void()> job) {
   return true;
 }
 
-std::size_t WorkerPool::depth() const {
-  std::lock_guard lock(mutex_);
-  return queue_.size() + running_;
-}
-
 void WorkerPool::stop() {
   {
     std::lock_guard lock(mutex_);
@@ -49,11 +44,8 @@ void WorkerPool::work() {
       if (queue_.empty()) return;  // stopping and drained
       job = std::move(queue_.front());
       queue_.pop_front();
-      ++running_;
     }
     job();  // jobs catch their own failures: Service::handle_request never throws
-    std::lock_guard lock(mutex_);
-    --running_;
   }
 }
 

@@ -1,7 +1,8 @@
 // A fixed set of threads for CPU-heavy requests (extraction, ranking), kept
 // apart from the I/O threads so that a slow upload never stalls accepts or
 // cheap requests. The queue is bounded: when it is full, try_submit refuses at
-// once and the caller answers 503 instead of letting work pile up.
+// once and the caller answers 503 instead of letting work pile up. The pool
+// reports no depth: Service::queue_depth() is the one count /metrics shows.
 #pragma once
 
 #include <condition_variable>
@@ -25,8 +26,6 @@ public:
 
   /// Queues `job`; false (and `job` is dropped) when the queue is full or the pool is stopping.
   bool try_submit(std::function<void()> job);
-  /// Jobs queued plus running.
-  std::size_t depth() const;
   /// Stops taking jobs, finishes the queued ones and joins the threads. Idempotent.
   void stop();
 
@@ -34,10 +33,9 @@ private:
   void work();
 
   const std::size_t capacity_;
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::function<void()>> queue_;
-  std::size_t running_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> threads_;
 };
