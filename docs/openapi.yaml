@@ -101,7 +101,7 @@ paths:
           description: The model
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/ModelSummary'}
+              schema: {$ref: '#/components/schemas/Model'}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
   /api/v1/admin/models:
@@ -116,15 +116,15 @@ paths:
         $ref: '#/components/requestBodies/Mesh'
       responses:
         '201':
-          description: The new model
+          description: The new model (existed = false)
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/ModelSummary'}
+              schema: {$ref: '#/components/schemas/IngestResult'}
         '200':
           description: The model already stored with identical bytes (existed = true)
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/ModelSummary'}
+              schema: {$ref: '#/components/schemas/IngestResult'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
@@ -144,6 +144,7 @@ paths:
           content:
             application/json:
               schema: {type: object}
+        '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
@@ -156,6 +157,7 @@ paths:
           content:
             application/json:
               schema: {type: object}
+        '400': {$ref: '#/components/responses/Error'}
   /api/v1/metrics:
     get:
       summary: Prometheus text exposition (version 0.0.4)
@@ -165,6 +167,7 @@ paths:
           content:
             text/plain:
               schema: {type: string}
+        '400': {$ref: '#/components/responses/Error'}
 components:
   securitySchemes:
     bearer: {type: http, scheme: bearer}
@@ -174,7 +177,7 @@ components:
     wt: {name: wt, in: query, description: W_t of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
     ws: {name: ws, in: query, description: W_s of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
     method: {name: method, in: query, schema: {type: string, enum: [topo, d2], default: topo}}
-    explain: {name: explain, in: query, description: add each result's point pairs (topo only), schema: {type: boolean, default: false}}
+    explain: {name: explain, in: query, description: 'add each result''s point pairs and the query''s points (topo only; 1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
     format: {name: format, in: query, description: 'mesh format; default: Content-Type, file name, then sniffed', schema: {type: string, enum: [off, obj, ply, stl]}}
   requestBodies:
     Mesh:
@@ -183,6 +186,12 @@ components:
         application/octet-stream:
           schema: {type: string, format: binary}
         model/stl:
+          schema: {type: string, format: binary}
+        model/obj:
+          schema: {type: string, format: binary}
+        model/off:
+          schema: {type: string, format: binary}
+        model/x-ply:
           schema: {type: string, format: binary}
         multipart/form-data:
           schema:
@@ -221,8 +230,24 @@ components:
         sha256: {type: string}
         vertices: {type: integer}
         faces: {type: integer}
-        created: {type: string}
+        created: {type: string, description: 'UTC, ISO 8601 with milliseconds'}
         has_mesh: {type: boolean}
+    Model:
+      allOf:
+        - $ref: '#/components/schemas/ModelSummary'
+        - type: object
+          properties:
+            metadata: {type: object, description: 'what ingest recorded, e.g. {"source": "http", "filename"}'}
+            mesh: {type: object, description: the mesh report}
+            maxima: {type: integer}
+            saddles: {type: integer}
+            points: {type: array, items: {type: object}}
+    IngestResult:
+      allOf:
+        - $ref: '#/components/schemas/ModelSummary'
+        - type: object
+          properties:
+            existed: {type: boolean}
     Hit:
       type: object
       properties:
