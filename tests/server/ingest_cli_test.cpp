@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <fcntl.h>
 #include <random>
@@ -131,18 +132,36 @@ TEST_CASE("a killed ingest never loses or damages what it reported committed", "
   std::map<std::string, std::string> committed;  // sha256 -> id, over all runs
   int kills = 0, runs = 0;
   std::size_t killed_with_commits = 0;
+  // Kill delays are drawn from [0, window_ms). How long a batch takes depends on
+  // the machine and its load, so a run that finishes before its kill shrinks the
+  // window to that run's length: the kills keep landing inside the batch.
+  int window_ms = 400;
 
-  while (kills < 24 && runs < 60) {
+  while (kills < 24 && runs < 120) {
     ++runs;
+    const auto started = std::chrono::steady_clock::now();
     const pid_t pid = spawn_topomatch({"ingest", "--db", db.string(), "--jobs", "2", "--quiet", (dir / "meshes").string()}, out);
     // Kill anywhere from process start-up (before the schema exists) to deep
     // inside the batch.
-    const int delay_ms = static_cast<int>(rng() % 400);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    const bool sent = kill(pid, SIGKILL) == 0;
+    const int delay_ms = static_cast<int>(rng() % static_cast<unsigned>(window_ms));
     int status = 0;
-    REQUIRE(waitpid(pid, &status, 0) == pid);
-    const bool was_killed = sent && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+    bool exited = false;
+    while (std::chrono::steady_clock::now() - started < std::chrono::milliseconds(delay_ms)) {
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    bool was_killed = false;
+    if (exited) {
+      const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - started);
+      window_ms = std::max(20, static_cast<int>(took.count() * 9 / 10));
+    } else {
+      const bool sent = kill(pid, SIGKILL) == 0;
+      REQUIRE(waitpid(pid, &status, 0) == pid);
+      was_killed = sent && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+    }
     if (was_killed) ++kills;
 
     const auto lines = ingest_lines(read_file(out), "committed");
@@ -170,7 +189,7 @@ TEST_CASE("a killed ingest never loses or damages what it reported committed", "
     // (their files get re-ingested under new ids).
     if (store.count().value() >= files.size() - 4) {
       auto ids = store.ids().value();
-      for (int r = 0; r < 6 && !ids.empty(); ++r) {
+      for (std::size_t r = 0; r < files.size() / 3 && !ids.empty(); ++r) {
         const std::size_t pick = rng() % ids.size();
         const auto record = store.get(ids[pick]).value();
         REQUIRE(store.remove(ids[pick]));
