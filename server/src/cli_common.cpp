@@ -51,4 +51,13 @@ void add_descriptor_options(CLI::App& command, DescriptorOptions& options) {
       ->capture_default_str();
 }
 
+void add_match_options(CLI::App& command, MatchOptions& options) {
+  command.add_option("--wt", options.wt, "W_t: weight of G_norm against curvature in Sim_tp")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  command.add_option("--ws", options.ws, "W_s: weight of saddles against maxima in Sim_model")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+}
+
 }  // namespace topomatch::cli

@@ -8,6 +8,7 @@
 #include "topomatch/error.hpp"
 #include "topomatch/mesh_report.hpp"
 #include "topomatch/read_options.hpp"
+#include "topomatch/similarity.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -42,5 +43,9 @@ void add_read_options(CLI::App& command, ReadOptions& options);
 /// and --min-branch-area to `command`, bound to `options` (defaults shown in
 /// --help are DescriptorOptions'; --plain-lsd clears depth_first_check).
 void add_descriptor_options(CLI::App& command, DescriptorOptions& options);
+
+/// --wt and --ws (W_t, W_s of section 4, each in [0, 1]) into `options`; the
+/// same names as the HTTP API's wt and ws parameters.
+void add_match_options(CLI::App& command, MatchOptions& options);
 
 }  // namespace topomatch::cli

@@ -278,12 +278,7 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--variants", args->variants, "Paper protocol: only these variants (comma-separated; default all)")
       ->delimiter(',');
-  cmd->add_option("--wt", args->match.wt, "W_t: weight of G_norm against curvature in Sim_tp")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_option("--ws", args->match.ws, "W_s: weight of saddles against maxima in Sim_model")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
+  add_match_options(*cmd, args->match);
   cmd->add_option("--out", args->out, "Folder for metrics.json, metrics.csv and pr.svg")->capture_default_str();
   cmd->add_option("--cache", args->cache, "Extraction cache folder (default $XDG_CACHE_HOME/topomatch/eval)");
   cmd->add_option("--title", args->title, "Title of pr.svg (default: the labels file's name)");

@@ -131,12 +131,7 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("targets", args->targets, "Mesh files and folders of mesh files to rank (or --db)");
   cmd->add_option("--db", args->db, "Rank the models of this database instead of target files");
   cmd->add_option("-k", args->k, "Results shown; 0 = all")->capture_default_str();
-  cmd->add_option("--wt", args->match.wt, "W_t: weight of G_norm against curvature in Sim_tp")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_option("--ws", args->match.ws, "W_s: weight of saddles against maxima in Sim_model")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
+  add_match_options(*cmd, args->match);
   cmd->add_option("--method", args->method, "topo (the paper's) or d2 (the baseline)")
       ->check(CLI::IsMember({"topo", "d2"}))
       ->capture_default_str();
