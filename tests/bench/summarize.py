@@ -13,6 +13,9 @@ for path in sys.argv[1:]:
         if b.get("aggregate_name", "median") != "median":
             continue
         name = b.get("run_name", b["name"])
+        if b.get("error_occurred"):
+            rows.append((name, None, "skipped: " + b.get("error_message", "")))
+            continue
         ms = b["real_time"] * UNITS.get(b.get("time_unit", "ns"), 1e-6)
         counters = {k: v for k, v in b.items()
                     if k not in {"name", "run_name", "run_type", "repetitions", "repetition_index",
@@ -26,4 +29,5 @@ for path in sys.argv[1:]:
 print("| benchmark | median (ms) | counters |")
 print("|---|---:|---|")
 for name, ms, extra in rows:
-    print(f"| {name} | {ms:.4g} | {extra} |")
+    median = "-" if ms is None else f"{ms:.4g}"
+    print(f"| {name} | {median} | {extra} |")
