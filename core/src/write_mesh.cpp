@@ -71,12 +71,9 @@ DenseMesh dense_mesh(const Mesh& mesh) {
   return dense;
 }
 
-std::string off_bytes(const DenseMesh& m) {
-  std::string out = "OFF\n";
-  append_unsigned(out, m.points.size());
-  out += ' ';
-  append_unsigned(out, m.faces.size());
-  out += " 0\n";
+/// The body OFF and ASCII PLY share: one point per line, then each face as its
+/// corner count followed by 0-based indices.
+void append_points_and_counted_faces(std::string& out, const DenseMesh& m) {
   for (const Point3& p : m.points) {
     append_point(out, p);
     out += '\n';
@@ -89,6 +86,15 @@ std::string off_bytes(const DenseMesh& m) {
     }
     out += '\n';
   }
+}
+
+std::string off_bytes(const DenseMesh& m) {
+  std::string out = "OFF\n";
+  append_unsigned(out, m.points.size());
+  out += ' ';
+  append_unsigned(out, m.faces.size());
+  out += " 0\n";
+  append_points_and_counted_faces(out, m);
   return out;
 }
 
@@ -132,18 +138,7 @@ std::string ply_bytes(const DenseMesh& m, bool binary) {
     }
     return out;
   }
-  for (const Point3& p : m.points) {
-    append_point(out, p);
-    out += '\n';
-  }
-  for (const auto& f : m.faces) {
-    append_unsigned(out, f.size());
-    for (const std::uint32_t i : f) {
-      out += ' ';
-      append_unsigned(out, i);
-    }
-    out += '\n';
-  }
+  append_points_and_counted_faces(out, m);
   return out;
 }
 
