@@ -134,6 +134,17 @@ struct Store::Impl {
     return sqlite_error(db, "model lookup");
   }
 
+  /// A read transaction in which model `id` exists (not_found otherwise), so
+  /// that the reads which follow see that model whole or not at all.
+  Expected<Transaction> begin_read_of(ModelId id) {
+    auto tx = Transaction::begin(db, false);
+    if (!tx) return std::unexpected(tx.error());
+    auto found = exists(id);
+    if (!found) return std::unexpected(found.error());
+    if (!*found) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+    return tx;
+  }
+
   Expected<void> write_descriptor(ModelId id, std::string_view method, std::uint32_t version, std::string_view blob) {
     StatementUse use(insert_descriptor);
     use.bind(1, id);
@@ -416,11 +427,8 @@ Expected<std::uint64_t> Store::count() {
 
 Expected<std::optional<std::string>> Store::mesh_bytes(ModelId id) {
   std::lock_guard lock(impl_->mutex);
-  auto tx = Transaction::begin(impl_->db, false);
+  auto tx = impl_->begin_read_of(id);
   if (!tx) return std::unexpected(tx.error());
-  auto exists = impl_->exists(id);
-  if (!exists) return std::unexpected(exists.error());
-  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
   StatementUse use(impl_->select_mesh);
   use.bind(1, id);
   const int rc = use.step();
@@ -441,11 +449,8 @@ Expected<Descriptor> Store::descriptor(ModelId id) {
 
 Expected<std::optional<D2Descriptor>> Store::d2(ModelId id) {
   std::lock_guard lock(impl_->mutex);
-  auto tx = Transaction::begin(impl_->db, false);
+  auto tx = impl_->begin_read_of(id);
   if (!tx) return std::unexpected(tx.error());
-  auto exists = impl_->exists(id);
-  if (!exists) return std::unexpected(exists.error());
-  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
   auto blob = impl_->descriptor_blob(id, "d2");
   if (!blob) return std::unexpected(blob.error());
   if (!*blob) return std::optional<D2Descriptor>();
@@ -456,11 +461,8 @@ Expected<std::optional<D2Descriptor>> Store::d2(ModelId id) {
 
 Expected<std::vector<DescriptorInfo>> Store::descriptors(ModelId id) {
   std::lock_guard lock(impl_->mutex);
-  auto tx = Transaction::begin(impl_->db, false);
+  auto tx = impl_->begin_read_of(id);
   if (!tx) return std::unexpected(tx.error());
-  auto exists = impl_->exists(id);
-  if (!exists) return std::unexpected(exists.error());
-  if (!*exists) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
   StatementUse use(impl_->descriptor_infos);
   use.bind(1, id);
   std::vector<DescriptorInfo> out;
