@@ -23,7 +23,8 @@ target_link_libraries(topomatch_test_support PUBLIC topomatch_core Catch2::Catch
 target_compile_definitions(topomatch_test_support PUBLIC
   TOPOMATCH_SHARED_DATA="${TOPOMATCH_SHARED_DATA}"
   TOPOMATCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  TOPOMATCH_BINARY="$<TARGET_FILE:topomatch>")
+  TOPOMATCH_BINARY="$<TARGET_FILE:topomatch>"
+  TOPOMATCH_SANITIZED=$<BOOL:${TOPOMATCH_SANITIZE}>)
 
 set(module_libs_core    topomatch_core CGAL::CGAL)
 find_package(SQLite3 REQUIRED)

@@ -39,6 +39,10 @@ std::set<std::string> package_list(const std::string& text) {
 }  // namespace
 
 TEST_CASE("the runtime image installs the package of every library the binary loads", "[server][docker]") {
+  if (TOPOMATCH_SANITIZED) {
+    WARN("SKIPPED: a sanitizer build links libasan/libubsan; the image ships the Release build");
+    return;
+  }
   if (command_output("command -v ldd dpkg-query >/dev/null 2>&1 && echo yes").empty()) {
     WARN("SKIPPED: needs ldd and dpkg (a Debian machine)");
     return;
