@@ -6,3 +6,11 @@ target_include_directories(topomatch_core PUBLIC include PRIVATE src)
 target_link_libraries(topomatch_core PRIVATE CGAL::CGAL Threads::Threads)
 target_compile_definitions(topomatch_core PRIVATE CGAL_NO_DEPRECATION_WARNINGS)
 target_precompile_headers(topomatch_core PRIVATE src/cgal_pch.hpp)
+# Eigen (header-only) for the heat method's sparse Cholesky, in that one file:
+# on the whole target CGAL's config.h would switch Eigen code paths on in every
+# other file too, and the precompiled header would no longer match them.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set_source_files_properties(src/heat_distance.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${EIGEN3_INCLUDE_DIR}"
+  COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED
+  SKIP_PRECOMPILE_HEADERS ON)

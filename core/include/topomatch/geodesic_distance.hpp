@@ -2,10 +2,13 @@
 // so that a smoother solver (e.g. the heat method) can replace Dijkstra.
 #pragma once
 
+#include "topomatch/error.hpp"
+#include "topomatch/mesh.hpp"
 #include "topomatch/mesh_graph.hpp"
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -46,6 +49,63 @@ public:
 private:
   const MeshGraph* graph_;
 };
+
+/// Tunables of the heat-method solver.
+struct HeatOptions {
+  /// Build the cotan Laplacian on CGAL's intrinsic Delaunay triangulation of
+  /// the mesh (edge flips, same vertices) instead of on the mesh itself. It
+  /// costs ~1.5x the construction time and makes the result far less
+  /// sensitive to obtuse and sliver triangles, which remeshed scans have; it
+  /// also "mollifies" zero-area faces instead of producing NaN.
+  bool intrinsic_delaunay = true;
+  /// Independent solver copies (each with its own factorization, so this
+  /// many times the build time and memory), so that up to this many threads
+  /// query at once; further callers wait. 1 serializes all queries.
+  unsigned instances = 1;
+};
+
+/// Geodesic distances by the heat method (Crane, Weischedel & Wardetzky
+/// 2013) through CGAL's Heat_method_3: heat diffused from the source for a
+/// time of (mean edge length)^2, its normalized gradient integrated back by a
+/// Poisson solve. Both sparse systems are factorized once, at construction;
+/// a query is two back-substitutions and two sweeps over the faces. Smooth
+/// and close to the true surface geodesic (not the edge-graph zig-zag), but
+/// approximate near the source and not exactly symmetric.
+///
+/// Guarantees: `out[source] == 0`; every value finite and >= 0 on the
+/// source's connected component (CGAL takes |phi - phi(source)|, and the
+/// solver clamps what is left to [0, inf), mapping anything non-finite to
+/// `unreachable` rather than returning NaN); `unreachable` on other components
+/// and on isolated vertices. Vertex indices are the Surface_mesh indices, as
+/// in mesh_graph(). Safe to call from several threads: CGAL's object keeps
+/// per-query state, so each query locks one of `instances` copies.
+/// Owns a copy of the mesh: the argument need not outlive it.
+class HeatDistance final : public DistanceSolver {
+public:
+  HeatDistance(HeatDistance&&) noexcept;
+  HeatDistance& operator=(HeatDistance&&) noexcept;
+  ~HeatDistance() override;
+
+  using DistanceSolver::distances;
+  void distances(std::uint32_t source, std::span<double> out) const override;
+  std::size_t vertex_count() const noexcept override;
+
+  struct State;  ///< defined in heat_distance.cpp (keeps Eigen out of this header)
+
+private:
+  explicit HeatDistance(std::unique_ptr<State> state) noexcept;
+  friend Expected<HeatDistance> heat_distance(const Mesh& mesh, const HeatOptions& options);
+  std::unique_ptr<State> state_;
+};
+
+/// Builds and factorizes the heat-method solver of `mesh` (a triangle mesh as
+/// from read_mesh or generate_shape; removed elements must have been
+/// collected). About 2-4x the time of one Dijkstra run per 1k vertices; see
+/// docs/method.md for figures. Errors: descriptor_failed when the mesh has no
+/// face, when a face is degenerate and `intrinsic_delaunay` is off, or when
+/// CGAL/Eigen fail (factorization failure, a NaN field); bad_parameter when
+/// `instances` is 0. Never throws.
+Expected<HeatDistance> heat_distance(const Mesh& mesh, const HeatOptions& options = {});
 
 /// Vertices of a shortest path from the solver's source to `target`, source
 /// first, found by walking from `target` to the neighbour u minimizing
