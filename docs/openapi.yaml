@@ -32,6 +32,7 @@ paths:
         '413': {$ref: '#/components/responses/Error'}
         '415': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
   /api/v1/models/{id}/similar:
     get:
@@ -52,6 +53,7 @@ paths:
                 $ref: '#/components/schemas/SearchResult'
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
   /api/v1/describe:
     post:
@@ -70,6 +72,7 @@ paths:
         '413': {$ref: '#/components/responses/Error'}
         '415': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
   /api/v1/models:
     get:
@@ -91,6 +94,7 @@ paths:
                   offset: {type: integer}
                   limit: {type: integer}
         '400': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
   /api/v1/models/{id}:
     get:
       summary: One model's metadata, mesh report and topological points
@@ -104,6 +108,7 @@ paths:
               schema: {$ref: '#/components/schemas/Model'}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
   /api/v1/admin/models:
     post:
       summary: Ingest an uploaded mesh (admin)
@@ -131,6 +136,7 @@ paths:
         '413': {$ref: '#/components/responses/Error'}
         '415': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
   /api/v1/admin/models/{id}:
     delete:
@@ -148,6 +154,7 @@ paths:
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
   /api/v1/healthz:
     get:
       summary: Liveness and the number of stored models
@@ -158,6 +165,7 @@ paths:
             application/json:
               schema: {type: object}
         '400': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
   /api/v1/metrics:
     get:
       summary: Prometheus text exposition (version 0.0.4)
@@ -168,6 +176,7 @@ paths:
             text/plain:
               schema: {type: string}
         '400': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
 components:
   securitySchemes:
     bearer: {type: http, scheme: bearer}
@@ -201,6 +210,13 @@ components:
   responses:
     Error:
       description: An error
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+    HeadersTooLarge:
+      description: >
+        The request line and headers are over --max-header-bytes, or there are more than
+        --max-header-count header fields (code headers_too_large); the connection is closed
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}

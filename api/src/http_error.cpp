@@ -16,6 +16,7 @@ unsigned http_status(ErrorCode code) noexcept {
     case ErrorCode::input_too_large:
     case ErrorCode::body_too_large: return 413;
     case ErrorCode::unknown_format: return 415;
+    case ErrorCode::headers_too_large: return 431;  // RFC 6585
     case ErrorCode::bad_parameter: return 400;
     case ErrorCode::unauthorized: return 401;
     case ErrorCode::forbidden: return 403;

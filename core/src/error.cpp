@@ -21,6 +21,7 @@ std::string_view to_string(ErrorCode code) noexcept {
     case ErrorCode::database_error: return "database_error";
     case ErrorCode::bad_parameter: return "bad_parameter";
     case ErrorCode::body_too_large: return "body_too_large";
+    case ErrorCode::headers_too_large: return "headers_too_large";
     case ErrorCode::method_not_allowed: return "method_not_allowed";
     case ErrorCode::unauthorized: return "unauthorized";
     case ErrorCode::forbidden: return "forbidden";

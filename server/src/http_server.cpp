@@ -109,7 +109,7 @@ private:
                    "request body is over the limit of " + std::to_string(config_.max_body_bytes) + " bytes"};
     }
     if (ec == http::error::header_limit) {
-      return Error{ErrorCode::bad_parameter,
+      return Error{ErrorCode::headers_too_large,
                    "request headers are over the limit of " + std::to_string(config_.max_header_bytes) + " bytes"};
     }
     return Error{ErrorCode::bad_parameter, "malformed HTTP request: " + ec.message()};
@@ -130,7 +130,7 @@ private:
     auto field_count = static_cast<std::size_t>(std::distance(header.begin(), header.end()));
     if (field_count > config_.max_header_count) {
       disarm();
-      return send(api::error_response(Error{ErrorCode::bad_parameter,
+      return send(api::error_response(Error{ErrorCode::headers_too_large,
                                             "more than " + std::to_string(config_.max_header_count) +
                                                 " header fields"}),
                   true);

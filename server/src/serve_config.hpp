@@ -15,8 +15,8 @@ struct ServeConfig {
   unsigned workers = 0;                 ///< --threads, TOPOMATCH_THREADS: extraction/ranking workers; 0 = hardware concurrency
   std::size_t queue_capacity = 64;      ///< --queue, TOPOMATCH_QUEUE: heavy requests waiting; more get 503
   std::uint64_t max_body_bytes = 64ull << 20;  ///< --max-body-bytes, TOPOMATCH_MAX_BODY_BYTES
-  std::uint32_t max_header_bytes = 16 * 1024;  ///< request line plus headers; more is 400 (no big cookies here)
-  std::size_t max_header_count = 64;           ///< header fields per request; more is 400
+  std::uint32_t max_header_bytes = 16 * 1024;  ///< request line plus headers; more is 431 (no big cookies here)
+  std::size_t max_header_count = 64;           ///< header fields per request; more is 431
   /// Whole request (headers and body) from its first byte; a slower client gets 408.
   std::chrono::milliseconds read_timeout{30'000};
   /// Keep-alive connection waiting for its next request; then it is closed.

@@ -10,6 +10,7 @@ TEST_CASE("http_status follows the table of docs/api.md", "[api][http_error]") {
   CHECK(http_status(ErrorCode::parse_error) == 422);
   CHECK(http_status(ErrorCode::mesh_too_large) == 413);
   CHECK(http_status(ErrorCode::body_too_large) == 413);
+  CHECK(http_status(ErrorCode::headers_too_large) == 431);
   CHECK(http_status(ErrorCode::bad_parameter) == 400);
   CHECK(http_status(ErrorCode::unauthorized) == 401);
   CHECK(http_status(ErrorCode::forbidden) == 403);

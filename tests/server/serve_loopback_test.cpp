@@ -148,10 +148,16 @@ TEST_CASE("serve: limits on bodies, meshes and headers; malformed HTTP", "[serve
 
   std::vector<std::pair<std::string, std::string>> many;
   for (int i = 0; i < 30; ++i) many.emplace_back("X-Filler-" + std::to_string(i), "1");
+  // Header overflows are 431 (RFC 6585) with the JSON error body, not a generic 400.
   auto too_many = http_call(port, "GET", "/api/v1/healthz", "", many);
-  CHECK(too_many.status == 400);
+  CHECK(too_many.status == 431);
+  CHECK(error_code(too_many) == "headers_too_large");
+  CHECK(too_many.headers["content-type"] == "application/json");
+  CHECK(json::parse(too_many.body)["error"]["message"].get<std::string>().find("20") != std::string::npos);
   auto too_long = http_call(port, "GET", "/api/v1/healthz", "", {{"X-Big", std::string(20000, 'a')}});
-  CHECK(too_long.status == 400);
+  CHECK(too_long.status == 431);
+  CHECK(error_code(too_long) == "headers_too_large");
+  CHECK(json::parse(too_long.body)["error"]["message"].get<std::string>().find("16384") != std::string::npos);
 
   for (const std::string& garbage : std::vector<std::string>{"GARBAGE\r\n\r\n", "GET / HTTP/9.9\r\n\r\n", "GET /api/v1/healthz HTTP/1.1\r\nBad Header\r\n\r\n",
                               "POST /api/v1/search HTTP/1.1\r\nContent-Length: -5\r\n\r\n",

@@ -31,6 +31,7 @@ enum class ErrorCode {
   // Requests (api/server).
   bad_parameter,           ///< a query parameter or CLI option is malformed or out of range
   body_too_large,          ///< the request body is over the configured limit
+  headers_too_large,       ///< the request line and headers are over the size or field-count limit
   method_not_allowed,      ///< the route exists but not for this HTTP method
   unauthorized,            ///< an admin endpoint without a bearer token
   forbidden,               ///< a wrong token, or admin disabled
