@@ -7,10 +7,16 @@
 
 #include "topomatch/api/json_match.hpp"
 #include "topomatch/rank.hpp"
+#include "topomatch/sha256.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <optional>
+#include <span>
 
 namespace topomatch::cli {
 
@@ -56,6 +62,57 @@ Expected<std::vector<fs::path>> collection_files(const std::vector<fs::path>& ta
   return files;
 }
 
+enum class SameAsQuery { no, same_file, same_content };
+
+std::string_view reason_name(SameAsQuery why) noexcept {
+  return why == SameAsQuery::same_file ? "same_file" : why == SameAsQuery::same_content ? "same_content" : "no";
+}
+
+std::optional<std::string> file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return std::nullopt;
+  return bytes;
+}
+
+/// Tells whether a collection file is the query: a search over files never
+/// ranks the query against itself (it would always come first with score 1).
+/// Same file is path identity (fs::equivalent: other spellings, symlinks and
+/// hard links all count); same content is byte equality by SHA-256, hashed
+/// only for files of the query's size. A file that cannot be read here is
+/// not the query: its extraction reports the problem.
+class QueryIdentity {
+public:
+  explicit QueryIdentity(fs::path query) : query_(std::move(query)) {
+    std::error_code ec;
+    size_ = fs::file_size(query_, ec);
+    if (ec) size_.reset();
+  }
+
+  SameAsQuery of(const fs::path& file) {
+    std::error_code ec;
+    if (fs::equivalent(file, query_, ec) && !ec) return SameAsQuery::same_file;
+    if (!size_) return SameAsQuery::no;
+    auto size = fs::file_size(file, ec);
+    if (ec || size != *size_) return SameAsQuery::no;
+    if (!query_hash_) {
+      auto bytes = file_bytes(query_);
+      if (!bytes) return SameAsQuery::no;
+      query_hash_ = sha256(std::as_bytes(std::span(bytes->data(), bytes->size())));
+    }
+    auto bytes = file_bytes(file);
+    if (!bytes) return SameAsQuery::no;
+    return sha256(std::as_bytes(std::span(bytes->data(), bytes->size()))) == *query_hash_ ? SameAsQuery::same_content
+                                                                                            : SameAsQuery::no;
+  }
+
+private:
+  fs::path query_;
+  std::optional<std::uintmax_t> size_;
+  std::optional<std::array<std::uint8_t, 32>> query_hash_;
+};
+
 int run_search(const SearchArgs& args) {
   auto files = collection_files(args.targets);
   if (!files) {
@@ -70,7 +127,17 @@ int run_search(const SearchArgs& args) {
   auto query = extract_all(query_job, extract);
   if (!query[0]) return refuse(args.query, query[0].error());
   std::vector<ExtractJob> jobs;
-  for (const auto& f : *files) jobs.push_back(ExtractJob{f, Variant::original});
+  nlohmann::json excluded = nlohmann::json::array();
+  QueryIdentity query_identity(args.query);
+  for (const auto& f : *files) {
+    if (auto same = query_identity.of(f); same != SameAsQuery::no) {
+      std::cerr << "topomatch search: left out " << f.string() << ": it is the query ("
+                << (same == SameAsQuery::same_file ? "same file" : "same content") << ")\n";
+      excluded.push_back({{"file", f.string()}, {"reason", std::string(reason_name(same))}});
+      continue;
+    }
+    jobs.push_back(ExtractJob{f, Variant::original});
+  }
   if (jobs.size() > 20) extract.progress_label = "extracting";
   const auto features = extract_all(jobs, extract);
 
@@ -110,6 +177,7 @@ int run_search(const SearchArgs& args) {
       hit["file"] = jobs[file_of[hits[r].index]].file.string();
       results.push_back(hit);
     }
+    j["excluded"] = excluded;
     j["skipped"] = skipped;
     // Names and paths are bytes, not necessarily UTF-8: replace, never throw.
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
@@ -128,8 +196,13 @@ void add_search_command(CLI::App& app) {
   auto args = std::make_shared<SearchArgs>();
   auto* cmd = app.add_subcommand("search", "Rank mesh files by similarity to a query mesh");
   cmd->add_option("query", args->query, "The query mesh (OFF, OBJ, PLY, STL)")->required();
-  cmd->add_option("targets", args->targets, "Mesh files and folders of mesh files to rank (or --db)");
-  cmd->add_option("--db", args->db, "Rank the models of this database instead of target files");
+  cmd->add_option("targets", args->targets,
+                  "Mesh files and folders of mesh files to rank (or --db). The query itself is left out: any "
+                  "target that is the same file (path identity: another path, a symlink or a hard link to it) "
+                  "or has the same content (SHA-256 of the bytes equal to the query's)");
+  cmd->add_option("--db", args->db,
+                  "Rank the models of this database instead of target files (all of them: a stored copy of "
+                  "the query is ranked too)");
   cmd->add_option("-k", args->k, "Results shown; 0 = all")->capture_default_str();
   add_match_options(*cmd, args->match);
   cmd->add_option("--method", args->method, "topo (the paper's) or d2 (the baseline)")
