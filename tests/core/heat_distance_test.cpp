@@ -1,6 +1,7 @@
 #include "topomatch/geodesic_distance.hpp"
 #include "topomatch/read_mesh.hpp"
 #include "topomatch/shapes.hpp"
+#include "topomatch/topological_points.hpp"
 
 #include "descriptor_test_meshes.hpp"
 #include "test_support.hpp"
@@ -97,6 +98,18 @@ TEST_CASE("heat: closer to the great-circle distance on the unit sphere than Dij
   CHECK(e_heat.max < e_dijkstra.max);
   CHECK(e_heat.mean < 0.02);
   CHECK(e_direct.mean < 0.02);
+
+  // The true field from a point has two critical points, the source and its
+  // antipode: the plain LSD sweep counts what each approximation adds.
+  std::size_t lsd_dijkstra = 0, lsd_heat = 0;
+  for (std::uint32_t s : sources) {
+    lsd_dijkstra += plain_lsd_points(g, dijkstra.distances(s)).size();
+    lsd_heat += plain_lsd_points(g, heat.distances(s)).size();
+  }
+  WARN("plain LSD critical points over " << sources.size() << " fields (exact: " << 2 * sources.size() << "): Dijkstra "
+                                         << lsd_dijkstra << ", heat " << lsd_heat);
+  CHECK(lsd_heat == 2 * sources.size());
+  CHECK(lsd_dijkstra >= 2 * sources.size());
 }
 
 TEST_CASE("heat: zero at the source, non-negative, nearly symmetric on a creature", "[core][heat_distance]") {
@@ -207,7 +220,8 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
   using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
   using ExactMesh = CGAL::Surface_mesh<Epick::Point_3>;
   using Traits = CGAL::Surface_mesh_shortest_path_traits<Epick, ExactMesh>;
-  RelativeError e_dijkstra, e_heat;
+  RelativeError e_dijkstra, e_heat, e_direct;
+  std::size_t lsd_exact = 0, lsd_dijkstra = 0, lsd_heat = 0;
   int fields = 0;
   for (const char* file : {"tosca_r5k/cat0.off", "tosca_r5k/david0.off", "faust_r5k/tr_reg_000.off"}) {
     const auto loaded = read_mesh_file(*data / file);
@@ -223,6 +237,7 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
     const MeshGraph g = mesh_graph(m);
     const DijkstraDistance dijkstra(g);
     const HeatDistance heat = heat_or_fail(m);
+    const HeatDistance direct = heat_or_fail(m, {.intrinsic_delaunay = false});
     const auto far = dijkstra.distances(0);
     const double scale = *std::max_element(far.begin(), far.end());
     for (std::uint32_t s : {0u, static_cast<std::uint32_t>(m.number_of_vertices() / 2)}) {
@@ -230,9 +245,12 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
       exact.add_source_point(ExactMesh::Vertex_index(s));
       std::vector<double> truth;
       for (auto v : em.vertices()) truth.push_back(exact.shortest_distance_to_source_points(v).first);
-      const auto dd = dijkstra.distances(s), dh = heat.distances(s);
+      const auto dd = dijkstra.distances(s), dh = heat.distances(s), dx = direct.distances(s);
       check_valid_field(dh, s);
-      for (auto [sum, d] : {std::pair{&e_dijkstra, &dd}, std::pair{&e_heat, &dh}}) {
+      lsd_exact += plain_lsd_points(g, truth).size();
+      lsd_dijkstra += plain_lsd_points(g, dd).size();
+      lsd_heat += plain_lsd_points(g, dh).size();
+      for (auto [sum, d] : {std::pair{&e_dijkstra, &dd}, std::pair{&e_heat, &dh}, std::pair{&e_direct, &dx}}) {
         const RelativeError e = relative_error(*d, truth, 0.05 * scale);
         sum->mean += e.mean;
         sum->max = std::max(sum->max, e.max);
@@ -242,11 +260,17 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
   }
   e_dijkstra.mean /= fields;
   e_heat.mean /= fields;
+  e_direct.mean /= fields;
   std::ostringstream report;
   report << "cat0, david0, tr_reg_000, 2 sources each, relative error against exact geodesics beyond 5% of the diameter "
             "(mean / max): Dijkstra "
-         << e_dijkstra.mean << " / " << e_dijkstra.max << ", heat " << e_heat.mean << " / " << e_heat.max;
+         << e_dijkstra.mean << " / " << e_dijkstra.max << ", heat (intrinsic Delaunay) " << e_heat.mean << " / " << e_heat.max
+         << ", heat (direct) " << e_direct.mean << " / " << e_direct.max << "; plain LSD critical points: exact " << lsd_exact
+         << ", Dijkstra " << lsd_dijkstra << ", heat " << lsd_heat;
   WARN(report.str());
   CHECK(e_heat.mean < e_dijkstra.mean);
   CHECK(e_heat.mean < 0.03);
+  // Remeshed scans have obtuse triangles, where the direct cotan Laplacian
+  // goes wrong: the reason intrinsic_delaunay is the default.
+  CHECK(e_heat.mean < e_direct.mean);
 }

@@ -54,9 +54,11 @@ private:
 struct HeatOptions {
   /// Build the cotan Laplacian on CGAL's intrinsic Delaunay triangulation of
   /// the mesh (edge flips, same vertices) instead of on the mesh itself. It
-  /// costs ~1.5x the construction time and makes the result far less
-  /// sensitive to obtuse and sliver triangles, which remeshed scans have; it
-  /// also "mollifies" zero-area faces instead of producing NaN.
+  /// costs ~1.3x the construction time, and on remeshed scans, whose obtuse
+  /// triangles spoil the direct cotan Laplacian, it is what makes the heat
+  /// method worth having (mean error against exact geodesics 1.7% instead
+  /// of 6.1%; Dijkstra: 5.1%). It also "mollifies" zero-area faces instead
+  /// of producing NaN.
   bool intrinsic_delaunay = true;
   /// Independent solver copies (each with its own factorization, so this
   /// many times the build time and memory), so that up to this many threads
@@ -100,8 +102,9 @@ private:
 
 /// Builds and factorizes the heat-method solver of `mesh` (a triangle mesh as
 /// from read_mesh or generate_shape; removed elements must have been
-/// collected). About 2-4x the time of one Dijkstra run per 1k vertices; see
-/// docs/method.md for figures. Errors: descriptor_failed when the mesh has no
+/// collected). Costs ~30 ms at 5k vertices and ~0.6 s at 50k (one core);
+/// a query then ~2 ms and ~50 ms, 4-8x one Dijkstra run (docs/method.md,
+/// "Heat method versus Dijkstra"). Errors: descriptor_failed when the mesh has no
 /// face, when a face is degenerate and `intrinsic_delaunay` is off, or when
 /// CGAL/Eigen fail (factorization failure, a NaN field); bad_parameter when
 /// `instances` is 0. Never throws.
