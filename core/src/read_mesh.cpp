@@ -1,11 +1,13 @@
 // Mesh input, repair half (issue 2, "Mesh input"; the paper's section 5 assumes
 // clean closed triangle meshes). The parsers (polygon_soup.cpp) give a polygon
 // soup; here it goes through CGAL's soup path: merge duplicate points, drop
-// degenerate and duplicate polygons, triangulate, orient (splitting
+// degenerate and duplicate polygons, triangulate (polygon_triangles.cpp), orient (splitting
 // non-manifold vertices), keep the largest component by area, convert to a
 // Surface_mesh, orient outward when closed, and measure. Every CGAL call is
 // inside one try block: nothing CGAL throws leaves core.
+#include "mesh_measure.hpp"
 #include "polygon_soup.hpp"
+#include "polygon_triangles.hpp"
 #include "topomatch/check_mesh.hpp"
 #include "topomatch/read_mesh.hpp"
 
@@ -175,36 +177,56 @@ bool is_oriented_manifold(std::size_t point_count, const Polygons& triangles) {
   return true;
 }
 
-/// Splits polygons into triangles: quads along their shorter diagonal, larger
-/// polygons as a fan (exact for convex polygons, which is what quad-dominant
-/// and n-gon meshes from modelling tools hold). Returns how many were split.
-std::size_t triangulate(const Points& points, Polygons& polygons) {
-  std::size_t split = 0;
+/// Work allowed for ear clipping in one mesh, as the sum of corners^2 over
+/// its non-convex polygons: about a second on one core (bench_read_mesh,
+/// BM_ear_clipping), a single non-convex polygon of up to 16,384 corners.
+/// Real files hold convex n-gons (fanned in linear time) or small non-convex
+/// ones; a hostile file with a million-corner star must not take hours.
+constexpr std::uint64_t max_ear_clipping_work = std::uint64_t{1} << 28;
+
+struct Triangulated {
+  std::uint64_t split = 0;              ///< polygons of 4 or more corners turned into triangles
+  std::uint64_t degenerate = 0;         ///< polygons with no area, dropped
+  std::uint64_t self_intersecting = 0;  ///< polygons that cross themselves in their plane
+};
+
+/// Splits polygons into triangles that cover each polygon exactly, wound like
+/// it (polygon_triangles.hpp: quads along the shorter inside diagonal, convex
+/// polygons as fans, others ear-clipped on their best-fit plane). Error
+/// mesh_too_large when the non-convex polygons exceed max_ear_clipping_work.
+Expected<Triangulated> triangulate(const Points& points, Polygons& polygons) {
+  Triangulated out;
+  std::uint64_t work_left = max_ear_clipping_work;
   Polygons triangles;
   triangles.reserve(polygons.size());
-  for (auto& polygon : polygons) {
+  std::vector<std::array<double, 3>> corners;
+  for (std::size_t f = 0; f < polygons.size(); ++f) {
+    auto& polygon = polygons[f];
     if (polygon.size() == 3) {
       triangles.push_back(std::move(polygon));
       continue;
     }
-    ++split;
-    if (polygon.size() == 4) {
-      const auto& p = polygon;
-      const double d02 = CGAL::squared_distance(points[p[0]], points[p[2]]);
-      const double d13 = CGAL::squared_distance(points[p[1]], points[p[3]]);
-      if (d02 <= d13) {
-        triangles.push_back({p[0], p[1], p[2]});
-        triangles.push_back({p[0], p[2], p[3]});
-      } else {
-        triangles.push_back({p[1], p[2], p[3]});
-        triangles.push_back({p[1], p[3], p[0]});
-      }
-      continue;
+    corners.clear();
+    for (const std::size_t v : polygon) corners.push_back({points[v].x(), points[v].y(), points[v].z()});
+    const detail::PolygonTriangles split = detail::polygon_triangles(corners, work_left);
+    switch (split.shape) {
+      case detail::PolygonShape::degenerate: ++out.degenerate; continue;
+      case detail::PolygonShape::too_complex:
+        return make_error(ErrorCode::mesh_too_large,
+                          "polygon " + std::to_string(f) + ": non-convex with " + std::to_string(polygon.size()) +
+                              " corners, over the triangulation limit (the squared corner counts of non-convex "
+                              "polygons may add up to " + std::to_string(max_ear_clipping_work) +
+                              ": one polygon of 16384 corners)");
+      case detail::PolygonShape::self_intersecting: ++out.self_intersecting; break;
+      case detail::PolygonShape::convex:
+      case detail::PolygonShape::non_convex: break;
     }
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+    work_left -= split.work;
+    ++out.split;
+    for (const auto& t : split.triangles) triangles.push_back({polygon[t[0]], polygon[t[1]], polygon[t[2]]});
   }
   polygons = std::move(triangles);
-  return split;
+  return out;
 }
 
 /// Zero area up to rounding: twice the area below 1e-12 of the longest edge squared.
@@ -268,8 +290,18 @@ std::size_t drop_unused_points(Points& points, Polygons& polygons) {
   return dropped;
 }
 
+/// True when polygon `after` lists the same positions in the same order as `before`.
+bool same_orientation(const Points& points_before, const std::vector<std::size_t>& before, const Points& points_after,
+                      const std::vector<std::size_t>& after) {
+  if (before.size() != after.size()) return false;
+  for (std::size_t k = 0; k < before.size(); ++k)
+    if (points_before[before[k]] != points_after[after[k]]) return false;
+  return true;
+}
+
 std::uint32_t boundary_loop_count(const Mesh& mesh) {
-  std::vector<bool> seen(mesh.number_of_halfedges(), false);
+  // Sized by num_halfedges(), which counts removed ones too: indices run that far.
+  std::vector<bool> seen(mesh.num_halfedges(), false);
   std::uint32_t loops = 0;
   for (const auto h : mesh.halfedges()) {
     if (!mesh.is_border(h) || seen[h.idx()]) continue;
@@ -283,7 +315,10 @@ std::uint32_t boundary_loop_count(const Mesh& mesh) {
   return loops;
 }
 
-/// The mesh measurements of the report, from the final mesh.
+}  // namespace
+
+namespace detail {
+
 void measure(const Mesh& mesh, MeshReport& report) {
   report.vertices = mesh.number_of_vertices();
   report.faces = mesh.number_of_faces();
@@ -306,14 +341,11 @@ void measure(const Mesh& mesh, MeshReport& report) {
   report.area = PMP::area(mesh);
 }
 
-/// True when polygon `after` lists the same positions in the same order as `before`.
-bool same_orientation(const Points& points_before, const std::vector<std::size_t>& before, const Points& points_after,
-                      const std::vector<std::size_t>& after) {
-  if (before.size() != after.size()) return false;
-  for (std::size_t k = 0; k < before.size(); ++k)
-    if (points_before[before[k]] != points_after[after[k]]) return false;
-  return true;
-}
+}  // namespace detail
+
+namespace {
+
+using detail::measure;
 
 Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t input_bytes, const ReadOptions& options) {
   LoadedMesh loaded;
@@ -350,7 +382,13 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   if (triangles > options.max_faces)
     return make_error(ErrorCode::mesh_too_large, std::to_string(triangles) + " triangles after triangulation, over the limit of " +
                                                      std::to_string(options.max_faces));
-  report.polygons_triangulated = triangulate(points, polygons);
+  auto triangulated = triangulate(points, polygons);
+  if (!triangulated) return std::unexpected(triangulated.error());
+  report.polygons_triangulated = triangulated->split;
+  report.degenerate_faces_removed += triangulated->degenerate;
+  if (triangulated->self_intersecting > 0)
+    report.warnings.push_back(std::to_string(triangulated->self_intersecting) +
+                              " polygons cross themselves in their plane; their triangles may overlap");
 
   const std::size_t before_degenerate = polygons.size();
   std::erase_if(polygons, [&](const auto& t) { return is_degenerate(points[t[0]], points[t[1]], points[t[2]]); });

@@ -1,0 +1,266 @@
+// Triangulation of the polygons of a mesh file (issue 2, "Mesh input"; the
+// paper's section 5 works on triangle meshes, so every n-gon of an input file
+// must become triangles that cover exactly the polygon). A fan is exact only
+// for convex polygons: an L- or star-shaped face fanned from a bad corner
+// gives triangles that overlap and point the wrong way. So each polygon is
+// projected on its best-fit plane (Newell normal) and, unless it is convex,
+// ear-clipped with cached ear flags: only the two neighbours of a clipped ear
+// change status, which keeps the whole O(n^2) (Eberly, "Triangulation by ear
+// clipping", 2002, describes the scheme).
+#include "polygon_triangles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace topomatch::detail {
+namespace {
+
+using Vec3 = std::array<double, 3>;
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 scaled(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+double squared_distance(const Vec3& a, const Vec3& b) {
+  const Vec3 d = minus(a, b);
+  return dot(d, d);
+}
+
+/// Twice the signed area of (o, a, b): positive when they turn counter-clockwise.
+double turn(const Vec2& o, const Vec2& a, const Vec2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+bool same_point(const Vec2& a, const Vec2& b) { return a.x == b.x && a.y == b.y; }
+
+/// Inside or on the border of the counter-clockwise triangle (a, b, c).
+bool in_triangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p) {
+  return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
+}
+
+/// The corners in the polygon's plane, counter-clockwise seen from the tip of
+/// its Newell normal; empty when the polygon has no area.
+std::vector<Vec2> projected(std::span<const Vec3> corners) {
+  const std::size_t n = corners.size();
+  Vec3 centroid{0.0, 0.0, 0.0};
+  for (const Vec3& p : corners)
+    for (std::size_t a = 0; a < 3; ++a) centroid[a] += p[a];
+  centroid = scaled(centroid, 1.0 / static_cast<double>(n));
+  // Relative to the centroid the products stay small, so rounding does not
+  // swamp the area of a small polygon far from the origin.
+  Vec3 normal{0.0, 0.0, 0.0};
+  Vec3 low = corners[0];
+  Vec3 high = corners[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = cross(minus(corners[i], centroid), minus(corners[(i + 1) % n], centroid));
+    for (std::size_t a = 0; a < 3; ++a) {
+      normal[a] += c[a];
+      low[a] = std::min(low[a], corners[i][a]);
+      high[a] = std::max(high[a], corners[i][a]);
+    }
+  }
+  // hypot: squared lengths of coordinates near read_mesh's 1e100 cap overflow.
+  const double twice_area = std::hypot(normal[0], normal[1], normal[2]);
+  const double extent = std::hypot(high[0] - low[0], high[1] - low[1], high[2] - low[2]);
+  if (!(twice_area > 1e-12 * extent * extent) || !std::isfinite(twice_area)) return {};
+  const Vec3 w = scaled(normal, 1.0 / twice_area);
+  // u: perpendicular to w and to the axis w is least aligned with; (u, v, w)
+  // is right-handed, so the polygon winds counter-clockwise in (u, v).
+  std::size_t axis = 0;
+  for (std::size_t a = 1; a < 3; ++a)
+    if (std::abs(w[a]) < std::abs(w[axis])) axis = a;
+  Vec3 e{0.0, 0.0, 0.0};
+  e[axis] = 1.0;
+  Vec3 u = cross(w, e);
+  u = scaled(u, 1.0 / std::sqrt(dot(u, u)));
+  const Vec3 v = cross(w, u);
+  std::vector<Vec2> q(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = minus(corners[i], centroid);
+    q[i] = {dot(d, u), dot(d, v)};
+  }
+  return q;
+}
+
+PolygonTriangles quad_triangles(std::span<const Vec3> p, const std::vector<Vec2>& q) {
+  PolygonTriangles out;
+  // A diagonal is inside the quad when both triangles it makes turn the
+  // polygon's way; a dart has one such diagonal, a convex quad two.
+  const bool d02_inside = turn(q[0], q[1], q[2]) > 0.0 && turn(q[0], q[2], q[3]) > 0.0;
+  const bool d13_inside = turn(q[1], q[2], q[3]) > 0.0 && turn(q[1], q[3], q[0]) > 0.0;
+  // Between two good diagonals the shorter gives the better-shaped triangles.
+  bool use02 = squared_distance(p[0], p[2]) <= squared_distance(p[1], p[3]);
+  if (d02_inside != d13_inside) use02 = d02_inside;
+  out.shape = d02_inside && d13_inside ? PolygonShape::convex
+              : d02_inside || d13_inside ? PolygonShape::non_convex
+                                         : PolygonShape::self_intersecting;
+  if (use02)
+    out.triangles = {{0, 1, 2}, {0, 2, 3}};
+  else
+    out.triangles = {{1, 2, 3}, {1, 3, 0}};
+  return out;
+}
+
+/// Every corner turns left and the boundary goes around once (a pentagram
+/// turns left everywhere too, but twice around).
+bool is_convex(const std::vector<Vec2>& q) {
+  const std::size_t n = q.size();
+  double winding = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = q[(i + n - 1) % n];
+    const Vec2& b = q[i];
+    const Vec2& c = q[(i + 1) % n];
+    const double t = turn(a, b, c);
+    if (!(t > 0.0)) return false;
+    const double along = (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y);
+    winding += std::atan2(t, along);
+  }
+  return winding < 3.0 * std::numbers::pi;
+}
+
+/// Ear clipping of a counter-clockwise polygon with n >= 4 corners.
+class EarClipper {
+public:
+  explicit EarClipper(const std::vector<Vec2>& q) : q_(q), n_(q.size()), prev_(n_), next_(n_), turn_(n_), ear_(n_) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      prev_[i] = (i + n_ - 1) % n_;
+      next_[i] = (i + 1) % n_;
+    }
+    for (std::size_t i = 0; i < n_; ++i) turn_[i] = turn_at(i);
+    refresh_all_ears();
+  }
+
+  /// The triangles, and whether some step found no ear (the polygon crosses itself).
+  std::pair<std::vector<std::array<std::size_t, 3>>, bool> triangles() {
+    std::vector<std::array<std::size_t, 3>> out;
+    out.reserve(n_ - 2);
+    bool crossed = false;
+    // A full round without a cached ear may only mean stale flags; one
+    // refresh of all of them settles it, but only while the steps stay
+    // within a few n^2, so that a hostile polygon cannot make this cubic.
+    const std::uint64_t step_limit = 8 * static_cast<std::uint64_t>(n_) * n_;
+    std::size_t remaining = n_;
+    std::size_t i = 0;
+    std::size_t without_ear = 0;
+    while (remaining > 3) {
+      if (!ear_[i]) {
+        i = next_[i];
+        if (++without_ear < remaining) continue;
+        without_ear = 0;
+        if (!refreshed_since_clip_ && steps_ < step_limit) {
+          refresh_all_ears();
+          continue;
+        }
+        crossed = true;
+        i = most_convex(i);
+      }
+      out.push_back({prev_[i], i, next_[i]});
+      i = clipped(i);
+      --remaining;
+      without_ear = 0;
+    }
+    out.push_back({prev_[i], i, next_[i]});
+    return {std::move(out), crossed};
+  }
+
+private:
+  double turn_at(std::size_t i) const { return turn(q_[prev_[i]], q_[i], q_[next_[i]]); }
+
+  bool is_ear(std::size_t i) {
+    if (!(turn_[i] > 0.0)) return false;
+    const std::size_t a = prev_[i];
+    const std::size_t c = next_[i];
+    for (std::size_t j = next_[c]; j != a; j = next_[j]) {
+      ++steps_;
+      // In a simple polygon a triangle that holds a corner holds a reflex
+      // one; a corner at the position of one of the ear's (a vertex the
+      // polygon visits twice) touches the ear without entering it.
+      if (turn_[j] > 0.0) continue;
+      if (same_point(q_[j], q_[a]) || same_point(q_[j], q_[i]) || same_point(q_[j], q_[c])) continue;
+      if (in_triangle(q_[a], q_[i], q_[c], q_[j])) return false;
+    }
+    return true;
+  }
+
+  void refresh_all_ears() {
+    std::size_t i = first_;
+    do {
+      ear_[i] = is_ear(i);
+      i = next_[i];
+    } while (i != first_);
+    refreshed_since_clip_ = true;
+  }
+
+  /// The corner of the ring from `start` that turns left the most.
+  std::size_t most_convex(std::size_t start) const {
+    std::size_t best = start;
+    for (std::size_t j = next_[start]; j != start; j = next_[j])
+      if (turn_[j] > turn_[best]) best = j;
+    return best;
+  }
+
+  /// Removes corner i from the ring, updates its neighbours; returns the next.
+  std::size_t clipped(std::size_t i) {
+    const std::size_t a = prev_[i];
+    const std::size_t c = next_[i];
+    next_[a] = c;
+    prev_[c] = a;
+    if (first_ == i) first_ = c;
+    turn_[a] = turn_at(a);
+    turn_[c] = turn_at(c);
+    ear_[a] = is_ear(a);
+    ear_[c] = is_ear(c);
+    refreshed_since_clip_ = false;
+    return c;
+  }
+
+  const std::vector<Vec2>& q_;
+  std::size_t n_;
+  std::vector<std::size_t> prev_;
+  std::vector<std::size_t> next_;
+  std::vector<double> turn_;
+  std::vector<char> ear_;
+  std::size_t first_ = 0;
+  std::uint64_t steps_ = 0;
+  bool refreshed_since_clip_ = false;
+};
+
+}  // namespace
+
+PolygonTriangles polygon_triangles(std::span<const std::array<double, 3>> corners, std::uint64_t max_work) {
+  PolygonTriangles out;
+  const std::size_t n = corners.size();
+  if (n < 3) return out;
+  if (n == 3) {
+    out.shape = PolygonShape::convex;
+    out.triangles = {{0, 1, 2}};
+    return out;
+  }
+  const std::vector<Vec2> q = projected(corners);
+  if (q.empty()) return out;  // degenerate
+  if (n == 4) return quad_triangles(corners, q);
+  if (is_convex(q)) {
+    out.shape = PolygonShape::convex;
+    out.triangles.reserve(n - 2);
+    for (std::size_t k = 1; k + 1 < n; ++k) out.triangles.push_back({0, k, k + 1});
+    return out;
+  }
+  if (n > max_work / n) {
+    out.shape = PolygonShape::too_complex;
+    return out;
+  }
+  out.work = static_cast<std::uint64_t>(n) * n;
+  EarClipper clipper(q);
+  auto [triangles, crossed] = clipper.triangles();
+  out.triangles = std::move(triangles);
+  out.shape = crossed ? PolygonShape::self_intersecting : PolygonShape::non_convex;
+  return out;
+}
+
+}  // namespace topomatch::detail
