@@ -7,7 +7,11 @@
 #include "topomatch/mesh_ops.hpp"
 #include "topomatch/read_mesh.hpp"
 
+#include "mesh_measure.hpp"
+
 #include <chrono>
+#include <cstdint>
+#include <string>
 
 namespace topomatch {
 
@@ -19,6 +23,16 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+/// The report's line on how the variant differs from the file as read.
+std::string variant_note(const AnalyzeOptions& options, std::uint64_t vertices_read, std::uint64_t vertices_now) {
+  std::string note = "variant of the file as read:";
+  if (options.transform) note += " linear map applied;";
+  if (options.keep_fraction < 1.0)
+    note += " decimated from " + std::to_string(vertices_read) + " to " + std::to_string(vertices_now) + " vertices;";
+  note += " sizes, box and area are the variant's, input sizes and repairs the file's";
+  return note;
+}
+
 Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point start, const AnalyzeOptions& options) {
   if (!loaded) return std::unexpected(loaded.error());
   Analysis out;
@@ -26,14 +40,22 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
   out.report = loaded->report;
   if (!(options.keep_fraction > 0.0 && options.keep_fraction <= 1.0))
     return make_error(ErrorCode::bad_parameter, "keep_fraction must be in (0, 1]");
+  const bool variant = options.transform || options.keep_fraction < 1.0;
   if (options.transform) loaded->mesh = transformed(loaded->mesh, *options.transform);
   if (options.keep_fraction < 1.0) {
     auto fewer = decimated(loaded->mesh, options.keep_fraction);
     if (!fewer) return std::unexpected(fewer.error());
     loaded->mesh = std::move(*fewer);
   }
+  if (variant) {
+    // The descriptor is of the variant, so its sizes, box and area must be too;
+    // what reading found (input sizes, repairs) stays that of the file.
+    const std::uint64_t vertices_read = out.report.vertices;
+    detail::measure(loaded->mesh, out.report);
+    out.report.warnings.push_back(variant_note(options, vertices_read, out.report.vertices));
+  }
   const auto describe_start = Clock::now();
-  auto topo = describe(loaded->mesh, loaded->report, options.descriptor);
+  auto topo = describe(loaded->mesh, out.report, options.descriptor);
   if (!topo) return std::unexpected(topo.error());
   out.topo = std::move(*topo);
   out.describe_ms = ms_since(describe_start);

@@ -6,6 +6,7 @@
 #include "test_support.hpp"
 
 #include <numeric>
+#include <string>
 
 using namespace topomatch;
 
@@ -53,14 +54,38 @@ TEST_CASE("analyze applies the protocol's variants and refuses bad ones", "[core
   half.keep_fraction = 0.5;
   const auto fewer = analyze_file(dir / "e.off", half);
   REQUIRE(fewer);
-  // The report stays the file's; the descriptor's mesh is the one described.
-  REQUIRE(fewer->report.vertices == plain->report.vertices);
+  // The report measures the mesh described; what reading found stays the file's.
+  const MeshReport& r = fewer->report;
+  CHECK(r.vertices == Approx(plain->report.vertices / 2.0).epsilon(0.02));
+  CHECK(r.faces == 2 * r.vertices - 4);  // still a closed genus-0 surface
+  CHECK(r.edges == 3 * r.vertices - 6);
+  CHECK(r.genus == 0);
+  CHECK(r.boundary_loops == 0);
+  CHECK(r.area == Approx(plain->report.area).epsilon(0.05));
+  CHECK(r.input_vertices == plain->report.input_vertices);
+  CHECK(r.input_faces == plain->report.input_faces);
+  CHECK(fewer->topo.mesh.vertices == r.vertices);
+  CHECK(fewer->topo.mesh.faces == r.faces);
+  REQUIRE(r.warnings.size() == plain->report.warnings.size() + 1);
+  CHECK(r.warnings.back().find("decimated from " + std::to_string(plain->report.vertices) + " to " +
+                               std::to_string(r.vertices) + " vertices") != std::string::npos);
+  for (const auto& w : plain->report.warnings) CHECK(w.find("variant") == std::string::npos);
 
   AnalyzeOptions stretched;
   stretched.transform = std::array<double, 9>{2, 0, 0, 0, 1, 0, 0, 0, 1};
   const auto s = analyze_file(dir / "e.off", stretched);
   REQUIRE(s);
   REQUIRE(s->topo.diameter > plain->topo.diameter * 1.2);
+  CHECK(s->report.vertices == plain->report.vertices);
+  CHECK(s->report.faces == plain->report.faces);
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const double factor = axis == 0 ? 2.0 : 1.0;
+    CHECK(s->report.bbox_min[axis] == Approx(factor * plain->report.bbox_min[axis]));
+    CHECK(s->report.bbox_max[axis] == Approx(factor * plain->report.bbox_max[axis]));
+  }
+  CHECK(s->report.area > plain->report.area * 1.3);
+  CHECK(s->topo.mesh.area == s->report.area);
+  CHECK(s->report.warnings.back().find("linear map") != std::string::npos);
 
   AnalyzeOptions bad;
   bad.keep_fraction = 0.0;

@@ -25,8 +25,11 @@ struct AnalyzeOptions {
   /// Variants for the paper's robustness protocol (section 5), applied after
   /// reading and before describing: a row-major 3x3 linear map of every vertex
   /// (mesh_ops.hpp `transformed`), then an edge-collapse decimation keeping
-  /// about `keep_fraction` of the vertices (`decimated`, when < 1). The report
-  /// stays that of the file as read.
+  /// about `keep_fraction` of the vertices (`decimated`, when < 1). For a
+  /// variant the report (and the descriptor's copy of it) measures the variant:
+  /// vertices, faces, edges, boundary loops, genus, bounding box and area are
+  /// those of the mesh described, while format, input sizes and repair counts
+  /// stay those of the file as read, and a warning says which variant it is.
   std::optional<std::array<double, 9>> transform;
   double keep_fraction = 1.0;
 };
