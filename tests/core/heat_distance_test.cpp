@@ -274,3 +274,43 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
   // goes wrong: the reason intrinsic_delaunay is the default.
   CHECK(e_heat.mean < e_direct.mean);
 }
+
+TEST_CASE("heat: tip-to-tip distances depend less on the tessellation than Dijkstra's", "[core][heat_distance]") {
+  // One creature in one pose meshed at four resolutions: the surface is the
+  // same, so the spread of a tip-to-tip distance over the meshes is the
+  // solver's tessellation-dependent error, which no normalization removes.
+  constexpr int limbs = 5;
+  std::vector<std::vector<double>> by_dijkstra, by_heat;  // [pair][mesh]
+  for (std::size_t vertices : {2000u, 3000u, 4500u, 6000u}) {
+    auto shape = generate_shape({.kind = ShapeKind::creature, .limbs = limbs, .species = 2, .pose = 1, .target_vertices = vertices});
+    REQUIRE(shape.has_value());
+    std::vector<std::uint32_t> tip(limbs);
+    for (const auto& t : shape->truth.tips) {
+      if (t.limb >= 0) tip[t.limb] = t.vertex;
+    }
+    const MeshGraph g = mesh_graph(shape->mesh);
+    const DijkstraDistance dijkstra(g);
+    const HeatDistance heat = heat_or_fail(shape->mesh);
+    std::size_t pair = 0;
+    for (int i = 0; i < limbs; ++i) {
+      const auto dd = dijkstra.distances(tip[i]), dh = heat.distances(tip[i]);
+      for (int j = i + 1; j < limbs; ++j, ++pair) {
+        if (by_dijkstra.size() <= pair) by_dijkstra.emplace_back(), by_heat.emplace_back();
+        by_dijkstra[pair].push_back(dd[tip[j]]);
+        by_heat[pair].push_back(dh[tip[j]]);
+      }
+    }
+  }
+  auto mean_spread = [](const std::vector<std::vector<double>>& values) {
+    double sum = 0.0;
+    for (const auto& v : values) {
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      sum += (*hi - *lo) / *hi;
+    }
+    return sum / static_cast<double>(values.size());
+  };
+  const double spread_dijkstra = mean_spread(by_dijkstra), spread_heat = mean_spread(by_heat);
+  WARN("tip-to-tip distance over 2k..6k-vertex meshes of one surface, mean (max - min) / max per pair: Dijkstra "
+       << spread_dijkstra << ", heat " << spread_heat);
+  CHECK(spread_heat < spread_dijkstra);
+}
