@@ -58,6 +58,11 @@ void Metrics::record_rejected() {
   ++rejected_;
 }
 
+void Metrics::record_dropped(std::string_view endpoint) {
+  std::lock_guard lock(mutex_);
+  ++dropped_[std::string(endpoint)];
+}
+
 std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const {
   std::lock_guard lock(mutex_);
   std::string out;
@@ -78,6 +83,11 @@ std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t 
   append_header(out, "topomatch_busy_rejections_total", "counter",
                 "Requests answered 503 because the worker queue was full.");
   out += "topomatch_busy_rejections_total " + std::to_string(rejected_) + "\n";
+  append_header(out, "topomatch_http_answers_dropped_total", "counter",
+                "Answers not delivered because the client closed the connection first, by endpoint.");
+  for (const auto& [endpoint, count] : dropped_) {
+    out += "topomatch_http_answers_dropped_total{endpoint=\"" + endpoint + "\"} " + std::to_string(count) + "\n";
+  }
   append_header(out, "topomatch_worker_queue_depth", "gauge", "Heavy requests queued or running on a worker.");
   out += "topomatch_worker_queue_depth " + std::to_string(queue_depth) + "\n";
   append_header(out, "topomatch_models_stored", "gauge", "Models in the index.");

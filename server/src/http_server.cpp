@@ -13,7 +13,9 @@
 #include <boost/beast/http.hpp>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <memory>
 #include <optional>
 
 namespace topomatch::cli {
@@ -83,6 +85,7 @@ private:
   }
 
   void begin_read() {
+    ++request_number_;
     phase_ = Phase::reading;
     timed_out_ = false;
     start_ = Clock::now();
@@ -170,10 +173,16 @@ private:
 
     auto& depth = server_.service_.queue_depth();
     ++depth;
+    abandoned_ = std::make_shared<std::atomic<bool>>(false);
     // The work guard keeps io_context::run() alive while the job is away, so a
-    // shutdown waits for it instead of dropping its answer.
+    // shutdown waits for it instead of dropping its answer. A job whose client
+    // has gone before a worker took it is not run: nobody would read the answer.
     auto job = [self = shared_from_this(), guard = net::make_work_guard(socket_.get_executor()),
-                request = std::move(request)]() mutable {
+                request = std::move(request), abandoned = abandoned_]() mutable {
+      if (abandoned->load()) {
+        --self->server_.service_.queue_depth();
+        return;
+      }
       auto response = self->server_.service_.handle_request(request);
       --self->server_.service_.queue_depth();
       net::post(self->socket_.get_executor(), [self, response = std::move(response)]() mutable {
@@ -183,8 +192,42 @@ private:
     if (!server_.pool_.try_submit(std::move(job))) {
       --depth;
       server_.service_.metrics().record_rejected();
-      send(api::error_response(Error{ErrorCode::busy, "the extraction queue is full; retry later"}), true);
+      return send(api::error_response(Error{ErrorCode::busy, "the extraction queue is full; retry later"}), true);
     }
+    watch_for_close();
+  }
+
+  // While its job is queued or running, the connection should carry nothing:
+  // readable with no bytes to read is the client's FIN (or a reset). A client
+  // that pipelines its next request is still there, and is not watched further.
+  // A client that half-closes (shutdown of its sending side) and still waits
+  // for the answer is taken for gone too: HTTP/1.1 clients do not do that.
+  void watch_for_close() {
+    socket_.async_wait(tcp::socket::wait_read,
+                       [self = shared_from_this(), request = request_number_](beast::error_code ec) {
+                         if (self->phase_ != Phase::running || request != self->request_number_) return;
+                         if (!ec) {
+                           beast::error_code available_ec;
+                           if (self->socket_.available(available_ec) > 0 && !available_ec) return;
+                         }
+                         self->abandon();
+                       });
+  }
+
+  /// The client left before its answer: skip the job if it has not started,
+  /// drop its answer if it has, and close. The worker cannot be interrupted
+  /// mid-extraction (core has no cancellation point), so a running job ends first.
+  void abandon() {
+    abandoned_->store(true);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
+    spdlog::info("{} {} client closed the connection before the answer; dropped after {:.1f}ms", method_, path(), ms);
+    server_.service_.metrics().record_dropped(endpoint_);
+    close();
+  }
+
+  std::string_view path() const {
+    auto path = std::string_view(target_).substr(0, target_.find('?'));
+    return path.empty() ? "-" : path;
   }
 
   void send(api::Response answer, bool close_after) {
@@ -208,10 +251,16 @@ private:
   void on_write(beast::error_code ec, std::size_t bytes) {
     disarm();
     double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    auto path = std::string_view(target_).substr(0, target_.find('?'));
-    spdlog::info("{} {} {} {} {:.1f}ms", method_.empty() ? "-" : method_, path.empty() ? "-" : path, status_, bytes,
-                 seconds * 1000.0);
-    server_.service_.metrics().record_request(endpoint_, status_, seconds);
+    const std::string_view method = method_.empty() ? "-" : std::string_view(method_);
+    if (ec) {
+      // The client reset the connection or stopped reading (write timeout): its choice, not a server error.
+      spdlog::info("{} {} {} answer not delivered: {} ({:.1f}ms)", method, path(), status_, ec.message(),
+                   seconds * 1000.0);
+      server_.service_.metrics().record_dropped(endpoint_);
+    } else {
+      spdlog::info("{} {} {} {} {:.1f}ms", method, path(), status_, bytes, seconds * 1000.0);
+      server_.service_.metrics().record_request(endpoint_, status_, seconds);
+    }
     response_.reset();
     method_.clear();
     target_.clear();
@@ -239,6 +288,9 @@ private:
   std::optional<http::response<http::string_body>> response_;
   Phase phase_ = Phase::idle;
   std::uint64_t timer_generation_ = 0;
+  std::uint64_t request_number_ = 0;  ///< tells a stale watch_for_close from the current one
+  /// Set when the client of the job in the worker pool has gone; shared with the job.
+  std::shared_ptr<std::atomic<bool>> abandoned_;
   bool timed_out_ = false;
   bool stopping_ = false;
   bool keep_alive_ = false;

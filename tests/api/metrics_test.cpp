@@ -31,6 +31,18 @@ TEST_CASE("prometheus_text counts requests by endpoint and status", "[api][metri
   CHECK(text.find("# TYPE topomatch_http_request_duration_seconds histogram\n") != std::string::npos);
 }
 
+TEST_CASE("prometheus_text counts dropped answers by endpoint, apart from answered requests", "[api][metrics]") {
+  Metrics metrics;
+  metrics.record_dropped("describe");
+  metrics.record_dropped("describe");
+  metrics.record_dropped("search");
+  std::string text = metrics.prometheus_text(0, 0);
+  CHECK(text.find("# TYPE topomatch_http_answers_dropped_total counter\n") != std::string::npos);
+  CHECK(text.find("topomatch_http_answers_dropped_total{endpoint=\"describe\"} 2\n") != std::string::npos);
+  CHECK(text.find("topomatch_http_answers_dropped_total{endpoint=\"search\"} 1\n") != std::string::npos);
+  CHECK(text.find("topomatch_http_requests_total{") == std::string::npos);
+}
+
 TEST_CASE("Metrics may be recorded from many threads", "[api][metrics]") {
   Metrics metrics;
   std::vector<std::thread> threads;

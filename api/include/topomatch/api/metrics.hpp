@@ -26,6 +26,10 @@ public:
   void record_extraction(double seconds);
   /// One request refused with 503 because the worker queue was full.
   void record_rejected();
+  /// One answer never delivered: the client closed the connection while its
+  /// request was queued or running, or the write of the answer failed. Not
+  /// counted in record_request, which counts answers sent.
+  void record_dropped(std::string_view endpoint);
 
   /// The exposition text; `models_stored` and `queue_depth` become gauges.
   std::string prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const;
@@ -42,6 +46,7 @@ private:
   std::map<std::string, Histogram> latency_;
   Histogram extraction_;
   std::uint64_t rejected_ = 0;
+  std::map<std::string, std::uint64_t> dropped_;
 };
 
 }  // namespace topomatch::api

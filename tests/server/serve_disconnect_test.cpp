@@ -1,0 +1,118 @@
+// A client that closes its connection while its upload waits for or runs on a
+// worker: the answer is dropped without an error line, a queued job is not
+// extracted at all, the worker is free for the next request, and
+// topomatch_http_answers_dropped_total counts each one.
+#include "serve_support.hpp"
+
+using namespace topomatch;
+using namespace topomatch::testing;
+
+namespace {
+
+std::string describe_request(const std::string& mesh) {
+  return http_request_bytes("POST", "/api/v1/describe", mesh, {{"Content-Type", "model/x-off"}});
+}
+
+/// The value of the metric line that starts with `series` (name and labels), or -1 when absent.
+double metric_value(int port, const std::string& series) {
+  const std::string text = http_call(port, "GET", "/api/v1/metrics").body;
+  std::size_t at = 0;
+  while ((at = text.find(series, at)) != std::string::npos) {
+    const bool line_start = at == 0 || text[at - 1] == '\n';
+    at += series.size();
+    if (line_start && at < text.size() && text[at] == ' ') return std::stod(text.substr(at + 1));
+  }
+  return -1;
+}
+
+/// Polls `series` until it equals `want` or 20 s pass; the last value seen.
+double metric_reaching(int port, const std::string& series, double want) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  double value = metric_value(port, series);
+  while (value != want && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    value = metric_value(port, series);
+  }
+  return value;
+}
+
+const std::string& big_mesh() {
+  static const std::string bytes = generated_off(ShapeKind::creature, 2, 20000);
+  return bytes;
+}
+
+const std::string closed_series = "topomatch_http_answers_dropped_total{endpoint=\"describe\"}";
+const std::string extractions_series = "topomatch_extraction_duration_seconds_count";
+const std::string depth_series = "topomatch_worker_queue_depth";
+const std::string answered_series = "topomatch_http_requests_total{endpoint=\"describe\",status=\"200\"}";
+
+}  // namespace
+
+TEST_CASE("serve: a client that closes while its 5k upload is described is dropped quietly and counted",
+          "[server][serve][disconnect]") {
+  TempDir dir;
+  write_file(dir / "token", "let-me-in");  // admin on, so that start-up logs no warning either
+  ServerProcess server(dir / "models.db", dir / "serve.log",
+                       {"--threads", "1", "--queue", "4", "--admin-token-file", (dir / "token").string()});
+  const int port = server.port();
+  const std::string mesh = generated_off(ShapeKind::creature, 1, 5000);
+  int delivered = 0;  // describe answers that reached a client
+
+  SECTION("closing right after sending") {
+    {
+      Connection client(port);
+      REQUIRE(client.send_all(describe_request(mesh)));
+    }  // closed without reading
+    CHECK(metric_reaching(port, closed_series, 1) == 1);
+    // Whether the worker had started the job when the close was seen is a
+    // race; either way the slot is free again and nothing was answered.
+    CHECK(metric_reaching(port, depth_series, 0) == 0);
+    CHECK(metric_value(port, extractions_series) <= 1);
+  }
+
+  SECTION("closing while the extraction runs") {
+    {
+      Connection client(port);
+      REQUIRE(client.send_all(describe_request(big_mesh())));
+      REQUIRE(metric_reaching(port, depth_series, 1) == 1);  // on the worker (a 20k mesh takes a while)
+    }
+    CHECK(metric_reaching(port, closed_series, 1) == 1);
+    // The extraction under way runs to its end (core cannot be interrupted), then its answer is dropped.
+    CHECK(metric_reaching(port, extractions_series, 1) == 1);
+    CHECK(metric_reaching(port, depth_series, 0) == 0);
+  }
+
+  SECTION("closing while the job waits in the queue") {
+    // A connected client keeps the single worker busy with a bigger mesh...
+    const std::string& big = big_mesh();
+    Connection holder(port);
+    REQUIRE(holder.send_all(describe_request(big)));
+    REQUIRE(metric_reaching(port, depth_series, 1) == 1);  // on the worker, not still being read
+    // ...while two clients queue 5k uploads behind it and go away.
+    for (int i = 0; i < 2; ++i) {
+      Connection client(port);
+      REQUIRE(client.send_all(describe_request(mesh)));
+    }
+    CHECK(metric_reaching(port, closed_series, 2) == 2);
+    CHECK(holder.read_reply().status == 200);
+    ++delivered;
+    // Only the holder's mesh was extracted: the abandoned jobs left the queue unrun.
+    CHECK(metric_reaching(port, extractions_series, 1) == 1);
+  }
+
+  // The worker is free again and the queue empty.
+  CHECK(metric_reaching(port, depth_series, 0) == 0);
+  auto reply = http_call(port, "POST", "/api/v1/describe", mesh, {{"Content-Type", "model/x-off"}});
+  CHECK(reply.status == 200);
+  ++delivered;
+  // The log line is written once the answer is, which the client may see first.
+  CHECK(metric_reaching(port, answered_series, delivered) == delivered);
+  const std::string log = server.log_text();
+  INFO(log);
+  // No error or warning for a client's own choice, and no "200" for an answer nobody received.
+  CHECK(log.find(" error ") == std::string::npos);
+  CHECK(log.find(" warning ") == std::string::npos);
+  CHECK(occurrences(log, "client closed the connection") >= 1);
+  CHECK(occurrences(log, "POST /api/v1/describe 200") == static_cast<std::size_t>(delivered));
+  CHECK(server.stop() == 0);
+}
