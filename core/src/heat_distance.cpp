@@ -19,6 +19,7 @@
 #include <mutex>
 #include <numeric>
 #include <string>
+#include <thread>
 
 namespace topomatch {
 
@@ -210,10 +211,26 @@ Expected<HeatDistance> heat_distance(const Mesh& mesh, const HeatOptions& option
     }
     for (std::uint32_t v = 0; v < n; ++v) state->component[v] = find_root(state->component, v);
 
-    for (unsigned i = 0; i < options.instances; ++i) {
-      state->engines.push_back(make_engine(solved, options.intrinsic_delaunay));
-      state->idle.push_back(state->engines.back().get());
+    // Copies are independent: build them side by side (each reads `solved` only).
+    state->engines.resize(options.instances);
+    std::vector<std::exception_ptr> failed(options.instances);
+    {
+      std::vector<std::jthread> builders;
+      for (unsigned i = 1; i < options.instances; ++i) {
+        builders.emplace_back([&, i] {
+          try {
+            state->engines[i] = make_engine(solved, options.intrinsic_delaunay);
+          } catch (...) {
+            failed[i] = std::current_exception();
+          }
+        });
+      }
+      state->engines[0] = make_engine(solved, options.intrinsic_delaunay);
     }
+    for (const auto& e : failed) {
+      if (e) std::rethrow_exception(e);
+    }
+    for (const auto& e : state->engines) state->idle.push_back(e.get());
     HeatDistance solver(std::move(state));
 
     // CGAL reports a failed factorization by throwing; a NaN field (from a

@@ -60,9 +60,10 @@ struct HeatOptions {
   /// of 6.1%; Dijkstra: 5.1%). It also "mollifies" zero-area faces instead
   /// of producing NaN.
   bool intrinsic_delaunay = true;
-  /// Independent solver copies (each with its own factorization, so this
-  /// many times the build time and memory), so that up to this many threads
-  /// query at once; further callers wait. 1 serializes all queries.
+  /// Independent solver copies, so that up to this many threads query at
+  /// once; further callers wait, and 1 serializes all queries. Each copy has
+  /// its own factorization: this many times the memory and build CPU (the
+  /// copies are built on as many threads).
   unsigned instances = 1;
 };
 
