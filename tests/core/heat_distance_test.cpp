@@ -221,7 +221,7 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
   using ExactMesh = CGAL::Surface_mesh<Epick::Point_3>;
   using Traits = CGAL::Surface_mesh_shortest_path_traits<Epick, ExactMesh>;
   RelativeError e_dijkstra, e_heat, e_direct;
-  std::size_t lsd_exact = 0, lsd_dijkstra = 0, lsd_heat = 0;
+  std::size_t lsd_exact = 0, lsd_dijkstra = 0, lsd_heat = 0, stuck = 0;
   int fields = 0;
   for (const char* file : {"tosca_r5k/cat0.off", "tosca_r5k/david0.off", "faust_r5k/tr_reg_000.off"}) {
     const auto loaded = read_mesh_file(*data / file);
@@ -250,6 +250,10 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
       lsd_exact += plain_lsd_points(g, truth).size();
       lsd_dijkstra += plain_lsd_points(g, dd).size();
       lsd_heat += plain_lsd_points(g, dh).size();
+      for (std::uint32_t v = 0; v < g.vertex_count(); v += 5) {
+        const auto path = shortest_path(g, dh, v);
+        stuck += path.empty() || path.front() != s;
+      }
       for (auto [sum, d] : {std::pair{&e_dijkstra, &dd}, std::pair{&e_heat, &dh}, std::pair{&e_direct, &dx}}) {
         const RelativeError e = relative_error(*d, truth, 0.05 * scale);
         sum->mean += e.mean;
@@ -266,13 +270,14 @@ TEST_CASE("heat and Dijkstra against CGAL's exact geodesics on evaluation meshes
             "(mean / max): Dijkstra "
          << e_dijkstra.mean << " / " << e_dijkstra.max << ", heat (intrinsic Delaunay) " << e_heat.mean << " / " << e_heat.max
          << ", heat (direct) " << e_direct.mean << " / " << e_direct.max << "; plain LSD critical points: exact " << lsd_exact
-         << ", Dijkstra " << lsd_dijkstra << ", heat " << lsd_heat;
+         << ", Dijkstra " << lsd_dijkstra << ", heat " << lsd_heat << "; shortest_path on heat stuck " << stuck << " times";
   WARN(report.str());
   CHECK(e_heat.mean < e_dijkstra.mean);
   CHECK(e_heat.mean < 0.03);
   // Remeshed scans have obtuse triangles, where the direct cotan Laplacian
   // goes wrong: the reason intrinsic_delaunay is the default.
   CHECK(e_heat.mean < e_direct.mean);
+  CHECK(stuck == 0);
 }
 
 TEST_CASE("heat: tip-to-tip distances depend less on the tessellation than Dijkstra's", "[core][heat_distance]") {
@@ -313,4 +318,23 @@ TEST_CASE("heat: tip-to-tip distances depend less on the tessellation than Dijks
   WARN("tip-to-tip distance over 2k..6k-vertex meshes of one surface, mean (max - min) / max per pair: Dijkstra "
        << spread_dijkstra << ", heat " << spread_heat);
   CHECK(spread_heat < spread_dijkstra);
+}
+
+TEST_CASE("heat: shortest_path descends a heat field back to its source", "[core][heat_distance]") {
+  // describe() traces the diameter path with shortest_path(), which stops at
+  // a local minimum other than the source: a heat field must have none.
+  auto shape = generate_shape({.kind = ShapeKind::creature, .limbs = 6, .species = 3, .pose = 4, .target_vertices = 4000});
+  REQUIRE(shape.has_value());
+  const MeshGraph g = mesh_graph(shape->mesh);
+  const HeatDistance heat = heat_or_fail(shape->mesh);
+  for (const auto& tip : shape->truth.tips) {
+    const auto d = heat.distances(tip.vertex);
+    std::size_t stuck = 0;
+    for (std::uint32_t v = 0; v < g.vertex_count(); v += 7) {
+      const auto path = shortest_path(g, d, v);
+      stuck += path.empty() || path.front() != tip.vertex;
+    }
+    INFO("source " << tip.vertex);
+    CHECK(stuck == 0);
+  }
 }
