@@ -451,17 +451,21 @@ double ShapeField::value(const Vec3& p) const {
       return smooth_min(torus_value(p, {-torus_offset, 0, 0}, major_radius, minor_radius),
                         torus_value(p, {torus_offset, 0, 0}, major_radius, minor_radius), bridge_blend);
     case ShapeKind::creature: {
-      double v = capsule_value(p, body);
-      for (const Limb& limb : limbs) {
-        const double upper = capsule_value(p, {limb.attachment, limb.elbow, limb.radius});
-        const double lower = capsule_value(p, {limb.elbow, limb.end, limb.radius});
-        const double tube = smooth_min(upper, lower, elbow_blend_fraction * limb.radius);
-        v = smooth_min(v, tube, junction_blend_fraction * limb.radius);
-      }
+      double v = body_value(p);
+      for (std::size_t i = 0; i < limbs.size(); ++i) v = smooth_min(v, limb_value(i, p), junction_blend_fraction * limbs[i].radius);
       return v;
     }
   }
   return 0.0;
+}
+
+double ShapeField::body_value(const Vec3& p) const { return capsule_value(p, body); }
+
+double ShapeField::limb_value(std::size_t i, const Vec3& p) const {
+  const Limb& limb = limbs[i];
+  const double upper = capsule_value(p, {limb.attachment, limb.elbow, limb.radius});
+  const double lower = capsule_value(p, {limb.elbow, limb.end, limb.radius});
+  return smooth_min(upper, lower, elbow_blend_fraction * limb.radius);
 }
 
 Vec3 projected_to_surface(const ShapeField& field, const Vec3& start) {

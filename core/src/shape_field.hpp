@@ -38,6 +38,11 @@ class ShapeField {
 public:
   /// Field value at p (model units).
   double value(const Vec3& p) const;
+  /// Creatures: the body capsule's own field at p, before any blend.
+  double body_value(const Vec3& p) const;
+  /// Creatures: limb `i`'s own field (its two segments blended at the
+  /// elbow) at p, before the blend with the body.
+  double limb_value(std::size_t i, const Vec3& p) const;
 
   ShapeKind kind = ShapeKind::sphere;
   // Plain shapes.

@@ -196,6 +196,37 @@ std::string mesh_defect(Mesh& mesh, int genus) {
   return {};
 }
 
+/// The fillet of limb `i` (see FeaturePoint::fillet). Vertex indices as in
+/// the collected mesh, the same numbering as MeshGraph.
+std::vector<std::uint32_t> fillet_vertices(const Mesh& mesh, const ShapeField& field, std::size_t i) {
+  const detail::Limb& limb = field.limbs[i];
+  const double reach2 = 9.0 * limb.radius * limb.radius;
+  const double blend = field.junction_blend_fraction * limb.radius;
+  auto gap = [&](VertexIndex v) {
+    const Point3& q = mesh.point(v);
+    const Vec3 p{q.x(), q.y(), q.z()};
+    return field.body_value(p) - field.limb_value(i, p);
+  };
+  auto near_attachment = [&](VertexIndex v) {
+    const Point3& q = mesh.point(v);
+    const double x = q.x() - limb.attachment[0], y = q.y() - limb.attachment[1], z = q.z() - limb.attachment[2];
+    return x * x + y * y + z * z <= reach2;
+  };
+  std::vector<std::uint32_t> fillet;
+  for (const VertexIndex v : mesh.vertices()) {
+    if (near_attachment(v) && std::abs(gap(v)) < blend) fillet.push_back(static_cast<std::uint32_t>(v.idx()));
+  }
+  for (const auto e : mesh.edges()) {
+    const VertexIndex a = mesh.vertex(e, 0), b = mesh.vertex(e, 1);
+    if (!near_attachment(a) || !near_attachment(b) || (gap(a) < 0.0) == (gap(b) < 0.0)) continue;
+    fillet.push_back(static_cast<std::uint32_t>(a.idx()));
+    fillet.push_back(static_cast<std::uint32_t>(b.idx()));
+  }
+  std::sort(fillet.begin(), fillet.end());
+  fillet.erase(std::unique(fillet.begin(), fillet.end()), fillet.end());
+  return fillet;
+}
+
 std::uint32_t nearest_vertex(const Mesh& mesh, const Vec3& p) {
   std::uint32_t best = 0;
   double best_d2 = std::numeric_limits<double>::infinity();
@@ -306,6 +337,7 @@ Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions&
     junction.vertex = nearest_vertex(mesh, spec.junctions[i]);
     junction.limb = static_cast<int>(i);
     junction.limb_length = spec.field.limbs[i].length;
+    junction.fillet = fillet_vertices(mesh, spec.field, i);
     shape.truth.junctions.push_back(junction);
   }
   shape.truth.vertices = mesh.number_of_vertices();

@@ -3,9 +3,13 @@
 // the check is realised as branch significance in a split tree.
 #include "topomatch/topological_points.hpp"
 
+#include "topomatch/curvature_distribution.hpp"
+
 #include <algorithm>
 #include <cassert>
+#include <functional>
 #include <limits>
+#include <numbers>
 #include <numeric>
 
 namespace topomatch {
@@ -65,10 +69,164 @@ private:
   std::vector<std::uint32_t> parent_;
 };
 
+/// Edge-graph distances inside a region (vertices with stamp[v] == mark),
+/// from seeds given as (vertex, initial distance). Vertices of the region
+/// that no seed reaches keep `infinite`.
+void region_distances(const MeshGraph& graph, std::span<const std::uint32_t> region,
+                      std::span<const std::pair<std::uint32_t, double>> seeds, std::span<const std::uint32_t> stamp,
+                      std::uint32_t mark, std::vector<double>& dist) {
+  using Item = std::pair<double, std::uint32_t>;
+  std::vector<Item> heap;
+  auto push = [&](double d, std::uint32_t v) {
+    heap.emplace_back(d, v);
+    std::push_heap(heap.begin(), heap.end(), std::greater<>());
+  };
+  for (std::uint32_t v : region) dist[v] = infinite;
+  for (const auto& [v, d] : seeds) {
+    if (d < dist[v]) {
+      dist[v] = d;
+      push(d, v);
+    }
+  }
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const auto [d, v] = heap.back();
+    heap.pop_back();
+    if (d > dist[v]) continue;
+    const auto ring = graph.ring(v);
+    const auto lengths = graph.ring_lengths(v);
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const std::uint32_t u = ring[k];
+      if (stamp[u] == mark && d + lengths[k] < dist[u]) {
+        dist[u] = d + lengths[k];
+        push(dist[u], u);
+      }
+    }
+  }
+}
+
+/// Edge-graph distances from one vertex up to a limit, over the whole mesh;
+/// `dist` is infinite outside the ball, reset cheaply between uses.
+struct Ball {
+  std::vector<double> dist;
+  std::vector<std::uint32_t> touched;  ///< every vertex given a distance
+  std::vector<std::uint32_t> settled;  ///< in increasing distance
+  void grow(const MeshGraph& graph, std::uint32_t centre, double limit) {
+    if (dist.empty()) dist.assign(graph.vertex_count(), infinite);
+    for (std::uint32_t v : touched) dist[v] = infinite;
+    touched.clear();
+    settled.clear();
+    using Item = std::pair<double, std::uint32_t>;
+    std::vector<Item> heap{{0.0, centre}};
+    dist[centre] = 0.0;
+    touched.push_back(centre);
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      const auto [d, v] = heap.back();
+      heap.pop_back();
+      if (d > dist[v]) continue;
+      settled.push_back(v);
+      const auto ring = graph.ring(v);
+      const auto lengths = graph.ring_lengths(v);
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        const std::uint32_t u = ring[k];
+        const double du = d + lengths[k];
+        if (du > limit || du >= dist[u]) continue;
+        if (dist[u] == infinite) touched.push_back(u);
+        dist[u] = du;
+        heap.emplace_back(du, u);
+        std::push_heap(heap.begin(), heap.end(), std::greater<>());
+      }
+    }
+  }
+};
+
+double squared_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return x * x + y * y + z * z;
+}
+
+/// Total Gaussian curvature of a round protrusion end (a disc-like cap whose
+/// rim runs straight along a tube: 2 pi by Gauss-Bonnet), less a margin for
+/// the rim's own turning on a coarse mesh.
+constexpr double cap_curvature = 0.85 * 2.0 * std::numbers::pi;
+
+/// The centre of the protrusion end around `far_end`: a geodesic ball grows
+/// from it, over the whole mesh, until it holds `cap_curvature` of positive
+/// angle deficit; the vertex of the ball nearest in space to the
+/// curvature-weighted centroid of the ball is the end. On a hemispherical
+/// cap that centroid lies on the axis, so the nearest vertex is the pole,
+/// wherever on the cap `far_end` was. A ball that reaches `limit` (mesh
+/// units) first (a cone-like end, flat surroundings) leaves `far_end` as it is.
+std::uint32_t cap_centre(const MeshGraph& graph, std::uint32_t far_end, double limit, Ball& ball,
+                         std::span<const double> deficit) {
+  ball.grow(graph, far_end, limit);
+  std::array<double, 3> centre{0, 0, 0};
+  double held = 0.0;
+  std::size_t used = 0;
+  while (used < ball.settled.size() && held < cap_curvature) {
+    const std::uint32_t v = ball.settled[used++];
+    const double k = std::max(0.0, deficit[v]);
+    for (int c = 0; c < 3; ++c) centre[c] += k * graph.positions[v][c];
+    held += k;
+  }
+  if (held < cap_curvature) return far_end;
+  for (double& c : centre) c /= held;
+  std::uint32_t nearest = far_end;
+  double best = infinite;
+  for (std::size_t i = 0; i < used; ++i) {
+    const std::uint32_t v = ball.settled[i];
+    const double d2 = squared_distance(graph.positions[v], centre);
+    if (d2 < best) best = d2, nearest = v;
+  }
+  return nearest;
+}
+
+/// The end of `birth`'s protrusion. The region is the component of
+/// {rank > rank[level]} holding `birth`: the protrusion as it was just before
+/// its first significant join at the saddle `level`; its rim is the
+/// waterfront then. The region's vertex farthest from the rim is still
+/// biased towards the side facing away from the source, because the rim is
+/// a level set of the distance from the source and runs obliquely across a
+/// thick limb; cap_centre() then centres it on the end, looking no farther
+/// than the protrusion is deep.
+std::uint32_t apex_of_leaf(const MeshGraph& graph, std::span<const std::uint32_t> rank, std::uint32_t birth,
+                           std::uint32_t level, std::vector<std::uint32_t>& stamp, std::uint32_t mark,
+                           std::vector<double>& dist, Ball& ball, std::span<const double> deficit) {
+  const std::uint32_t floor_rank = rank[level];
+  std::vector<std::uint32_t> region{birth};
+  stamp[birth] = mark;
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    for (std::uint32_t u : graph.ring(region[k])) {
+      if (stamp[u] != mark && rank[u] > floor_rank) {
+        stamp[u] = mark;
+        region.push_back(u);
+      }
+    }
+  }
+  std::vector<std::pair<std::uint32_t, double>> seeds;
+  for (std::uint32_t v : region) {
+    const auto ring = graph.ring(v);
+    const auto lengths = graph.ring_lengths(v);
+    double d = infinite;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      if (rank[ring[k]] <= floor_rank) d = std::min(d, lengths[k]);
+    }
+    if (d < infinite) seeds.emplace_back(v, d);
+  }
+  if (seeds.empty()) return birth;
+  region_distances(graph, region, seeds, stamp, mark, dist);
+  std::uint32_t far_end = birth;
+  for (std::uint32_t v : region) {
+    if (dist[v] < infinite && dist[v] > dist[far_end]) far_end = v;
+  }
+  return cap_centre(graph, far_end, dist[far_end], ball, deficit);
+}
+
 }  // namespace
 
 std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<const double> f, std::uint32_t source,
-                                              const BranchThresholds& thresholds) {
+                                              const BranchThresholds& thresholds, TipPlacement placement) {
   const std::size_t n = graph.vertex_count();
   assert(f.size() == n && source < n);
   std::vector<std::uint32_t> order;
@@ -84,6 +242,10 @@ std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<
   std::vector<CriticalPoint> saddles;     // one entry per significant join or handle
   std::vector<CriticalPoint> maxima;
   std::vector<std::uint32_t> roots;
+  // Per tip vertex: the saddle of the first significant join its protrusion
+  // took part in (as elder or younger); `none` while there was none.
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> first_join(n, none);
 
   for (std::size_t i = n; i-- > 0;) {
     const std::uint32_t v = order[i];
@@ -112,6 +274,8 @@ std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<
       if (length >= thresholds.min_length && area[r] >= thresholds.min_area) {
         maxima.push_back({PointKind::maximum, birth[r], length, area[r], false});
         significant = true;
+        if (first_join[birth[r]] == none) first_join[birth[r]] = v;
+        if (first_join[birth[elder]] == none) first_join[birth[elder]] = v;
         saddle.branch_length = std::max(saddle.branch_length, length);
         saddle.branch_area = std::max(saddle.branch_area, area[r]);
       }
@@ -136,8 +300,26 @@ std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<
   std::vector<CriticalPoint> points = std::move(saddles);
   // The last surviving component grew from the global maximum of f.
   const std::uint32_t top = order.back();
-  points.push_back({PointKind::maximum, top, infinite, infinite, false});
-  if (source != top) points.push_back({PointKind::maximum, source, infinite, infinite, false});
+  maxima.push_back({PointKind::maximum, top, infinite, infinite, false});
+  std::uint32_t source_point = source;
+  if (placement == TipPlacement::apex) {
+    std::vector<std::uint32_t> stamp(n, 0);
+    std::vector<double> dist(n, infinite);
+    Ball ball;
+    const std::vector<double> deficit = angle_deficits(graph);
+    std::uint32_t mark = 0;
+    for (CriticalPoint& m : maxima) {
+      const std::uint32_t level = first_join[m.vertex];
+      if (level != none) m.vertex = apex_of_leaf(graph, rank, m.vertex, level, stamp, ++mark, dist, ball, deficit);
+    }
+    // The source's protrusion, seen from the other side: f is the distance
+    // from it, so the source is already the farthest vertex from the
+    // waterfront at the lowest saddle; only the centring is left.
+    double lowest = infinite;
+    for (const CriticalPoint& p : points) lowest = std::min(lowest, f[p.vertex]);
+    if (lowest < infinite) source_point = cap_centre(graph, source, lowest, ball, deficit);
+  }
+  if (source_point != top) points.push_back({PointKind::maximum, source_point, infinite, infinite, false});
   points.insert(points.end(), maxima.begin(), maxima.end());
   std::sort(points.begin(), points.end(), [](const CriticalPoint& a, const CriticalPoint& b) { return a.vertex < b.vertex; });
   return points;

@@ -1,8 +1,10 @@
 #include "topomatch/describe.hpp"
+#include "topomatch/diameter.hpp"
 
 #include "topomatch/mesh_ops.hpp"
 #include "topomatch/read_mesh.hpp"
 #include "topomatch/shapes.hpp"
+#include "topomatch/topological_points.hpp"
 
 #include "descriptor_eval.hpp"
 #include "test_support.hpp"
@@ -270,47 +272,71 @@ TEST_CASE("describe: the curvature vector survives 50% decimation", "[core][desc
   CHECK(worst < 0.3);
 }
 
-/// Table 3 over the shared creature set at the given tolerances.
-std::pair<Table3, Table3> table3(double tip_tol, double junction_tol) {
-  Table3 checked, plain;
+/// Table 3 over the shared creature set at the given tolerances: the
+/// paper's method as describe() runs it (tips at the protrusion's apex), the
+/// same with tips where the waterfront closes, and plain LSD.
+struct Table3Rows {
+  Table3 checked, front_closure, plain;
+};
+
+Table3Rows table3(double tip_tol, double junction_tol) {
+  Table3Rows rows;
   DescriptorOptions lsd;
   lsd.depth_first_check = false;
   for (const auto& c : creature_set()) {
-    checked.add(score(c.mesh, c.truth, describe_ok(c.mesh), tip_tol, junction_tol));
-    plain.add(score(c.mesh, c.truth, describe_ok(c.mesh, lsd), tip_tol, junction_tol));
+    const Descriptor d = describe_ok(c.mesh);
+    rows.checked.add(score(c.mesh, c.truth, d, tip_tol, junction_tol));
+    rows.plain.add(score(c.mesh, c.truth, describe_ok(c.mesh, lsd), tip_tol, junction_tol));
+    // The same sweep with the paper's placement, scored through a copy of
+    // the descriptor that only carries the points.
+    const MeshGraph g = mesh_graph(c.mesh);
+    const DijkstraDistance solver(g);
+    const Diameter dia = diameter(g, solver);
+    const BranchThresholds thresholds{d.options.min_branch_length * dia.length, d.options.min_branch_area * g.total_area};
+    Descriptor closure;
+    for (const auto& p : topological_points(g, dia.source_distances, dia.source, thresholds, TipPlacement::front_closure)) {
+      TopoPoint t;
+      t.kind = p.kind;
+      t.vertex = p.vertex;
+      closure.points.push_back(t);
+    }
+    rows.front_closure.add(score(c.mesh, c.truth, closure, tip_tol, junction_tol));
   }
-  return {checked, plain};
+  return rows;
 }
 
-std::string row(const char* name, const Table3& t) {
+std::string row(const std::string& name, const Table3& t) {
   std::ostringstream s;
   s << "| " << name << " | " << t.total << " | " << t.captured << " | " << t.incorrect << " | " << t.missing << " | " << t.redundant << " | "
-    << t.tips_found << "/" << t.tips << " | " << t.junctions_found << "/" << t.junctions << " |";
+    << t.tips_found << "/" << t.tips << " | " << t.junctions_found << "/" << t.junctions << " | " << t.shapes_complete << "/" << t.shapes << " |";
   return s.str();
 }
 
 TEST_CASE("describe: creature tips get maxima and junctions saddles (Table 3)", "[core][describe]") {
-  // Tolerances (docs/method.md): a tip's maximum within 25% of the limb length
-  // (geodesic) and a junction's saddle within 50%. The maximum of f sits on the
-  // side of a limb's end cap facing away from the source, up to about
-  // radius x pi/2 from the axis end: on the short thick limbs of species 2
-  // that alone is 40% of the limb length, so the issue's 10% is reported
-  // (see the [.report] test) but not asserted.
-  const auto [checked, plain] = table3(0.25, 0.5);
-  WARN(row("paper's method", checked) << "\n" << row("plain LSD", plain));
-  CHECK(checked.tips_found >= 0.95 * checked.tips);
-  CHECK(checked.junctions_found >= 0.95 * checked.junctions);
+  // The issue's tolerances: a tip's maximum within 10% of the limb length
+  // (geodesic, along edges) of the limb's end, a junction's saddle within
+  // 10% of the limb length of the seam where the limb meets the body
+  // (docs/method.md).
+  const auto rows = table3(0.10, 0.10);
+  WARN(row("paper's method", rows.checked) << "\n" << row("tips at front closure", rows.front_closure) << "\n"
+                                           << row("plain LSD", rows.plain));
+  CHECK(rows.checked.tips_found >= 0.95 * rows.checked.tips);
+  CHECK(rows.checked.junctions_found >= 0.95 * rows.checked.junctions);
+  // Apex placement is what brings thick limbs' tips within tolerance.
+  CHECK(rows.checked.tips_found > rows.front_closure.tips_found);
   // The check exists to remove plain LSD's noise.
-  CHECK(checked.incorrect + checked.redundant < plain.incorrect + plain.redundant);
-  CHECK(checked.missing <= plain.missing + 2);
+  CHECK(rows.checked.incorrect + rows.checked.redundant < rows.plain.incorrect + rows.plain.redundant);
+  CHECK(rows.checked.missing <= rows.plain.missing + 2);
 }
 
-TEST_CASE("describe: Table 3 at the issue's tolerances, for docs/method.md", "[.report]") {
-  std::cout << "| method | required | C | I | M | R | tips | junctions |\n|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [tip, junction] : {std::pair{0.10, 0.35}, std::pair{0.25, 0.5}}) {
-    const auto [checked, plain] = table3(tip, junction);
-    std::cout << row(("ours " + std::to_string(tip) + "/" + std::to_string(junction)).c_str(), checked) << "\n"
-              << row(("plain LSD " + std::to_string(tip) + "/" + std::to_string(junction)).c_str(), plain) << "\n";
+TEST_CASE("describe: Table 3 at several tolerances, for docs/method.md", "[.report]") {
+  std::cout << "| method | required | C | I | M | R | tips | junctions | complete creatures |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const double tol : {0.05, 0.10, 0.15, 0.20, 0.25}) {
+    const auto rows = table3(tol, tol);
+    const std::string at = " (" + std::to_string(static_cast<int>(tol * 100 + 0.5)) + "%)";
+    std::cout << row("ours" + at, rows.checked) << "\n"
+              << row("ours, tips at front closure" + at, rows.front_closure) << "\n"
+              << row("plain LSD" + at, rows.plain) << "\n";
   }
 }
 
@@ -346,4 +372,3 @@ TEST_CASE("describe: every shared mesh yields a plausible descriptor", "[core][d
   WARN(meshes << " meshes\n" << s.str());
   CHECK(meshes >= 200);
 }
-

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
+#include <queue>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,7 @@ namespace topomatch::testing {
 /// - every limb tip needs a local maximum point within `tip_tol` x its
 ///   limb length (geodesic);
 /// - every junction needs a saddle within `junction_tol` x its limb
-///   length, except the junction of the limb holding the sweep's source and
+///   length of its fillet (FeaturePoint::fillet), except the junction of the limb holding the sweep's source and
 ///   the junction the waterfront reaches last (largest distance from the
 ///   source): the body above that one grows from its limb, nothing splits;
 /// - a point is redundant when it is near a feature another point already
@@ -30,12 +32,33 @@ struct Table3 {
   int redundant = 0;
   int tips = 0, tips_found = 0;
   int junctions = 0, junctions_found = 0;
+  int shapes = 0, shapes_complete = 0;  ///< creatures scored; those with no required feature missing
   void add(const Table3& o) {
+    shapes += o.shapes, shapes_complete += o.shapes_complete;
     total += o.total, captured += o.captured, incorrect += o.incorrect, missing += o.missing, redundant += o.redundant;
     tips += o.tips, tips_found += o.tips_found, junctions += o.junctions, junctions_found += o.junctions_found;
   }
 };
 
+
+/// Edge-graph distance from the nearest of `seeds` to every vertex.
+inline std::vector<double> distances_from_set(const MeshGraph& g, const std::vector<std::uint32_t>& seeds) {
+  std::vector<double> dist(g.vertex_count(), unreachable);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (auto s : seeds) dist[s] = 0.0, heap.emplace(0.0, s);
+  while (!heap.empty()) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (d > dist[v]) continue;
+    const auto ring = g.ring(v);
+    const auto lengths = g.ring_lengths(v);
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      if (d + lengths[k] < dist[ring[k]]) dist[ring[k]] = d + lengths[k], heap.emplace(dist[ring[k]], ring[k]);
+    }
+  }
+  return dist;
+}
 
 inline Table3 score(const Mesh& mesh, const ShapeTruth& truth, const Descriptor& d, double tip_tol, double junction_tol) {
   const MeshGraph g = mesh_graph(mesh);
@@ -89,7 +112,8 @@ inline Table3 score(const Mesh& mesh, const ShapeTruth& truth, const Descriptor&
   for (std::size_t i = 0; i < truth.junctions.size(); ++i) {
     const auto& j = truth.junctions[i];
     const bool exempt = limb_holds(j.limb, source) || static_cast<int>(i) == last;
-    features.push_back({PointKind::saddle, solver.distances(j.vertex), junction_tol * j.limb_length, !exempt});
+    features.push_back({PointKind::saddle, j.fillet.empty() ? solver.distances(j.vertex) : distances_from_set(g, j.fillet),
+                        junction_tol * j.limb_length, !exempt});
   }
   Table3 t;
   for (const auto& f : features) {
@@ -130,6 +154,8 @@ inline Table3 score(const Mesh& mesh, const ShapeTruth& truth, const Descriptor&
     else ++t.incorrect;
   }
   for (const auto& f : features) t.missing += f.required && !f.found;
+  t.shapes = 1;
+  t.shapes_complete = t.missing == 0;
   return t;
 }
 

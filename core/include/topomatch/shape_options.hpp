@@ -37,6 +37,14 @@ struct FeaturePoint {
   std::uint32_t vertex = 0;
   int limb = -1;
   double limb_length = 0.0;
+  /// Junctions only: the fillet where the smooth union blends the limb into
+  /// the body, as mesh vertices within three limb radii of the attachment
+  /// point where the blend is active (body and limb fields closer than the
+  /// blend radius) or that sit on an edge crossing the seam (the two fields
+  /// equal). The junction is this band around the limb's base, not one
+  /// point of it: an LSD saddle sits wherever on it the waterfront closes
+  /// around the limb (docs/shapes.md).
+  std::vector<std::uint32_t> fillet;
 };
 
 struct ShapeTruth {

@@ -33,6 +33,18 @@ struct BranchThresholds {
   double min_area = 0.0;    ///< and hold this much surface beyond it
 };
 
+/// Where a protrusion's local maximum point is registered.
+enum class TipPlacement {
+  /// Where the waterfront closes (the maximum of f on the protrusion): the
+  /// paper's rule. On a thick limb that is on the rim of its end cap facing
+  /// away from the source, up to (pi/2) x radius from the limb's end.
+  front_closure,
+  /// At the vertex of the protrusion farthest (along edges) from its rim, the
+  /// waterfront at the protrusion's first significant join: the end of the
+  /// limb whatever the direction the sweep came from (docs/method.md).
+  apex,
+};
+
 /// The paper's extraction (section 3.1 with the depth-first check). `f` is
 /// the geodesic distance from `source` (the sweep's minimum, f[source] == 0).
 /// Ties in f are broken by vertex index. The sweep is run from the top down
@@ -43,9 +55,12 @@ struct BranchThresholds {
 /// folded into the older one (cases B and C). Handle saddles (a waterfront
 /// closing on itself: 2 * genus of them on a closed surface) are always kept.
 /// Points come out sorted by vertex index; the source and the global maximum
-/// are always present.
+/// (or, with TipPlacement::apex, the apex of the global maximum's protrusion)
+/// are always present. Apex placement costs one edge-graph distance run
+/// restricted to each protrusion, and moves no saddle.
 std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<const double> f, std::uint32_t source,
-                                              const BranchThresholds& thresholds);
+                                              const BranchThresholds& thresholds,
+                                              TipPlacement placement = TipPlacement::apex);
 
 /// Plain LSD without the check: every vertex whose one-ring has no lower
 /// neighbour (minimum), no upper neighbour (maximum), or two or more upper or
