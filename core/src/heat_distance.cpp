@@ -174,17 +174,15 @@ Expected<HeatDistance> heat_distance(const Mesh& mesh, const HeatOptions& option
 
     // CGAL's Laplacian has an empty row for a vertex without faces, which
     // would make the factorization fail: the engines see only face vertices.
-    state->compact.assign(n, no_vertex);
+    const bool isolated = std::any_of(mesh.vertices().begin(), mesh.vertices().end(),
+                                      [&](VertexIndex v) { return mesh.is_isolated(v); });
+    state->compact.resize(n);
+    std::iota(state->compact.begin(), state->compact.end(), 0u);
     Mesh faces_only;
-    bool isolated = false;
-    for (VertexIndex v : mesh.vertices()) {
-      if (mesh.is_isolated(v)) {
-        isolated = true;
-        continue;
-      }
-      state->compact[v.idx()] = faces_only.add_vertex(mesh.point(v)).idx();
-    }
     if (isolated) {
+      for (VertexIndex v : mesh.vertices()) {
+        state->compact[v.idx()] = mesh.is_isolated(v) ? no_vertex : faces_only.add_vertex(mesh.point(v)).idx();
+      }
       for (FaceIndex f : mesh.faces()) {
         std::vector<VertexIndex> corners;
         for (VertexIndex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) corners.emplace_back(state->compact[v.idx()]);

@@ -81,7 +81,9 @@ struct HeatOptions {
 /// `unreachable` rather than returning NaN); `unreachable` on other components
 /// and on isolated vertices. Vertex indices are the Surface_mesh indices, as
 /// in mesh_graph(). Safe to call from several threads: CGAL's object keeps
-/// per-query state, so each query locks one of `instances` copies.
+/// per-query state, so each query locks one of `instances` copies. A CGAL
+/// failure inside a query (never seen once construction succeeded) escapes
+/// as CGAL::Failure_exception, a std::exception, which describe() catches.
 /// Owns a copy of the mesh: the argument need not outlive it.
 class HeatDistance final : public DistanceSolver {
 public:
@@ -107,8 +109,9 @@ private:
 /// a query then ~2 ms and ~50 ms, 4-8x one Dijkstra run (docs/method.md,
 /// "Heat method versus Dijkstra"). Errors: descriptor_failed when the mesh has no
 /// face, when a face is degenerate and `intrinsic_delaunay` is off, or when
-/// CGAL/Eigen fail (factorization failure, a NaN field); bad_parameter when
-/// `instances` is 0. Never throws.
+/// CGAL/Eigen fail (factorization failure, a NaN field, out of memory);
+/// bad_parameter when `instances` is 0; internal_error for any other
+/// exception. Never throws.
 Expected<HeatDistance> heat_distance(const Mesh& mesh, const HeatOptions& options = {});
 
 /// Vertices of a shortest path from the solver's source to `target`, source
