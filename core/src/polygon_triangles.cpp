@@ -39,14 +39,30 @@ double turn(const Vec2& o, const Vec2& a, const Vec2& b) { return (a.x - o.x) * 
 
 bool same_point(const Vec2& a, const Vec2& b) { return a.x == b.x && a.y == b.y; }
 
-/// Inside or on the border of the counter-clockwise triangle (a, b, c).
-bool in_triangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p) {
-  return turn(a, b, p) >= 0.0 && turn(b, c, p) >= 0.0 && turn(c, a, p) >= 0.0;
-}
+/// The corners in the polygon's plane, and how far a turn must be from zero
+/// to be trusted. Projecting costs a few roundings of the polygon's extent, so
+/// three corners of one straight edge of the file may come out turning
+/// slightly either way; within the slack a turn counts as straight.
+struct Plane {
+  std::vector<Vec2> q;
+  double slack = 0.0;  ///< per unit of the turn's L1 arm lengths
+
+  double margin(const Vec2& o, const Vec2& a, const Vec2& b) const {
+    return slack * (std::abs(a.x - o.x) + std::abs(a.y - o.y) + std::abs(b.x - o.x) + std::abs(b.y - o.y));
+  }
+  /// o, a, b turn counter-clockwise beyond rounding.
+  bool left(const Vec2& o, const Vec2& a, const Vec2& b) const { return turn(o, a, b) > margin(o, a, b); }
+  /// o, a, b turn counter-clockwise or go straight, up to rounding.
+  bool not_right(const Vec2& o, const Vec2& a, const Vec2& b) const { return turn(o, a, b) >= -margin(o, a, b); }
+  /// p inside or on the border of the counter-clockwise triangle (a, b, c), up to rounding.
+  bool in_triangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p) const {
+    return not_right(a, b, p) && not_right(b, c, p) && not_right(c, a, p);
+  }
+};
 
 /// The corners in the polygon's plane, counter-clockwise seen from the tip of
-/// its Newell normal; empty when the polygon has no area.
-std::vector<Vec2> projected(std::span<const Vec3> corners) {
+/// its Newell normal; no corners when the polygon has no area.
+Plane projected(std::span<const Vec3> corners) {
   const std::size_t n = corners.size();
   Vec3 centroid{0.0, 0.0, 0.0};
   for (const Vec3& p : corners)
@@ -69,6 +85,10 @@ std::vector<Vec2> projected(std::span<const Vec3> corners) {
   const double twice_area = std::hypot(normal[0], normal[1], normal[2]);
   const double extent = std::hypot(high[0] - low[0], high[1] - low[1], high[2] - low[2]);
   if (!(twice_area > 1e-12 * extent * extent) || !std::isfinite(twice_area)) return {};
+  Plane plane;
+  // About 500 ulps of the extent: far above the projection's rounding, far
+  // below any turn a modelled or scanned polygon makes.
+  plane.slack = 1e-13 * extent;
   const Vec3 w = scaled(normal, 1.0 / twice_area);
   // u: perpendicular to w and to the axis w is least aligned with; (u, v, w)
   // is right-handed, so the polygon winds counter-clockwise in (u, v).
@@ -80,20 +100,21 @@ std::vector<Vec2> projected(std::span<const Vec3> corners) {
   Vec3 u = cross(w, e);
   u = scaled(u, 1.0 / std::sqrt(dot(u, u)));
   const Vec3 v = cross(w, u);
-  std::vector<Vec2> q(n);
+  plane.q.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 d = minus(corners[i], centroid);
-    q[i] = {dot(d, u), dot(d, v)};
+    plane.q[i] = {dot(d, u), dot(d, v)};
   }
-  return q;
+  return plane;
 }
 
-PolygonTriangles quad_triangles(std::span<const Vec3> p, const std::vector<Vec2>& q) {
+PolygonTriangles quad_triangles(std::span<const Vec3> p, const Plane& plane) {
   PolygonTriangles out;
+  const auto& q = plane.q;
   // A diagonal is inside the quad when both triangles it makes turn the
   // polygon's way; a dart has one such diagonal, a convex quad two.
-  const bool d02_inside = turn(q[0], q[1], q[2]) > 0.0 && turn(q[0], q[2], q[3]) > 0.0;
-  const bool d13_inside = turn(q[1], q[2], q[3]) > 0.0 && turn(q[1], q[3], q[0]) > 0.0;
+  const bool d02_inside = plane.left(q[0], q[1], q[2]) && plane.left(q[0], q[2], q[3]);
+  const bool d13_inside = plane.left(q[1], q[2], q[3]) && plane.left(q[1], q[3], q[0]);
   // Between two good diagonals the shorter gives the better-shaped triangles.
   bool use02 = squared_distance(p[0], p[2]) <= squared_distance(p[1], p[3]);
   if (d02_inside != d13_inside) use02 = d02_inside;
@@ -109,15 +130,16 @@ PolygonTriangles quad_triangles(std::span<const Vec3> p, const std::vector<Vec2>
 
 /// Every corner turns left and the boundary goes around once (a pentagram
 /// turns left everywhere too, but twice around).
-bool is_convex(const std::vector<Vec2>& q) {
+bool is_convex(const Plane& plane) {
+  const auto& q = plane.q;
   const std::size_t n = q.size();
   double winding = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& a = q[(i + n - 1) % n];
     const Vec2& b = q[i];
     const Vec2& c = q[(i + 1) % n];
+    if (!plane.left(a, b, c)) return false;
     const double t = turn(a, b, c);
-    if (!(t > 0.0)) return false;
     const double along = (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y);
     winding += std::atan2(t, along);
   }
@@ -127,12 +149,13 @@ bool is_convex(const std::vector<Vec2>& q) {
 /// Ear clipping of a counter-clockwise polygon with n >= 4 corners.
 class EarClipper {
 public:
-  explicit EarClipper(const std::vector<Vec2>& q) : q_(q), n_(q.size()), prev_(n_), next_(n_), turn_(n_), ear_(n_) {
+  explicit EarClipper(const Plane& plane)
+      : plane_(plane), q_(plane.q), n_(q_.size()), prev_(n_), next_(n_), turn_(n_), convex_(n_), ear_(n_) {
     for (std::size_t i = 0; i < n_; ++i) {
       prev_[i] = (i + n_ - 1) % n_;
       next_[i] = (i + 1) % n_;
     }
-    for (std::size_t i = 0; i < n_; ++i) turn_[i] = turn_at(i);
+    for (std::size_t i = 0; i < n_; ++i) update_turn(i);
     refresh_all_ears();
   }
 
@@ -161,7 +184,9 @@ public:
         i = most_convex(i);
       }
       out.push_back({prev_[i], i, next_[i]});
-      i = clipped(i);
+      // On past the new neighbour: going on from it would clip a fan around
+      // the same corner, whose degree makes building the mesh quadratic.
+      i = next_[clipped(i)];
       --remaining;
       without_ear = 0;
     }
@@ -170,20 +195,23 @@ public:
   }
 
 private:
-  double turn_at(std::size_t i) const { return turn(q_[prev_[i]], q_[i], q_[next_[i]]); }
+  void update_turn(std::size_t i) {
+    turn_[i] = turn(q_[prev_[i]], q_[i], q_[next_[i]]);
+    convex_[i] = plane_.left(q_[prev_[i]], q_[i], q_[next_[i]]);
+  }
 
   bool is_ear(std::size_t i) {
-    if (!(turn_[i] > 0.0)) return false;
+    if (!convex_[i]) return false;
     const std::size_t a = prev_[i];
     const std::size_t c = next_[i];
     for (std::size_t j = next_[c]; j != a; j = next_[j]) {
       ++steps_;
       // In a simple polygon a triangle that holds a corner holds a reflex
-      // one; a corner at the position of one of the ear's (a vertex the
-      // polygon visits twice) touches the ear without entering it.
-      if (turn_[j] > 0.0) continue;
+      // (or straight) one; a corner at the position of one of the ear's (a
+      // vertex the polygon visits twice) touches the ear without entering it.
+      if (convex_[j]) continue;
       if (same_point(q_[j], q_[a]) || same_point(q_[j], q_[i]) || same_point(q_[j], q_[c])) continue;
-      if (in_triangle(q_[a], q_[i], q_[c], q_[j])) return false;
+      if (plane_.in_triangle(q_[a], q_[i], q_[c], q_[j])) return false;
     }
     return true;
   }
@@ -212,19 +240,21 @@ private:
     next_[a] = c;
     prev_[c] = a;
     if (first_ == i) first_ = c;
-    turn_[a] = turn_at(a);
-    turn_[c] = turn_at(c);
+    update_turn(a);
+    update_turn(c);
     ear_[a] = is_ear(a);
     ear_[c] = is_ear(c);
     refreshed_since_clip_ = false;
     return c;
   }
 
+  const Plane& plane_;
   const std::vector<Vec2>& q_;
   std::size_t n_;
   std::vector<std::size_t> prev_;
   std::vector<std::size_t> next_;
   std::vector<double> turn_;
+  std::vector<char> convex_;  ///< turns left beyond rounding
   std::vector<char> ear_;
   std::size_t first_ = 0;
   std::uint64_t steps_ = 0;
@@ -242,13 +272,27 @@ PolygonTriangles polygon_triangles(std::span<const std::array<double, 3>> corner
     out.triangles = {{0, 1, 2}};
     return out;
   }
-  const std::vector<Vec2> q = projected(corners);
-  if (q.empty()) return out;  // degenerate
-  if (n == 4) return quad_triangles(corners, q);
-  if (is_convex(q)) {
+  const Plane plane = projected(corners);
+  if (plane.q.empty()) return out;  // degenerate
+  if (n == 4) return quad_triangles(corners, plane);
+  if (is_convex(plane)) {
+    // A zigzag strip rather than a fan: every diagonal of a convex polygon is
+    // inside it, and a fan's corner of degree n makes building the
+    // Surface_mesh quadratic (CGAL's add_face walks around each vertex; a
+    // fanned 100,000-gon took 46 s).
     out.shape = PolygonShape::convex;
     out.triangles.reserve(n - 2);
-    for (std::size_t k = 1; k + 1 < n; ++k) out.triangles.push_back({0, k, k + 1});
+    std::size_t low = 0;
+    std::size_t high = n - 1;
+    for (bool from_low = true; high - low >= 2; from_low = !from_low) {
+      if (from_low) {
+        out.triangles.push_back({low, low + 1, high});
+        ++low;
+      } else {
+        out.triangles.push_back({low, high - 1, high});
+        --high;
+      }
+    }
     return out;
   }
   if (n > max_work / n) {
@@ -256,7 +300,7 @@ PolygonTriangles polygon_triangles(std::span<const std::array<double, 3>> corner
     return out;
   }
   out.work = static_cast<std::uint64_t>(n) * n;
-  EarClipper clipper(q);
+  EarClipper clipper(plane);
   auto [triangles, crossed] = clipper.triangles();
   out.triangles = std::move(triangles);
   out.shape = crossed ? PolygonShape::self_intersecting : PolygonShape::non_convex;

@@ -33,7 +33,7 @@ struct PolygonTriangles {
 /// plane through its centroid normal to its Newell normal. A triangle is
 /// returned as is; a quad is split along its shorter diagonal unless that
 /// diagonal leaves the quad (a dart), then along the other; a convex polygon
-/// becomes a fan from corner 0; any other is ear-clipped in O(n^2) time, which
+/// becomes a zigzag strip (no corner in more than 4 triangles); any other is ear-clipped in O(n^2) time, which
 /// is refused (too_complex) when n * n > max_work. Degenerate when twice the
 /// area is below 1e-12 of the polygon's squared extent (the threshold
 /// read_mesh uses for triangles). Never throws except std::bad_alloc.

@@ -178,9 +178,9 @@ bool is_oriented_manifold(std::size_t point_count, const Polygons& triangles) {
 }
 
 /// Work allowed for ear clipping in one mesh, as the sum of corners^2 over
-/// its non-convex polygons: about a second on one core (bench_read_mesh,
-/// BM_ear_clipping), a single non-convex polygon of up to 16,384 corners.
-/// Real files hold convex n-gons (fanned in linear time) or small non-convex
+/// its non-convex polygons: a single non-convex polygon of up to 16,384
+/// corners, which reads in about a second (docs/mesh-input.md, "Speed").
+/// Real files hold convex n-gons (split in linear time) or small non-convex
 /// ones; a hostile file with a million-corner star must not take hours.
 constexpr std::uint64_t max_ear_clipping_work = std::uint64_t{1} << 28;
 
@@ -192,7 +192,7 @@ struct Triangulated {
 
 /// Splits polygons into triangles that cover each polygon exactly, wound like
 /// it (polygon_triangles.hpp: quads along the shorter inside diagonal, convex
-/// polygons as fans, others ear-clipped on their best-fit plane). Error
+/// polygons as zigzag strips, others ear-clipped on their best-fit plane). Error
 /// mesh_too_large when the non-convex polygons exceed max_ear_clipping_work.
 Expected<Triangulated> triangulate(const Points& points, Polygons& polygons) {
   Triangulated out;

@@ -229,7 +229,7 @@ TEST_CASE("polygons with no area are dropped and counted as degenerate", "[core]
   CHECK(r.area == Approx(8 * std::sqrt(3.0) / 2));
 }
 
-TEST_CASE("a huge convex polygon is fanned, a huge non-convex one refused", "[core][read_mesh]") {
+TEST_CASE("a huge convex polygon is triangulated, a huge non-convex one refused", "[core][read_mesh]") {
   const Frame frame;
   std::vector<Xy> circle;
   constexpr std::size_t n = 20000;
@@ -237,10 +237,10 @@ TEST_CASE("a huge convex polygon is fanned, a huge non-convex one refused", "[co
     const double angle = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
     circle.push_back({std::cos(angle), std::sin(angle)});
   }
-  const auto fanned = read(text_of(one_polygon(frame, circle), MeshFormat::off));
-  REQUIRE(fanned.has_value());
-  CHECK(fanned->report.faces == n - 2);
-  check_covers(fanned->mesh, frame.normal, shoelace_area(circle));
+  const auto split = read(text_of(one_polygon(frame, circle), MeshFormat::off));
+  REQUIRE(split.has_value());
+  CHECK(split->report.faces == n - 2);
+  check_covers(split->mesh, frame.normal, shoelace_area(circle));
 
   // Ear clipping is quadratic: 20,000 corners is over the documented limit,
   // and the refusal says so instead of working for minutes.
