@@ -35,9 +35,11 @@ find_package(Threads REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 
 add_subdirectory(core)
+# The fuzz build needs storage (blob decoders) and api (request parsing) but
+# not the server: Beast, CLI11 and spdlog never see untrusted bytes unparsed.
+add_subdirectory(storage)
+add_subdirectory(api)
 if(NOT TOPOMATCH_FUZZ)
-  add_subdirectory(storage)
-  add_subdirectory(api)
   add_subdirectory(server)
 endif()
 if(TOPOMATCH_BUILD_TESTS OR TOPOMATCH_FUZZ)

@@ -4,6 +4,7 @@ BUILD_TYPE ?= Release
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?= fuzz_read_mesh fuzz_multipart fuzz_query_string fuzz_blob fuzz_request
 DEMO_DB    ?= demo.db
 PORT       ?= 8080
 
@@ -36,7 +37,8 @@ asan:
 	cmake --build build-asan -j $(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS) --timeout 1200
 
-# libFuzzer on the mesh reader for FUZZ_SECONDS seconds. clang 16, not 14:
+# libFuzzer on each parser of untrusted bytes (FUZZ_TARGETS, tests/fuzz/*.cpp),
+# one after the other, FUZZ_SECONDS seconds each. clang 16, not 14:
 # libstdc++ 12 offers std::expected only when __cpp_concepts >= 202002L, which
 # no clang before 19 announces; clang 16 implements what <expected> needs
 # (conditionally trivial special members), so the macro is raised by hand.
@@ -45,8 +47,8 @@ fuzz:
 	cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_COMPILER=clang++-16 "-DCMAKE_CXX_FLAGS=-D__cpp_concepts=202002L -Wno-macro-redefined" \
 	  -DTOPOMATCH_FUZZ=ON -DTOPOMATCH_BUILD_TESTS=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_read_mesh
-	./tests/fuzz/run build-fuzz $(FUZZ_SECONDS)
+	cmake --build build-fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
+	./tests/fuzz/run build-fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD) build-asan build-fuzz
