@@ -273,7 +273,6 @@ Expected<PolygonSoup> obj_soup(std::string_view text, const ReadOptions& options
   soup.format = MeshFormat::obj;
   Lines lines(text, 0, '#');
   std::string_view line;
-  std::uint64_t ignored_statements = 0;
   while (lines.next(line)) {
     Tokens tokens(line);
     const std::string_view keyword = tokens.next();
@@ -299,8 +298,6 @@ Expected<PolygonSoup> obj_soup(std::string_view text, const ReadOptions& options
         polygon.push_back(static_cast<std::size_t>(resolved));
       }
       add_polygon(soup, std::move(polygon));
-    } else {
-      ++ignored_statements;
     }
   }
   if (soup.points.empty() && soup.polygons.empty())
