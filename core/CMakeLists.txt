@@ -14,3 +14,9 @@ set_source_files_properties(src/heat_distance.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${EIGEN3_INCLUDE_DIR}"
   COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED
   SKIP_PRECOMPILE_HEADERS ON)
+if(TOPOMATCH_SANITIZE)
+  # CGAL 5.5.1's Eigen_sparse_matrix() leaves m_is_symmetric unset and swap()
+  # reads it (the value is then overwritten): a harmless invalid-bool load in
+  # CGAL's code, which -fno-sanitize-recover would turn into an abort.
+  set_property(SOURCE src/heat_distance.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=bool)
+endif()
