@@ -387,8 +387,8 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   report.polygons_triangulated = triangulated->split;
   report.degenerate_faces_removed += triangulated->degenerate;
   if (triangulated->self_intersecting > 0)
-    report.warnings.push_back(std::to_string(triangulated->self_intersecting) +
-                              " polygons cross themselves in their plane; their triangles may overlap");
+    report.warnings.push_back("polygons that cross themselves in their plane: " +
+                              std::to_string(triangulated->self_intersecting) + " (their triangles may overlap)");
 
   const std::size_t before_degenerate = polygons.size();
   std::erase_if(polygons, [&](const auto& t) { return is_degenerate(points[t[0]], points[t[1]], points[t[2]]); });

@@ -229,6 +229,15 @@ TEST_CASE("polygons with no area are dropped and counted as degenerate", "[core]
   CHECK(r.area == Approx(8 * std::sqrt(3.0) / 2));
 }
 
+TEST_CASE("a polygon that crosses itself is triangulated with a warning", "[core][read_mesh]") {
+  // No corner of this hexagon is an ear: each convex corner's triangle holds a reflex one.
+  const auto result = read("OFF\n6 1 0\n2 3 0\n3 3 0\n0 1 0\n3 1 0\n3 2 0\n1 1 0\n6 0 1 2 3 4 5\n");
+  REQUIRE(result.has_value());
+  CHECK(result->report.faces == 4);
+  REQUIRE(result->report.warnings.size() == 1);
+  CHECK(result->report.warnings[0] == "polygons that cross themselves in their plane: 1 (their triangles may overlap)");
+}
+
 TEST_CASE("a huge convex polygon is triangulated, a huge non-convex one refused", "[core][read_mesh]") {
   const Frame frame;
   std::vector<Xy> circle;
