@@ -106,6 +106,10 @@ int serve(ServeArgs args) {
       spdlog::warn("{} models have descriptors of other options than the {} queries are described like (run reindex)",
                    (*collection)->others, (*collection)->models);
     }
+    if ((*collection)->outdated > 0) {
+      spdlog::warn("{} models have descriptors of an older format than version {} (run reindex)",
+                   (*collection)->outdated, Descriptor::current_format_version);
+    }
   }
   auto data = snapshot->data();
   for (auto id : data->corrupt) spdlog::warn("model {} left out of the index: its stored descriptor is corrupt", id);

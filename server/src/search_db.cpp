@@ -44,6 +44,10 @@ int run_search_db(const DbSearchArgs& args) {
       std::cerr << "topomatch search: " << (*collection)->others << " stored model(s) have descriptors of other "
                 << "options than the " << (*collection)->models << " the query is described like (run reindex)\n";
     }
+    if ((*collection)->outdated > 0) {
+      std::cerr << "topomatch search: " << (*collection)->outdated << " stored model(s) have descriptors of an older "
+                << "format than version " << Descriptor::current_format_version << " (run reindex)\n";
+    }
   }
   analyze_options.read = args.read;
   analyze_options.with_d2 = args.method == "d2";

@@ -496,8 +496,8 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
   std::lock_guard lock(impl_->mutex);
   // Only the heads: the points of a large collection are never decoded here.
   auto s = Statement::prepare(impl_->db,
-                              "SELECT substr(blob, 1, ?1), count(*), min(model_id) FROM descriptors "
-                              "WHERE method = 'topo' GROUP BY 1");
+                              "SELECT substr(blob, 1, ?1), count(*), min(model_id), format_version FROM descriptors "
+                              "WHERE method = 'topo' GROUP BY 1, 4");
   if (!s) return std::unexpected(s.error());
   struct Group {
     DescriptorOptions options;
@@ -509,6 +509,7 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
            a.min_branch_length == b.min_branch_length && a.min_branch_area == b.min_branch_area;
   };
   std::vector<Group> groups;
+  std::uint64_t outdated = 0;
   StatementUse use(*s);
   use.bind(1, static_cast<std::int64_t>(descriptor_options_head_bytes));
   int rc;
@@ -519,6 +520,7 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
     options->threads = 0;
     const auto models = static_cast<std::uint64_t>(use.int64(1));
     const ModelId first = use.int64(2);
+    if (use.int64(3) < static_cast<std::int64_t>(Descriptor::current_format_version)) outdated += models;
     auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return same(g.options, *options); });
     if (it == groups.end()) {
       groups.push_back({*options, models, first});
@@ -537,6 +539,7 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
   out.models = best->models;
   for (const Group& g : groups) out.others += g.models;
   out.others -= best->models;
+  out.outdated = outdated;
   return std::optional<CollectionOptions>(out);
 }
 

@@ -119,8 +119,9 @@ TEST_CASE("descriptor blob layout is little-endian and starts with magic and ver
   CHECK(blob[5] == 0);
   CHECK(blob[6] == 0);
   CHECK(blob[7] == 0);
-  // format_version 1, little-endian.
-  CHECK(static_cast<unsigned char>(blob[8]) == 1);
+  // format_version, little-endian.
+  static_assert(Descriptor::current_format_version < 256);
+  CHECK(static_cast<unsigned char>(blob[8]) == Descriptor::current_format_version);
   CHECK(blob[9] == 0);
 }
 

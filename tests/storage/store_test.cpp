@@ -88,7 +88,7 @@ TEST_CASE("put, get, descriptors and mesh bytes round-trip", "[storage][store]")
   for (const auto& i : *infos) methods.push_back(i.method);
   CHECK(methods == std::vector<std::string>{"d2", "topo"});
   for (const auto& i : *infos) {
-    CHECK(i.format_version == 1);
+    CHECK(i.format_version == (i.method == "topo" ? Descriptor::current_format_version : D2Descriptor::current_format_version));
     CHECK(i.bytes > 0);
   }
 }
@@ -274,6 +274,20 @@ TEST_CASE("collection_options gives the options most stored descriptors were mad
   CHECK(tie->options.bands == 30);
   CHECK(tie->models == 1);
   CHECK(tie->others == 1);
+  CHECK(tie->outdated == 0);
+
+  // A descriptor written by a build of an older format: same options, still
+  // grouped with them, and counted as outdated so that serve can say so.
+  Descriptor old = topomatch::storage::testing::synthetic_descriptor(20, 5, 3, 30);
+  old.options.depth_first_check = false;
+  old.options.min_branch_area = 0.002;
+  old.format_version = Descriptor::current_format_version - 1;
+  REQUIRE(store.replace_descriptors(ids[0], old, std::nullopt));
+  auto outdated = store.collection_options().value();
+  REQUIRE(outdated);
+  CHECK(outdated->options.bands == 30);
+  CHECK(outdated->models == 1);
+  CHECK(outdated->outdated == 1);
 }
 
 TEST_CASE("a corrupt stored blob is corrupt_record for that model only", "[storage][store]") {

@@ -56,7 +56,9 @@ struct StageTiming {
 struct Descriptor {
   /// Bumped whenever points, G_norm or V(t) would come out differently for the
   /// same mesh and options; storage reindexes descriptors of older versions.
-  static constexpr std::uint32_t current_format_version = 1;
+  /// 2: local maximum points at the end of their protrusion
+  /// (TipPlacement::apex) instead of where the waterfront closes.
+  static constexpr std::uint32_t current_format_version = 2;
 
   std::uint32_t format_version = current_format_version;
   MeshReport mesh;

@@ -135,6 +135,10 @@ struct CollectionOptions {
   DescriptorOptions options;  ///< the options most models were extracted with; threads is 0 (it only sets speed)
   std::uint64_t models = 0;   ///< models whose descriptor has these options
   std::uint64_t others = 0;   ///< models whose descriptor has other options (a partial reindex)
+  /// Models (of any options) whose descriptor has an older
+  /// Descriptor::format_version than this build writes: still ranked, but
+  /// their points were placed by an older extraction; `reindex` updates them.
+  std::uint64_t outdated = 0;
 };
 
 class Store {
