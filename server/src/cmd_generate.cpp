@@ -72,10 +72,12 @@ Expected<ShapeOptions> shape_options(const GenerateArgs& args) {
 }
 
 nlohmann::json feature_json(const FeaturePoint& p) {
-  return {{"position", {p.position[0], p.position[1], p.position[2]}},
-          {"vertex", p.vertex},
-          {"limb", p.limb},
-          {"limb_length", p.limb_length}};
+  nlohmann::json j{{"position", {p.position[0], p.position[1], p.position[2]}},
+                   {"vertex", p.vertex},
+                   {"limb", p.limb},
+                   {"limb_length", p.limb_length}};
+  if (!p.fillet.empty()) j["fillet"] = p.fillet;
+  return j;
 }
 
 nlohmann::json truth_json(const ShapeOptions& o, const ShapeTruth& truth) {

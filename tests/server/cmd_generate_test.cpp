@@ -51,7 +51,18 @@ TEST_CASE("generate writes a creature and its truth", "[server][generate]") {
     const auto pos = tip.at("position");
     const double d = std::hypot(p.x() - pos[0].get<double>(), p.y() - pos[1].get<double>(), p.z() - pos[2].get<double>());
     CHECK(d < 0.2);
-    CHECK(j["junctions"][i].at("limb") == i);
+    const auto& junction = j["junctions"][i];
+    CHECK(junction.at("limb") == i);
+    // The fillet is a band of vertices around the limb's base: several, all
+    // of them near the attachment point.
+    const auto& fillet = junction.at("fillet");
+    CHECK(fillet.size() >= 8);
+    const auto at = junction.at("position");
+    for (const auto& f : fillet) {
+      const auto q = loaded->mesh.point(topomatch::VertexIndex(f.get<std::uint32_t>()));
+      CHECK(std::hypot(q.x() - at[0].get<double>(), q.y() - at[1].get<double>(), q.z() - at[2].get<double>()) <
+            junction.at("limb_length").get<double>());
+    }
   }
 }
 
