@@ -1,11 +1,13 @@
 #include "topomatch/topological_points.hpp"
 
 #include "topomatch/diameter.hpp"
+#include "topomatch/shapes.hpp"
 
 #include "descriptor_test_meshes.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace topomatch;
@@ -131,4 +133,70 @@ TEST_CASE("topological_points: a zero threshold keeps every split, like plain LS
   const Swept s = sweep(noisy_sphere(3, 0.3), 0.0, 0.0);
   // With no threshold every local maximum of f is registered.
   CHECK(count(s.checked, PointKind::maximum) == count(s.plain, PointKind::maximum));
+}
+
+TEST_CASE("topological_points: apex placement moves thick limbs' maxima to their ends, and nothing else", "[core][topological_points]") {
+  // Species 2 has short thick limbs: where the waterfront closes is on the
+  // rim of the end cap, well away from the limb's end.
+  ShapeOptions o;
+  o.kind = ShapeKind::creature;
+  o.limbs = 5;
+  o.species = 2;
+  o.pose = 3;
+  o.target_vertices = 5000;
+  const auto shape = generate_shape(o);
+  REQUIRE(shape.has_value());
+  const MeshGraph g = mesh_graph(shape->mesh);
+  const DijkstraDistance solver(g);
+  const Diameter dia = diameter(g, solver);
+  const BranchThresholds t{0.05 * dia.length, 0.001 * g.total_area};
+  const auto apex = topological_points(g, dia.source_distances, dia.source, t, TipPlacement::apex);
+  const auto closure = topological_points(g, dia.source_distances, dia.source, t, TipPlacement::front_closure);
+
+  // The same saddles, the same number of maxima.
+  auto saddles = [](const std::vector<CriticalPoint>& pts) {
+    std::vector<std::uint32_t> v;
+    for (const auto& p : pts)
+      if (p.kind == PointKind::saddle) v.push_back(p.vertex);
+    return v;
+  };
+  CHECK(saddles(apex) == saddles(closure));
+  CHECK(count(apex, PointKind::maximum) == count(closure, PointKind::maximum));
+
+  // Per truth tip, the nearest maximum's distance in limb lengths.
+  auto errors = [&](const std::vector<CriticalPoint>& pts) {
+    std::vector<double> e;
+    for (const auto& tip : shape->truth.tips) {
+      const auto d = solver.distances(tip.vertex);
+      double best = unreachable;
+      for (const auto& p : pts)
+        if (p.kind == PointKind::maximum) best = std::min(best, d[p.vertex]);
+      e.push_back(best / tip.limb_length);
+    }
+    return e;
+  };
+  const auto a = errors(apex), c = errors(closure);
+  double sum_a = 0, sum_c = 0;
+  int within_a = 0, within_c = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sum_a += a[i], sum_c += c[i];
+    within_a += a[i] < 0.10, within_c += c[i] < 0.10;
+  }
+  WARN("tips within 10% of the limb length: apex " << within_a << "/" << a.size() << ", front closure " << within_c << "/"
+                                                   << c.size() << "; mean error " << sum_a / a.size() << " vs " << sum_c / c.size());
+  CHECK(within_a > within_c);
+  CHECK(sum_a < 0.6 * sum_c);
+}
+
+TEST_CASE("topological_points: apex placement leaves a sphere's two points alone", "[core][topological_points]") {
+  const Mesh m = icosphere(4);
+  const MeshGraph g = mesh_graph(m);
+  const DijkstraDistance solver(g);
+  const Diameter dia = diameter(g, solver);
+  const BranchThresholds t{0.05 * dia.length, 0.001 * g.total_area};
+  const auto apex = topological_points(g, dia.source_distances, dia.source, t, TipPlacement::apex);
+  const auto closure = topological_points(g, dia.source_distances, dia.source, t, TipPlacement::front_closure);
+  REQUIRE(apex.size() == 2);
+  CHECK(apex[0].vertex == closure[0].vertex);
+  CHECK(apex[1].vertex == closure[1].vertex);
 }
