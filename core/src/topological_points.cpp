@@ -69,57 +69,31 @@ private:
   std::vector<std::uint32_t> parent_;
 };
 
-/// Edge-graph distances inside a region (vertices with stamp[v] == mark),
-/// from seeds given as (vertex, initial distance). Vertices of the region
-/// that no seed reaches keep `infinite`.
-void region_distances(const MeshGraph& graph, std::span<const std::uint32_t> region,
-                      std::span<const std::pair<std::uint32_t, double>> seeds, std::span<const std::uint32_t> stamp,
-                      std::uint32_t mark, std::vector<double>& dist) {
-  using Item = std::pair<double, std::uint32_t>;
-  std::vector<Item> heap;
-  auto push = [&](double d, std::uint32_t v) {
-    heap.emplace_back(d, v);
-    std::push_heap(heap.begin(), heap.end(), std::greater<>());
-  };
-  for (std::uint32_t v : region) dist[v] = infinite;
-  for (const auto& [v, d] : seeds) {
-    if (d < dist[v]) {
-      dist[v] = d;
-      push(d, v);
-    }
-  }
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-    const auto [d, v] = heap.back();
-    heap.pop_back();
-    if (d > dist[v]) continue;
-    const auto ring = graph.ring(v);
-    const auto lengths = graph.ring_lengths(v);
-    for (std::size_t k = 0; k < ring.size(); ++k) {
-      const std::uint32_t u = ring[k];
-      if (stamp[u] == mark && d + lengths[k] < dist[u]) {
-        dist[u] = d + lengths[k];
-        push(dist[u], u);
-      }
-    }
-  }
-}
-
-/// Edge-graph distances from one vertex up to a limit, over the whole mesh;
-/// `dist` is infinite outside the ball, reset cheaply between uses.
-struct Ball {
-  std::vector<double> dist;
+/// Edge-graph distances from a few seed vertices, over the vertices `allowed`
+/// admits, up to `limit`: one reusable scratch (reset by what it touched),
+/// so that each protrusion costs what its own size costs.
+struct LocalDistances {
+  std::vector<double> dist;            ///< infinite where not reached
   std::vector<std::uint32_t> touched;  ///< every vertex given a distance
   std::vector<std::uint32_t> settled;  ///< in increasing distance
-  void grow(const MeshGraph& graph, std::uint32_t centre, double limit) {
+
+  template <class Allowed>
+  void run(const MeshGraph& graph, std::span<const std::pair<std::uint32_t, double>> seeds, double limit,
+           Allowed&& allowed) {
     if (dist.empty()) dist.assign(graph.vertex_count(), infinite);
     for (std::uint32_t v : touched) dist[v] = infinite;
     touched.clear();
     settled.clear();
     using Item = std::pair<double, std::uint32_t>;
-    std::vector<Item> heap{{0.0, centre}};
-    dist[centre] = 0.0;
-    touched.push_back(centre);
+    std::vector<Item> heap;
+    auto reach = [&](std::uint32_t v, double d) {
+      if (d > limit || d >= dist[v]) return;
+      if (dist[v] == infinite) touched.push_back(v);
+      dist[v] = d;
+      heap.emplace_back(d, v);
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    };
+    for (const auto& [v, d] : seeds) reach(v, d);
     while (!heap.empty()) {
       std::pop_heap(heap.begin(), heap.end(), std::greater<>());
       const auto [d, v] = heap.back();
@@ -129,13 +103,7 @@ struct Ball {
       const auto ring = graph.ring(v);
       const auto lengths = graph.ring_lengths(v);
       for (std::size_t k = 0; k < ring.size(); ++k) {
-        const std::uint32_t u = ring[k];
-        const double du = d + lengths[k];
-        if (du > limit || du >= dist[u]) continue;
-        if (dist[u] == infinite) touched.push_back(u);
-        dist[u] = du;
-        heap.emplace_back(du, u);
-        std::push_heap(heap.begin(), heap.end(), std::greater<>());
+        if (allowed(ring[k])) reach(ring[k], d + lengths[k]);
       }
     }
   }
@@ -158,9 +126,10 @@ constexpr double cap_curvature = 0.85 * 2.0 * std::numbers::pi;
 /// cap that centroid lies on the axis, so the nearest vertex is the pole,
 /// wherever on the cap `far_end` was. A ball that reaches `limit` (mesh
 /// units) first (a cone-like end, flat surroundings) leaves `far_end` as it is.
-std::uint32_t cap_centre(const MeshGraph& graph, std::uint32_t far_end, double limit, Ball& ball,
+std::uint32_t cap_centre(const MeshGraph& graph, std::uint32_t far_end, double limit, LocalDistances& ball,
                          std::span<const double> deficit) {
-  ball.grow(graph, far_end, limit);
+  const std::pair<std::uint32_t, double> seed{far_end, 0.0};
+  ball.run(graph, std::span(&seed, 1), limit, [](std::uint32_t) { return true; });
   std::array<double, 3> centre{0, 0, 0};
   double held = 0.0;
   std::size_t used = 0;
@@ -192,7 +161,7 @@ std::uint32_t cap_centre(const MeshGraph& graph, std::uint32_t far_end, double l
 /// than the protrusion is deep.
 std::uint32_t apex_of_leaf(const MeshGraph& graph, std::span<const std::uint32_t> rank, std::uint32_t birth,
                            std::uint32_t level, std::vector<std::uint32_t>& stamp, std::uint32_t mark,
-                           std::vector<double>& dist, Ball& ball, std::span<const double> deficit) {
+                           LocalDistances& local, std::span<const double> deficit) {
   const std::uint32_t floor_rank = rank[level];
   std::vector<std::uint32_t> region{birth};
   stamp[birth] = mark;
@@ -215,12 +184,9 @@ std::uint32_t apex_of_leaf(const MeshGraph& graph, std::span<const std::uint32_t
     if (d < infinite) seeds.emplace_back(v, d);
   }
   if (seeds.empty()) return birth;
-  region_distances(graph, region, seeds, stamp, mark, dist);
-  std::uint32_t far_end = birth;
-  for (std::uint32_t v : region) {
-    if (dist[v] < infinite && dist[v] > dist[far_end]) far_end = v;
-  }
-  return cap_centre(graph, far_end, dist[far_end], ball, deficit);
+  local.run(graph, seeds, infinite, [&](std::uint32_t u) { return stamp[u] == mark; });
+  const std::uint32_t far_end = local.settled.back();
+  return cap_centre(graph, far_end, local.dist[far_end], local, deficit);
 }
 
 }  // namespace
@@ -304,20 +270,19 @@ std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<
   std::uint32_t source_point = source;
   if (placement == TipPlacement::apex) {
     std::vector<std::uint32_t> stamp(n, 0);
-    std::vector<double> dist(n, infinite);
-    Ball ball;
+    LocalDistances local;
     const std::vector<double> deficit = angle_deficits(graph);
     std::uint32_t mark = 0;
     for (CriticalPoint& m : maxima) {
       const std::uint32_t level = first_join[m.vertex];
-      if (level != none) m.vertex = apex_of_leaf(graph, rank, m.vertex, level, stamp, ++mark, dist, ball, deficit);
+      if (level != none) m.vertex = apex_of_leaf(graph, rank, m.vertex, level, stamp, ++mark, local, deficit);
     }
     // The source's protrusion, seen from the other side: f is the distance
     // from it, so the source is already the farthest vertex from the
     // waterfront at the lowest saddle; only the centring is left.
     double lowest = infinite;
     for (const CriticalPoint& p : points) lowest = std::min(lowest, f[p.vertex]);
-    if (lowest < infinite) source_point = cap_centre(graph, source, lowest, ball, deficit);
+    if (lowest < infinite) source_point = cap_centre(graph, source, lowest, local, deficit);
   }
   if (source_point != top) points.push_back({PointKind::maximum, source_point, infinite, infinite, false});
   points.insert(points.end(), maxima.begin(), maxima.end());
