@@ -36,7 +36,8 @@ find_package(CGAL 5.5 REQUIRED)
 
 add_subdirectory(core)
 # The fuzz build needs storage (blob decoders) and api (request parsing) but
-# not the server: Beast, CLI11 and spdlog never see untrusted bytes unparsed.
+# not the server, whose HTTP framing is Beast's: fuzz_request takes over at the
+# api::Request the server builds from it.
 add_subdirectory(storage)
 add_subdirectory(api)
 if(NOT TOPOMATCH_FUZZ)

@@ -6,8 +6,8 @@
 // body. Reads go to one service over an in-memory store holding one model;
 // admin writes go to a fresh empty service each time, so that no input
 // changes what later inputs see. Checks: the status is the one the error
-// table gives the code, every JSON answer parses, no exception reaches the
-// catch-all (a 500 "unexpected exception" is a finding).
+// table gives the code, every JSON answer parses, and no answer is
+// internal_error (an exception that reached the catch-all, or a broken invariant).
 #include "topomatch/api/http_error.hpp"
 #include "topomatch/api/service.hpp"
 
@@ -151,7 +151,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string code = body["error"]["code"];
     const std::string message = body["error"]["message"];
     check(!message.empty());
-    check(!message.starts_with("unexpected exception"));
+    // internal_error is a bug by definition (an exception reached the catch-all,
+    // or an invariant broke); a message may quote client bytes, so the code is checked.
+    check(code != "internal_error");
     bool known = false;
     for (int c = 0; c <= static_cast<int>(ErrorCode::internal_error); ++c) {
       if (to_string(static_cast<ErrorCode>(c)) == code) {
