@@ -18,6 +18,9 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
+/// Polygons up to this many corners may get a fan corner (see EarClipper).
+constexpr std::size_t max_fan_corners = 32;
+
 struct Vec2 {
   double x = 0.0;
   double y = 0.0;
@@ -150,10 +153,10 @@ bool is_convex(const Plane& plane) {
 class EarClipper {
 public:
   explicit EarClipper(const Plane& plane)
-      : plane_(plane), q_(plane.q), n_(q_.size()), prev_(n_), next_(n_), turn_(n_), convex_(n_), ear_(n_) {
+      : plane_(plane), q_(plane.q), n_(q_.size()), ring_(n_) {
     for (std::size_t i = 0; i < n_; ++i) {
-      prev_[i] = (i + n_ - 1) % n_;
-      next_[i] = (i + 1) % n_;
+      ring_[i].prev = (i + n_ - 1) % n_;
+      ring_[i].next = (i + 1) % n_;
     }
     for (std::size_t i = 0; i < n_; ++i) update_turn(i);
     refresh_all_ears();
@@ -169,11 +172,11 @@ public:
     // within a few n^2, so that a hostile polygon cannot make this cubic.
     const std::uint64_t step_limit = 8 * static_cast<std::uint64_t>(n_) * n_;
     std::size_t remaining = n_;
-    std::size_t i = 0;
+    std::size_t i = 1;  // the first ear tried is (0, 1, 2)
     std::size_t without_ear = 0;
     while (remaining > 3) {
-      if (!ear_[i]) {
-        i = next_[i];
+      if (!ring_[i].ear) {
+        i = ring_[i].next;
         if (++without_ear < remaining) continue;
         without_ear = 0;
         if (!refreshed_since_clip_ && steps_ < step_limit) {
@@ -183,33 +186,36 @@ public:
         crossed = true;
         i = most_convex(i);
       }
-      out.push_back({prev_[i], i, next_[i]});
-      // On past the new neighbour: going on from it would clip a fan around
-      // the same corner, whose degree makes building the mesh quadratic.
-      i = next_[clipped(i)];
+      out.push_back({ring_[i].prev, i, ring_[i].next});
+      // A small polygon goes on from the new neighbour, which clips a fan
+      // around corner 0 when it can, in the order the later sorts of
+      // read_mesh are quickest on (2,500 ear-clipped hexagons: 5.8 ms, 6.5
+      // when stepping past). A large one steps past it: a fan corner of
+      // degree n makes building the Surface_mesh quadratic.
+      i = n_ <= max_fan_corners ? clipped(i) : ring_[clipped(i)].next;
       --remaining;
       without_ear = 0;
     }
-    out.push_back({prev_[i], i, next_[i]});
+    out.push_back({ring_[i].prev, i, ring_[i].next});
     return {std::move(out), crossed};
   }
 
 private:
   void update_turn(std::size_t i) {
-    turn_[i] = turn(q_[prev_[i]], q_[i], q_[next_[i]]);
-    convex_[i] = plane_.left(q_[prev_[i]], q_[i], q_[next_[i]]);
+    ring_[i].turn = turn(q_[ring_[i].prev], q_[i], q_[ring_[i].next]);
+    ring_[i].convex = plane_.left(q_[ring_[i].prev], q_[i], q_[ring_[i].next]);
   }
 
   bool is_ear(std::size_t i) {
-    if (!convex_[i]) return false;
-    const std::size_t a = prev_[i];
-    const std::size_t c = next_[i];
-    for (std::size_t j = next_[c]; j != a; j = next_[j]) {
+    if (!ring_[i].convex) return false;
+    const std::size_t a = ring_[i].prev;
+    const std::size_t c = ring_[i].next;
+    for (std::size_t j = ring_[c].next; j != a; j = ring_[j].next) {
       ++steps_;
       // In a simple polygon a triangle that holds a corner holds a reflex
       // (or straight) one; a corner at the position of one of the ear's (a
       // vertex the polygon visits twice) touches the ear without entering it.
-      if (convex_[j]) continue;
+      if (ring_[j].convex) continue;
       if (same_point(q_[j], q_[a]) || same_point(q_[j], q_[i]) || same_point(q_[j], q_[c])) continue;
       if (plane_.in_triangle(q_[a], q_[i], q_[c], q_[j])) return false;
     }
@@ -219,8 +225,8 @@ private:
   void refresh_all_ears() {
     std::size_t i = first_;
     do {
-      ear_[i] = is_ear(i);
-      i = next_[i];
+      ring_[i].ear = is_ear(i);
+      i = ring_[i].next;
     } while (i != first_);
     refreshed_since_clip_ = true;
   }
@@ -228,22 +234,22 @@ private:
   /// The corner of the ring from `start` that turns left the most.
   std::size_t most_convex(std::size_t start) const {
     std::size_t best = start;
-    for (std::size_t j = next_[start]; j != start; j = next_[j])
-      if (turn_[j] > turn_[best]) best = j;
+    for (std::size_t j = ring_[start].next; j != start; j = ring_[j].next)
+      if (ring_[j].turn > ring_[best].turn) best = j;
     return best;
   }
 
   /// Removes corner i from the ring, updates its neighbours; returns the next.
   std::size_t clipped(std::size_t i) {
-    const std::size_t a = prev_[i];
-    const std::size_t c = next_[i];
-    next_[a] = c;
-    prev_[c] = a;
+    const std::size_t a = ring_[i].prev;
+    const std::size_t c = ring_[i].next;
+    ring_[a].next = c;
+    ring_[c].prev = a;
     if (first_ == i) first_ = c;
     update_turn(a);
     update_turn(c);
-    ear_[a] = is_ear(a);
-    ear_[c] = is_ear(c);
+    ring_[a].ear = is_ear(a);
+    ring_[c].ear = is_ear(c);
     refreshed_since_clip_ = false;
     return c;
   }
@@ -251,11 +257,16 @@ private:
   const Plane& plane_;
   const std::vector<Vec2>& q_;
   std::size_t n_;
-  std::vector<std::size_t> prev_;
-  std::vector<std::size_t> next_;
-  std::vector<double> turn_;
-  std::vector<char> convex_;  ///< turns left beyond rounding
-  std::vector<char> ear_;
+  /// One allocation for all of a corner's state: most polygons are small,
+  /// and separate arrays made the allocator a visible part of reading them.
+  struct Corner {
+    std::size_t prev = 0;
+    std::size_t next = 0;
+    double turn = 0.0;
+    bool convex = false;  ///< turns left beyond rounding
+    bool ear = false;
+  };
+  std::vector<Corner> ring_;
   std::size_t first_ = 0;
   std::uint64_t steps_ = 0;
   bool refreshed_since_clip_ = false;
