@@ -13,7 +13,10 @@
 #include <boost/beast/http.hpp>
 #include <spdlog/spdlog.h>
 
+#include <sys/socket.h>
+
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -78,10 +81,38 @@ private:
     if (buffer_.size() > 0) return begin_read();  // a pipelined request is already here
     phase_ = Phase::idle;
     arm(config_.idle_timeout);
+    await_request();
+  }
+
+  // The idle timer stays armed across a stale readiness event, so a client
+  // still gets the whole idle timeout and no more.
+  void await_request() {
     socket_.async_wait(tcp::socket::wait_read, [self = shared_from_this()](beast::error_code ec) {
       if (ec || self->phase_ != Phase::idle) return self->close();
-      self->begin_read();
+      switch (self->readable_state()) {
+        case Readable::bytes: return self->begin_read();
+        case Readable::closed: return self->close();
+        case Readable::nothing: return self->await_request();
+      }
     });
+  }
+
+  enum class Readable { bytes, closed, nothing };
+
+  /// What the socket holds after a read-readiness event: bytes, the client's
+  /// close (FIN or reset), or nothing at all. The last is common: Asio's
+  /// reactor completes whichever waits are queued by the time it processes
+  /// an event from epoll, not when epoll reported it, so the event for a
+  /// body's last segment, whose bytes a read has consumed meanwhile, can
+  /// complete a wait registered after that read. Peeking tells the three apart
+  /// without taking a byte; ::recv rather than socket_.receive because
+  /// Asio's synchronous receive waits when there is nothing to read.
+  Readable readable_state() {
+    char byte = 0;
+    const auto n = ::recv(socket_.native_handle(), &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+    if (n > 0) return Readable::bytes;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return Readable::nothing;
+    return Readable::closed;
   }
 
   void begin_read() {
@@ -198,19 +229,22 @@ private:
   }
 
   // While its job is queued or running, the connection should carry nothing:
-  // readable with no bytes to read is the client's FIN (or a reset). A client
-  // that pipelines its next request is still there, and is not watched further.
-  // A client that half-closes (shutdown of its sending side) and still waits
-  // for the answer is taken for gone too: HTTP/1.1 clients do not do that.
+  // the client's FIN (or a reset) means it has gone. A readiness event alone
+  // proves nothing (see readable_state), so a stale one only re-arms the
+  // watch. A client that pipelines its next request is still there, and is
+  // not watched further. A client that half-closes (shutdown of its sending
+  // side) and still waits for the answer is taken for gone too: HTTP/1.1
+  // clients do not do that.
   void watch_for_close() {
     socket_.async_wait(tcp::socket::wait_read,
                        [self = shared_from_this(), request = request_number_](beast::error_code ec) {
                          if (self->phase_ != Phase::running || request != self->request_number_) return;
-                         if (!ec) {
-                           beast::error_code available_ec;
-                           if (self->socket_.available(available_ec) > 0 && !available_ec) return;
+                         if (ec) return self->abandon();
+                         switch (self->readable_state()) {
+                           case Readable::bytes: return;
+                           case Readable::closed: return self->abandon();
+                           case Readable::nothing: return self->watch_for_close();
                          }
-                         self->abandon();
                        });
   }
 

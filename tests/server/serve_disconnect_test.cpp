@@ -116,3 +116,51 @@ TEST_CASE("serve: a client that closes while its 5k upload is described is dropp
   CHECK(occurrences(log, "POST /api/v1/describe 200") == static_cast<std::size_t>(delivered));
   CHECK(server.stop() == 0);
 }
+
+// The watcher must tell a client's close from a readiness event that outlived
+// the bytes it announced: a body arriving in many segments leaves such events
+// behind (the session has read the bytes before the reactor hands the event
+// over), and one that reached the watcher used to drop a live client's job and
+// close its connection (the flaky `serve_load` failure).
+TEST_CASE("serve: uploads arriving in many small segments on keep-alive connections are all answered",
+          "[server][serve][disconnect]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log", {"--threads", "2"});
+  const int port = server.port();
+  constexpr int clients = 8;
+  constexpr int requests = 16;
+  constexpr std::size_t piece = 2048;
+  const std::string mesh = generated_off(ShapeKind::creature, 3, 500);
+
+  std::vector<int> answered(clients, 0);
+  std::vector<std::string> first_error(clients);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < clients; ++i) {
+    threads.emplace_back([&, i] {
+      Connection c(port);
+      const std::string request = http_request_bytes("POST", "/api/v1/describe", mesh, {{"Content-Type", "model/x-off"}},
+                                                     true);
+      for (int r = 0; r < requests; ++r) {
+        for (std::size_t at = 0; at < request.size(); at += piece) {
+          if (!c.send_all(std::string_view(request).substr(at, piece))) break;
+        }
+        auto reply = c.read_reply();
+        if (reply.status != 200) {
+          first_error[i] = "request " + std::to_string(r) + ": " + std::to_string(reply.status) + " " +
+                           reply.body.substr(0, 200);
+          return;
+        }
+        ++answered[i];
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int i = 0; i < clients; ++i) {
+    INFO("client " << i << ": " << first_error[i]);
+    CHECK(answered[i] == requests);
+  }
+  CHECK(metric_value(port, closed_series) <= 0);
+  const std::string log = server.log_text();
+  CHECK(occurrences(log, "client closed the connection") == 0);
+  CHECK(server.stop() == 0);
+}
