@@ -138,8 +138,8 @@ TEST_CASE("serve: uploads arriving in many small segments on keep-alive connecti
   for (int i = 0; i < clients; ++i) {
     threads.emplace_back([&, i] {
       Connection c(port);
-      const std::string request = http_request_bytes("POST", "/api/v1/describe", mesh, {{"Content-Type", "model/x-off"}},
-                                                     true);
+      const std::string request =
+          http_request_bytes("POST", "/api/v1/describe", mesh, {{"Content-Type", "model/x-off"}}, true);
       for (int r = 0; r < requests; ++r) {
         for (std::size_t at = 0; at < request.size(); at += piece) {
           if (!c.send_all(std::string_view(request).substr(at, piece))) break;

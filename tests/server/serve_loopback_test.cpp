@@ -31,6 +31,14 @@ std::string multipart_body(const std::string& bytes) {
 const std::pair<std::string, std::string> multipart_type{"Content-Type", "multipart/form-data; boundary=XB"};
 const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
 
+/// Heavy requests queued or running, from the `topomatch_worker_queue_depth` gauge; -1 when absent.
+int queue_depth(int port) {
+  const std::string text = http_call(port, "GET", "/api/v1/metrics").body;
+  const std::string series = "\ntopomatch_worker_queue_depth ";
+  const auto at = text.find(series);
+  return at == std::string::npos ? -1 : std::stoi(text.substr(at + series.size()));
+}
+
 std::string error_code(const HttpReply& reply) {
   auto body = json::parse(reply.body, nullptr, false);
   return body.is_discarded() ? "(not json)" : body["error"]["code"].get<std::string>();
@@ -214,10 +222,20 @@ TEST_CASE("serve: SIGTERM finishes the request in flight; a restart keeps every 
       REQUIRE(reply.status == 201);
       names.push_back("pose" + std::to_string(pose));
     }
-    // A 5k-vertex search takes a few hundred ms of extraction: signal mid-way.
+    // Signal while the search is on the worker pool (the gauge counts it from
+    // the moment its body has been read; a 5k-vertex extraction takes a few
+    // hundred ms). A fixed 100 ms sleep could signal a loaded machine's server
+    // before it had read the request, and closing a connection whose request
+    // it has not begun to read is its right. Should the answer come before
+    // the poll sees the job, the signal comes after it, and this run checks
+    // the answer and the restart only.
     Connection c(server.port());
     REQUIRE(c.send_all(http_request_bytes("POST", "/api/v1/search?k=3", big_creature())));
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (queue_depth(server.port()) != 1 && !c.readable_within(std::chrono::milliseconds(0)) &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     ::kill(server.pid(), SIGTERM);
     auto reply = c.read_reply();
     CHECK(reply.status == 200);
