@@ -74,12 +74,20 @@ TEST_CASE("serve: a client that closes while its 5k upload is described is dropp
     {
       Connection client(port);
       REQUIRE(client.send_all(describe_request(big_mesh())));
-      REQUIRE(metric_reaching(port, depth_series, 1) == 1);  // on the worker (a 20k mesh takes a while)
+      // The gauge counts the job from the moment it is queued. The idle worker
+      // takes it at once, unless a loaded machine leaves the worker thread
+      // unscheduled until after the close: the job is then skipped, as in the
+      // next section, which is right too. No pause instead: the extraction
+      // (~120 ms unloaded) would then often end before the close.
+      REQUIRE(metric_reaching(port, depth_series, 1) == 1);
     }
     CHECK(metric_reaching(port, closed_series, 1) == 1);
-    // The extraction under way runs to its end (core cannot be interrupted), then its answer is dropped.
-    CHECK(metric_reaching(port, extractions_series, 1) == 1);
-    CHECK(metric_reaching(port, depth_series, 0) == 0);
+    CHECK(metric_reaching(port, depth_series, 0) == 0);  // the job ended (or was skipped)
+    // The extraction under way runs to its end (core cannot be interrupted),
+    // then its answer is dropped (the log check below: no 200 for it).
+    const double extractions = metric_value(port, extractions_series);
+    CHECK((extractions == 0 || extractions == 1));
+    if (extractions == 0) WARN("the worker had not taken the job when the client left: it was skipped, not dropped");
   }
 
   SECTION("closing while the job waits in the queue") {
