@@ -118,6 +118,12 @@ double squared_distance(const std::array<double, 3>& a, const std::array<double,
 /// rim runs straight along a tube: 2 pi by Gauss-Bonnet), less a margin for
 /// the rim's own turning on a coarse mesh.
 constexpr double cap_curvature = 0.85 * 2.0 * std::numbers::pi;
+/// How far the cap ball may grow, in multiples of the protrusion's depth
+/// (its far end's distance from its rim). One depth stops short on thick
+/// limbs whose oblique rim makes the protrusion shallow; on 31 test creatures
+/// 1.5 finds 152 tips of 155 within 10% against 150 at 1.0, on 42 others
+/// (two more species) 203/210 against 201, and 2 or 3 change nothing more.
+constexpr double cap_depth_factor = 1.5;
 
 /// The centre of the protrusion end around `far_end`: a geodesic ball grows
 /// from it, over the whole mesh, until it holds `cap_curvature` of positive
@@ -158,7 +164,7 @@ std::uint32_t cap_centre(const MeshGraph& graph, std::uint32_t far_end, double l
 /// biased towards the side facing away from the source, because the rim is
 /// a level set of the distance from the source and runs obliquely across a
 /// thick limb; cap_centre() then centres it on the end, looking no farther
-/// than the protrusion is deep.
+/// than cap_depth_factor times the protrusion's depth.
 std::uint32_t apex_of_leaf(const MeshGraph& graph, std::span<const std::uint32_t> rank, std::uint32_t birth,
                            std::uint32_t level, std::vector<std::uint32_t>& stamp, std::uint32_t mark,
                            LocalDistances& local, std::span<const double> deficit) {
@@ -186,7 +192,7 @@ std::uint32_t apex_of_leaf(const MeshGraph& graph, std::span<const std::uint32_t
   if (seeds.empty()) return birth;
   local.run(graph, seeds, infinite, [&](std::uint32_t u) { return stamp[u] == mark; });
   const std::uint32_t far_end = local.settled.back();
-  return cap_centre(graph, far_end, local.dist[far_end], local, deficit);
+  return cap_centre(graph, far_end, cap_depth_factor * local.dist[far_end], local, deficit);
 }
 
 }  // namespace

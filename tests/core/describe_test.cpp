@@ -338,6 +338,24 @@ TEST_CASE("describe: Table 3 at several tolerances, for docs/method.md", "[.repo
               << row("ours, tips at front closure" + at, rows.front_closure) << "\n"
               << row("plain LSD" + at, rows.plain) << "\n";
   }
+  // A second set the defaults were not chosen on: all 6 species, other
+  // poses and seed, 5k vertices.
+  Table3 further;
+  for (int k = 2; k <= 8; ++k) {
+    for (int species = 0; species < 6; ++species) {
+      ShapeOptions o;
+      o.kind = ShapeKind::creature;
+      o.limbs = k;
+      o.species = species;
+      o.pose = 500 + 13 * k + species;
+      o.seed = 9;
+      o.target_vertices = 5000;
+      auto c = generate_shape(o);
+      REQUIRE(c.has_value());
+      further.add(score(c->mesh, c->truth, describe_ok(c->mesh), 0.10, 0.10));
+    }
+  }
+  std::cout << row("ours (10%), 42 further creatures", further) << "\n";
 }
 
 TEST_CASE("describe: every shared mesh yields a plausible descriptor", "[core][describe]") {
