@@ -202,25 +202,24 @@ std::vector<std::uint32_t> fillet_vertices(const Mesh& mesh, const ShapeField& f
   const detail::Limb& limb = field.limbs[i];
   const double reach2 = 9.0 * limb.radius * limb.radius;
   const double blend = field.junction_blend_fraction * limb.radius;
-  auto gap = [&](VertexIndex v) {
-    const Point3& q = mesh.point(v);
-    const Vec3 p{q.x(), q.y(), q.z()};
-    return field.body_value(p) - field.limb_value(i, p);
-  };
-  auto near_attachment = [&](VertexIndex v) {
-    const Point3& q = mesh.point(v);
-    const double x = q.x() - limb.attachment[0], y = q.y() - limb.attachment[1], z = q.z() - limb.attachment[2];
-    return x * x + y * y + z * z <= reach2;
-  };
+  // Per vertex near the attachment: body field minus limb field (NaN
+  // elsewhere), evaluated once and read by the vertex and the edge tests.
+  std::vector<double> gap(mesh.number_of_vertices(), std::numeric_limits<double>::quiet_NaN());
   std::vector<std::uint32_t> fillet;
   for (const VertexIndex v : mesh.vertices()) {
-    if (near_attachment(v) && std::abs(gap(v)) < blend) fillet.push_back(static_cast<std::uint32_t>(v.idx()));
+    const Point3& q = mesh.point(v);
+    const Vec3 p{q.x(), q.y(), q.z()};
+    const double x = p[0] - limb.attachment[0], y = p[1] - limb.attachment[1], z = p[2] - limb.attachment[2];
+    if (x * x + y * y + z * z > reach2) continue;
+    const double g = field.body_value(p) - field.limb_value(i, p);
+    gap[v.idx()] = g;
+    if (std::abs(g) < blend) fillet.push_back(static_cast<std::uint32_t>(v.idx()));
   }
   for (const auto e : mesh.edges()) {
-    const VertexIndex a = mesh.vertex(e, 0), b = mesh.vertex(e, 1);
-    if (!near_attachment(a) || !near_attachment(b) || (gap(a) < 0.0) == (gap(b) < 0.0)) continue;
-    fillet.push_back(static_cast<std::uint32_t>(a.idx()));
-    fillet.push_back(static_cast<std::uint32_t>(b.idx()));
+    const double ga = gap[mesh.vertex(e, 0).idx()], gb = gap[mesh.vertex(e, 1).idx()];
+    if (std::isnan(ga) || std::isnan(gb) || (ga < 0.0) == (gb < 0.0)) continue;
+    fillet.push_back(static_cast<std::uint32_t>(mesh.vertex(e, 0).idx()));
+    fillet.push_back(static_cast<std::uint32_t>(mesh.vertex(e, 1).idx()));
   }
   std::sort(fillet.begin(), fillet.end());
   fillet.erase(std::unique(fillet.begin(), fillet.end()), fillet.end());
