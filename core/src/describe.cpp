@@ -63,7 +63,8 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   stage("graph", t0);
 
   t0 = Clock::now();
-  const std::vector<double> curvature = normalized_curvature(angle_deficits(graph));
+  const std::vector<double> deficits = angle_deficits(graph);  // the sweep's apex placement reads them too
+  const std::vector<double> curvature = normalized_curvature(deficits);
   stage("curvature", t0);
 
   t0 = Clock::now();
@@ -77,7 +78,7 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   t0 = Clock::now();
   const BranchThresholds thresholds{options.min_branch_length * dia.length, options.min_branch_area * graph.total_area};
   const std::vector<CriticalPoint> critical = options.depth_first_check
-                                                  ? topological_points(graph, dia.source_distances, dia.source, thresholds)
+                                                  ? topological_points(graph, dia.source_distances, dia.source, thresholds, TipPlacement::apex, deficits)
                                                   : plain_lsd_points(graph, dia.source_distances);
   stage("sweep", t0);
 

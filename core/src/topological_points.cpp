@@ -198,9 +198,10 @@ std::uint32_t apex_of_leaf(const MeshGraph& graph, std::span<const std::uint32_t
 }  // namespace
 
 std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<const double> f, std::uint32_t source,
-                                              const BranchThresholds& thresholds, TipPlacement placement) {
+                                              const BranchThresholds& thresholds, TipPlacement placement,
+                                              std::span<const double> deficits) {
   const std::size_t n = graph.vertex_count();
-  assert(f.size() == n && source < n);
+  assert(f.size() == n && source < n && (deficits.empty() || deficits.size() == n));
   std::vector<std::uint32_t> order;
   const auto rank = sweep_ranks(f, order);
 
@@ -277,18 +278,22 @@ std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<
   if (placement == TipPlacement::apex) {
     std::vector<std::uint32_t> stamp(n, 0);
     LocalDistances local;
-    const std::vector<double> deficit = angle_deficits(graph);
+    std::vector<double> computed;
+    if (deficits.empty()) {
+      computed = angle_deficits(graph);
+      deficits = computed;
+    }
     std::uint32_t mark = 0;
     for (CriticalPoint& m : maxima) {
       const std::uint32_t level = first_join[m.vertex];
-      if (level != none) m.vertex = apex_of_leaf(graph, rank, m.vertex, level, stamp, ++mark, local, deficit);
+      if (level != none) m.vertex = apex_of_leaf(graph, rank, m.vertex, level, stamp, ++mark, local, deficits);
     }
     // The source's protrusion, seen from the other side: f is the distance
     // from it, so the source is already the farthest vertex from the
     // waterfront at the lowest saddle; only the centring is left.
     double lowest = infinite;
     for (const CriticalPoint& p : points) lowest = std::min(lowest, f[p.vertex]);
-    if (lowest < infinite) source_point = cap_centre(graph, source, lowest, local, deficit);
+    if (lowest < infinite) source_point = cap_centre(graph, source, lowest, local, deficits);
   }
   if (source_point != top) points.push_back({PointKind::maximum, source_point, infinite, infinite, false});
   points.insert(points.end(), maxima.begin(), maxima.end());

@@ -57,10 +57,13 @@ enum class TipPlacement {
 /// Points come out sorted by vertex index; the source and the global maximum
 /// (or, with TipPlacement::apex, the apex of the global maximum's protrusion)
 /// are always present. Apex placement costs one edge-graph distance run
-/// restricted to each protrusion, and moves no saddle.
+/// restricted to each protrusion, and moves no saddle; it needs the angle
+/// deficits of curvature_distribution.hpp (`deficits`, one per vertex), which
+/// are computed here when the caller passes none.
 std::vector<CriticalPoint> topological_points(const MeshGraph& graph, std::span<const double> f, std::uint32_t source,
                                               const BranchThresholds& thresholds,
-                                              TipPlacement placement = TipPlacement::apex);
+                                              TipPlacement placement = TipPlacement::apex,
+                                              std::span<const double> deficits = {});
 
 /// Plain LSD without the check: every vertex whose one-ring has no lower
 /// neighbour (minimum), no upper neighbour (maximum), or two or more upper or
