@@ -156,19 +156,6 @@ Outcome ingest_one(const fs::path& file, st::Store& store, const LabelIndex& lab
                        metadata.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
-/// ingest_one, with any exception (allocation failure, a third-party throw)
-/// turned into that file's failure: it runs on a worker thread, where an
-/// escaping exception would end the process, and the batch should go on.
-Outcome ingest_one_safely(const fs::path& file, st::Store& store, const LabelIndex& labels,
-                          const AnalyzeOptions& options) {
-  try {
-    return ingest_one(file, store, labels, options);
-  } catch (const std::exception& e) {
-    return Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()};
-  } catch (...) {
-    return Error{ErrorCode::internal_error, "unexpected exception"};
-  }
-}
 
 void print_line(std::string_view what, std::optional<st::ModelId> id, std::string_view sha, const fs::path& file) {
   // One write per line, flushed at once: a reader of a killed run sees whole lines.
@@ -200,7 +187,9 @@ int run_ingest(const IngestArgs& args) {
   {
     RateProgress progress("ingest", files->size(), !args.quiet);
     run_pipeline<Outcome>(
-        files->size(), args.jobs, [&](std::size_t i) { return ingest_one_safely((*files)[i], *store, labels, options); },
+        files->size(), args.jobs, [&](std::size_t i) {
+          return result_or_internal_error<Outcome>([&] { return ingest_one((*files)[i], *store, labels, options); });
+        },
         [&](std::size_t i, Outcome&& outcome) {
           const fs::path& file = (*files)[i];
           if (auto* model = std::get_if<st::NewModel>(&outcome)) {

@@ -56,17 +56,6 @@ Outcome reindex_one(st::Store& store, st::ModelId id, const AnalyzeOptions& opti
   return std::move(*analysis);
 }
 
-/// reindex_one with any exception turned into that model's failure (it runs on
-/// a worker thread; the other models still get rebuilt).
-Outcome reindex_one_safely(st::Store& store, st::ModelId id, const AnalyzeOptions& options, bool force) {
-  try {
-    return reindex_one(store, id, options, force);
-  } catch (const std::exception& e) {
-    return Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()};
-  } catch (...) {
-    return Error{ErrorCode::internal_error, "unexpected exception"};
-  }
-}
 
 int run_reindex(const ReindexArgs& args) {
   std::error_code ec;
@@ -85,7 +74,9 @@ int run_reindex(const ReindexArgs& args) {
   {
     RateProgress progress("reindex", ids->size(), !args.quiet);
     run_pipeline<Outcome>(
-        ids->size(), args.jobs, [&](std::size_t i) { return reindex_one_safely(*store, (*ids)[i], options, args.force); },
+        ids->size(), args.jobs, [&](std::size_t i) {
+          return result_or_internal_error<Outcome>([&] { return reindex_one(*store, (*ids)[i], options, args.force); });
+        },
         [&](std::size_t i, Outcome&& outcome) {
           const st::ModelId id = (*ids)[i];
           if (auto* analysis = std::get_if<Analysis>(&outcome)) {

@@ -3,6 +3,8 @@
 // a progress line with rate and ETA runs on stderr.
 #pragma once
 
+#include "topomatch/error.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -38,6 +40,21 @@ private:
   bool enabled_ = false, tty_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
+
+/// `work()`, with any exception (allocation failure, a third-party throw)
+/// turned into an internal_error result: for `produce` functions, which run on
+/// worker threads and whose failures should be that item's, not the batch's.
+/// `Result` must be constructible from an Error.
+template <class Result, class Work>
+Result result_or_internal_error(Work&& work) {
+  try {
+    return work();
+  } catch (const std::exception& e) {
+    return Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()};
+  } catch (...) {
+    return Error{ErrorCode::internal_error, "unexpected exception"};
+  }
+}
 
 /// Runs `produce(i)` for every i in [0, count) on `jobs` threads and hands each
 /// result to `consume(i, result)` on the calling thread, in completion order.
