@@ -16,14 +16,56 @@ namespace topomatch::eval {
 
 namespace {
 
+/// The four raw term distances of the spectral method (the points' only
+/// when asked: they cost a bipartite matching).
+std::array<double, 4> spectral_terms(const SpectralSignature& a, const SpectralSignature& b, bool points) {
+  const SpectralScores s = spectral_scores(a, b);
+  return {s.terms[0], s.terms[1], s.terms[2], points ? spectral_points_match(a, b).distance : 0.0};
+}
+
+double constant_of(const SpectralCalibration& c, std::size_t term) {
+  switch (term) {
+    case 0: return c.spectrum;
+    case 1: return c.shapedna;
+    case 2: return c.hks;
+    default: return c.points;
+  }
+}
+
+/// D = sum w_k d_k / c_k / sum w_k.
+double fused_distance(const std::array<double, 4>& terms, const SpectralCalibration& c, const SpectralTermWeights& w) {
+  double d = 0.0, total = 0.0;
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    if (w[k] == 0.0) continue;
+    d += w[k] * terms[k] / constant_of(c, k);
+    total += w[k];
+  }
+  return total > 0.0 ? d / total : 0.0;
+}
+
+/// Every hit of the spectral method with other weights than the product's,
+/// best first, ties by index (as rank_spectral orders them).
+std::vector<RankedHit> spectral_ablation_hits(std::span<const SpectralSignature> s, std::size_t q,
+                                              const SpectralCalibration& c, const SpectralTermWeights& w) {
+  std::vector<RankedHit> hits;
+  hits.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    hits.push_back(RankedHit{i, std::exp(-fused_distance(spectral_terms(s[q], s[i], w[3] != 0.0), c, w) / c.tau), {}});
+  std::sort(hits.begin(), hits.end(), [](const RankedHit& a, const RankedHit& b) {
+    return a.score > b.score || (a.score == b.score && a.index < b.index);
+  });
+  return hits;
+}
+
 /// Every hit of `models[q]` against all models, best first, by the method.
-std::vector<RankedHit> ranked_all(Method method, std::span<const LabeledModel> models, std::size_t q,
-                                  const RankOptions& options, const std::vector<Signature>& signatures,
-                                  const std::vector<SpectralSignature>& spectral, const std::vector<ShapeDnaDescriptor>& shapedna,
-                                  const std::vector<D2Descriptor>& d2) {
+std::vector<RankedHit> ranked_all(Method method, std::size_t q, const RankOptions& options, const SpectralTermWeights& w,
+                                  const std::vector<Signature>& signatures, const std::vector<SpectralSignature>& spectral,
+                                  const std::vector<ShapeDnaDescriptor>& shapedna, const std::vector<D2Descriptor>& d2) {
   switch (method) {
     case Method::paper: return rank(signatures[q], signatures, options);
-    case Method::spectral: return rank_spectral(spectral[q], spectral, options);
+    case Method::spectral:
+      if (w == product_weights) return rank_spectral(spectral[q], spectral, options);
+      return spectral_ablation_hits(spectral, q, options.spectral, w);
     case Method::shapedna: return rank_shapedna(shapedna[q], shapedna, options);
     case Method::d2: return rank_d2(d2[q], d2, options);
   }
@@ -38,32 +80,36 @@ double median(std::vector<double> values) {
   return 0.5 * (*mid + *std::max_element(values.begin(), mid));
 }
 
-/// The spectral constants of this collection (evaluate.hpp, Calibration).
-Calibration spectral_calibration(std::span<const LabeledModel> models, const std::vector<SpectralSignature>& s) {
-  std::array<std::vector<double>, 3> terms;
-  std::vector<std::array<double, 3>> same_class;
+/// The spectral constants of this collection for weights `w`
+/// (evaluate.hpp, Calibration); the constants as a SpectralCalibration in
+/// `constants` (unmatched as the product's).
+Calibration spectral_calibration(std::span<const LabeledModel> models, const std::vector<SpectralSignature>& s,
+                                 const SpectralTermWeights& w, SpectralCalibration& constants) {
+  std::array<std::vector<double>, 4> terms;
+  std::vector<std::array<double, 4>> same_class;
   for (std::size_t i = 0; i < models.size(); ++i) {
     for (std::size_t j = i + 1; j < models.size(); ++j) {
       if (models[i].source == models[j].source) continue;  // a model and its own variant
-      const auto scores = spectral_scores(s[i], s[j]);
-      for (std::size_t t = 0; t < 3; ++t) terms[t].push_back(scores.terms[t]);
+      const auto t = spectral_terms(s[i], s[j], true);
+      for (std::size_t k = 0; k < t.size(); ++k) terms[k].push_back(t[k]);
       if (models[i].label == models[j].label && models[i].variant == Variant::original &&
           models[j].variant == Variant::original)
-        same_class.push_back(scores.terms);
+        same_class.push_back(t);
     }
   }
   Calibration c;
   c.pairs = terms[0].size();
-  const std::array<double, 3> med{median(terms[0]), median(terms[1]), median(terms[2])};
-  c.medians = {{"spectrum", med[0]}, {"shapedna", med[1]}, {"hks", med[2]}};
+  constants = SpectralCalibration{};
+  double* slot[4] = {&constants.spectrum, &constants.shapedna, &constants.hks, &constants.points};
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    const double m = median(std::move(terms[k]));
+    c.medians[spectral_term_names[k]] = m;
+    if (m > 0.0) *slot[k] = m;
+  }
   // tau with mean exp(-D / tau) = 0.95 over the same-class pairs: the mean
   // rises with tau, so bisect on it.
   std::vector<double> distance;
-  for (const auto& t : same_class) {
-    double d = 0.0;
-    for (std::size_t k = 0; k < 3; ++k) d += med[k] > 0.0 ? t[k] / med[k] : 0.0;
-    distance.push_back(d / 3.0);
-  }
+  for (const auto& t : same_class) distance.push_back(fused_distance(t, constants, w));
   if (!distance.empty()) {
     double lo = 1e-3, hi = 1e3;
     for (int iteration = 0; iteration < 100; ++iteration) {
@@ -74,6 +120,7 @@ Calibration spectral_calibration(std::span<const LabeledModel> models, const std
       (mean < 0.95 ? lo : hi) = tau;
     }
     c.tau = std::sqrt(lo * hi);
+    constants.tau = c.tau;
   }
   return c;
 }
@@ -91,7 +138,8 @@ Calibration shapedna_calibration(std::span<const LabeledModel> models, const std
 
 }  // namespace
 
-MethodResult evaluate(Method method, std::span<const LabeledModel> models, const MatchOptions& match) {
+MethodResult evaluate(Method method, std::span<const LabeledModel> models, const MatchOptions& match,
+                      const SpectralRanking& ranking) {
   std::vector<Signature> signatures;
   std::vector<SpectralSignature> spectral;
   std::vector<ShapeDnaDescriptor> shapedna;
@@ -124,12 +172,20 @@ MethodResult evaluate(Method method, std::span<const LabeledModel> models, const
   std::pair<double, std::size_t> within{0.0, 0}, between{0.0, 0};
   RankOptions rank_options;
   rank_options.match = match;
+  rank_options.spectral = ranking.constants;
   rank_options.k = 0;
+  if (method == Method::spectral) {
+    SpectralCalibration measured;
+    result.calibration = spectral_calibration(models, spectral, ranking.weights, measured);
+    if (ranking.calibrate) rank_options.spectral = measured;
+    result.ranked_with = rank_options.spectral;
+    result.weights = ranking.weights;
+  }
   const auto start = Clock::now();
   std::unique_ptr<bool[]> relevant(new bool[models.size()]);
   for (std::size_t q = 0; q < models.size(); ++q) {
     if (class_size[models[q].label] < 2) continue;
-    const auto hits = ranked_all(method, models, q, rank_options, signatures, spectral, shapedna, d2);
+    const auto hits = ranked_all(method, q, rank_options, ranking.weights, signatures, spectral, shapedna, d2);
     std::size_t n = 0;
     for (const RankedHit& h : hits) {
       if (h.index == q) continue;
@@ -162,7 +218,6 @@ MethodResult evaluate(Method method, std::span<const LabeledModel> models, const
   for (const auto& [variant, sc] : self) result.self_similarity[variant] = sc.first / static_cast<double>(sc.second);
   if (within.second) result.within_class_similarity = within.first / static_cast<double>(within.second);
   if (between.second) result.between_class_similarity = between.first / static_cast<double>(between.second);
-  if (method == Method::spectral) result.calibration = spectral_calibration(models, spectral);
   if (method == Method::shapedna) result.calibration = shapedna_calibration(models, shapedna);
   return result;
 }
@@ -184,13 +239,13 @@ Expected<EvalRun> run_evaluation(const EvalSettings& settings,
   const auto wanted = [&](Variant v) {
     if (v == Variant::original) return true;
     if (!settings.paper_protocol) return false;
-    return settings.variants.empty() ||
-           std::find(settings.variants.begin(), settings.variants.end(), v) != settings.variants.end();
+    if (settings.variants.empty()) return std::find(std::begin(all_variants), std::end(all_variants), v) != std::end(all_variants);
+    return std::find(settings.variants.begin(), settings.variants.end(), v) != settings.variants.end();
   };
   std::vector<ExtractJob> jobs;
   std::vector<LabeledModel> candidates;
   for (std::size_t r = 0; r < rows->size(); ++r) {
-    for (const Variant v : all_variants) {
+    for (const Variant v : every_variant) {
       if (!wanted(v)) continue;
       jobs.push_back(ExtractJob{(*rows)[r].file, v});
       candidates.push_back(LabeledModel{r, v, (*rows)[r].label, nullptr});
@@ -224,7 +279,8 @@ Expected<EvalRun> run_evaluation(const EvalSettings& settings,
     run.models.push_back(std::move(m));
   }
   if (run.models.size() < 2) return run;
-  for (const auto& method : settings.methods) run.results.push_back(evaluate(method, run.models, settings.match));
+  for (const auto& method : settings.methods)
+    run.results.push_back(evaluate(method, run.models, settings.match, settings.spectral));
   return run;
 }
 

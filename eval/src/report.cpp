@@ -121,6 +121,15 @@ nlohmann::json metrics_json(const EvalSettings& settings, const EvalRun& run) {
       auto& c = m["calibration"] = {{"medians", r.calibration->medians}, {"pairs", r.calibration->pairs}};
       if (r.calibration->tau > 0.0) c["tau"] = r.calibration->tau;
     }
+    if (r.ranked_with) {
+      const SpectralCalibration& k = *r.ranked_with;
+      nlohmann::json weights;
+      for (std::size_t t = 0; t < r.weights.size(); ++t) weights[spectral_term_names[t]] = r.weights[t];
+      m["ranked_with"] = {{"constants",
+                           {{"spectrum", k.spectrum}, {"shapedna", k.shapedna}, {"hks", k.hks}, {"points", k.points}}},
+                          {"tau", k.tau},
+                          {"weights", weights}};
+    }
     j["methods"][r.method] = m;
   }
   return j;

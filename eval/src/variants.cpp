@@ -22,12 +22,14 @@ std::string_view to_string(Variant variant) noexcept {
     case Variant::keep75: return "keep75";
     case Variant::keep50: return "keep50";
     case Variant::keep25: return "keep25";
+    case Variant::scale3: return "scale3";
+    case Variant::remesh: return "remesh";
   }
   return "original";
 }
 
 std::optional<Variant> variant_from_name(std::string_view name) noexcept {
-  for (const Variant v : all_variants)
+  for (const Variant v : every_variant)
     if (name == to_string(v)) return v;
   return std::nullopt;
 }
@@ -42,6 +44,8 @@ AnalyzeOptions variant_options(AnalyzeOptions o, Variant variant) {
     case Variant::keep75: o.keep_fraction = 0.75; break;
     case Variant::keep50: o.keep_fraction = 0.50; break;
     case Variant::keep25: o.keep_fraction = 0.25; break;
+    case Variant::scale3: o.transform = scaling_matrix(3, 3, 3); break;
+    case Variant::remesh: o.remesh_edge_factor = 1.0; break;
   }
   return o;
 }

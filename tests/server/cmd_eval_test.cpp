@@ -85,6 +85,47 @@ TEST_CASE("eval writes metrics for every method and reuses its cache", "[server]
   REQUIRE(j2.at("options").at("ws") == 0.8);
 }
 
+TEST_CASE("eval ranks the spectral method with constants measured here, read from another run, or by chosen terms",
+          "[server][eval]") {
+  TempDir dir;
+  write_collection(dir);
+  const std::string common = "eval '" + dir.path().string() + "' --labels '" + (dir / "labels.csv").string() +
+                             "' --cache '" + (dir / "cache").string() + "' --method spectral";
+  const auto metrics = [&](const char* out) {
+    return nlohmann::json::parse(topomatch::testing::read_file(dir / out / "metrics.json")).at("methods").at("spectral");
+  };
+  auto run = run_topomatch(dir, common + " --calibrate --out '" + (dir / "here").string() + "'");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const auto here = metrics("here");
+  for (const char* term : {"spectrum", "shapedna", "hks", "points"})
+    REQUIRE(here.at("ranked_with").at("constants").at(term) == here.at("calibration").at("medians").at(term));
+  REQUIRE(here.at("ranked_with").at("tau") == here.at("calibration").at("tau"));
+
+  // The constants of that run, given to a run that does not calibrate.
+  run = run_topomatch(dir, common + " --calibration '" + (dir / "here" / "metrics.json").string() + "' --out '" +
+                               (dir / "given").string() + "'");
+  REQUIRE(run.exit_code == 0);
+  const auto given = metrics("given");
+  REQUIRE(given.at("ranked_with") == here.at("ranked_with"));
+  REQUIRE(given.at("map") == here.at("map"));
+
+  run = run_topomatch(dir, common + " --spectral-terms points,hks --out '" + (dir / "terms").string() + "'");
+  REQUIRE(run.exit_code == 0);
+  const auto weights = metrics("terms").at("ranked_with").at("weights");
+  REQUIRE(weights.at("points") == 1.0);
+  REQUIRE(weights.at("hks") == 1.0);
+  REQUIRE(weights.at("spectrum") == 0.0);
+
+  // A file that is not a metrics.json, and an unknown term, are refused.
+  topomatch::testing::write_file(dir / "not.json", "{\"methods\": {}}");
+  run = run_topomatch(dir, common + " --calibration '" + (dir / "not.json").string() + "'");
+  REQUIRE(run.exit_code != 0);
+  REQUIRE(run.err.find("no methods.spectral.calibration") != std::string::npos);
+  run = run_topomatch(dir, common + " --spectral-terms curvature");
+  REQUIRE(run.exit_code != 0);
+}
+
 TEST_CASE("eval refuses bad labels and skips unreadable models", "[server][eval]") {
   TempDir dir;
   topomatch::testing::write_file(dir / "nolabel.csv", "file,pose\na.off,1\n");

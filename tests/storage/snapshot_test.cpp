@@ -106,7 +106,7 @@ TEST_CASE("search ranks with core's rank() and maps back to ids", "[storage][sna
   CHECK(wrong_bands.error().code == ErrorCode::bad_parameter);
 
   // Half-way through a reindex to 8 bands: each query ranks against its own kind.
-  snap.insert({30, "eight.off", std::nullopt, signature(synthetic_descriptor(30, 3, 2, 8)), std::nullopt});
+  snap.insert({30, "eight.off", std::nullopt, signature(synthetic_descriptor(30, 3, 2, 8)), std::nullopt, std::nullopt, std::nullopt});
   auto eight = snap.search(query_of(signature(synthetic_descriptor(30, 3, 2, 8)), std::nullopt), options(Method::paper, 0));
   REQUIRE(eight);
   REQUIRE(eight->size() == 1);

@@ -6,6 +6,7 @@
 #include "topomatch/descriptor/describe.hpp"
 #include "topomatch/descriptor/describe_spectral.hpp"
 #include "topomatch/mesh/decimated.hpp"
+#include "topomatch/mesh/remeshed.hpp"
 #include "topomatch/mesh/transformed.hpp"
 #include "topomatch/mesh/read_mesh.hpp"
 
@@ -25,6 +26,8 @@ std::string variant_note(const AnalyzeOptions& options, std::uint64_t vertices_r
   if (options.transform) note += " linear map applied;";
   if (options.keep_fraction < 1.0)
     note += " decimated from " + std::to_string(vertices_read) + " to " + std::to_string(vertices_now) + " vertices;";
+  if (options.remesh_edge_factor != 0.0)
+    note += " remeshed from " + std::to_string(vertices_read) + " to " + std::to_string(vertices_now) + " vertices;";
   note += " sizes, box and area are the variant's, input sizes and repairs the file's";
   return note;
 }
@@ -37,12 +40,17 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
   out.report = loaded->report;
   if (!(options.keep_fraction > 0.0 && options.keep_fraction <= 1.0))
     return make_error(ErrorCode::bad_parameter, "keep_fraction must be in (0, 1]");
-  const bool variant = options.transform || options.keep_fraction < 1.0;
+  const bool variant = options.transform || options.keep_fraction < 1.0 || options.remesh_edge_factor != 0.0;
   if (options.transform) loaded->mesh = transformed(loaded->mesh, *options.transform);
   if (options.keep_fraction < 1.0) {
     auto fewer = decimated(loaded->mesh, options.keep_fraction);
     if (!fewer) return std::unexpected(fewer.error());
     loaded->mesh = std::move(*fewer);
+  }
+  if (options.remesh_edge_factor != 0.0) {
+    auto other = remeshed(loaded->mesh, options.remesh_edge_factor);
+    if (!other) return std::unexpected(other.error());
+    loaded->mesh = std::move(*other);
   }
   if (variant) {
     // The descriptor is of the variant, so its sizes, box and area must be too;

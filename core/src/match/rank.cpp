@@ -104,7 +104,7 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options) {
   return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
-    const SpectralScores s = spectral_scores(query, collection[i]);
+    const SpectralScores s = spectral_scores(query, collection[i], options.spectral);
     return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}};
   });
 }

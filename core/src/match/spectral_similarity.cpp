@@ -101,6 +101,7 @@ PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSign
     }
   }
   const double d = larger > 0 ? cost / static_cast<double>(larger) : 0.0;
+  out.distance = d;
   out.score = std::exp(-(d / c.points) / c.tau);
   return out;
 }

@@ -172,9 +172,19 @@ void add_eval(CLI::App& app) {
          "plain: the files; paper: each file plus its 7 variants (section 5)")
       ->check(CLI::IsMember({"plain", "paper"}))
       ->default_str("plain");
-  cmd->add_option("--variants", args->variants, "Paper protocol: only these variants (comma-separated; default all)")
+  cmd->add_option("--variants", args->variants, "Paper protocol: only these variants (comma-separated; default the paper's seven; scale3 and remesh on request)")
       ->delimiter(',');
   add_match_options(*cmd, settings.match);
+  cmd->add_option("--spectral-terms", args->spectral_terms,
+                  "Spectral method: rank by these terms only (spectrum, shapedna, hks, points; default the first three)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"spectrum", "shapedna", "hks", "points"}));
+  auto* calibrate = cmd->add_flag("--calibrate", settings.spectral.calibrate,
+                                  "Spectral method: rank with the constants measured on this collection");
+  cmd->add_option("--calibration", args->calibration,
+                  "Spectral method: rank with the constants of another run (its metrics.json)")
+      ->check(CLI::ExistingFile)
+      ->excludes(calibrate);
   cmd->add_option("--out", args->out, "Folder for metrics.json, metrics.csv and pr.svg")->capture_default_str();
   cmd->add_option("--cache", args->cache, "Extraction cache folder (default $XDG_CACHE_HOME/topomatch/eval)");
   cmd->add_option("--title", args->title, "Title of pr.svg (default: the labels file's name)");

@@ -2,8 +2,12 @@
 
 #include "app/progress.hpp"
 #include "app/refuse.hpp"
+#include "topomatch/base/read_file.hpp"
 #include "topomatch/eval/report.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -21,15 +25,55 @@ fs::path default_cache_dir() {
   return fs::temp_directory_path() / "topomatch-eval-cache";
 }
 
+/// The spectral constants another run measured (metrics.json's
+/// methods.spectral.calibration).
+Expected<SpectralCalibration> calibration_from(const fs::path& file) {
+  auto text = read_file(file);
+  if (!text) return std::unexpected(text.error());
+  const auto j = nlohmann::json::parse(*text, nullptr, false);
+  const auto* c = j.is_object() ? &j : nullptr;
+  for (const char* key : {"methods", "spectral", "calibration"}) {
+    if (!c || !c->is_object() || !c->contains(key)) {
+      return make_error(ErrorCode::parse_error, "no methods.spectral.calibration in it (a metrics.json of topomatch eval)");
+    }
+    c = &(*c)[key];
+  }
+  SpectralCalibration out;
+  try {
+    const auto& m = c->at("medians");
+    out.spectrum = m.at("spectrum").get<double>();
+    out.shapedna = m.at("shapedna").get<double>();
+    out.hks = m.at("hks").get<double>();
+    if (m.contains("points")) out.points = m.at("points").get<double>();
+    out.tau = c->at("tau").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    return make_error(ErrorCode::parse_error, std::string("spectral calibration: ") + e.what());
+  }
+  for (const double x : {out.spectrum, out.shapedna, out.hks, out.points, out.tau})
+    if (!(x > 0.0) || !std::isfinite(x)) return make_error(ErrorCode::parse_error, "a spectral constant is not positive");
+  return out;
+}
+
 }  // namespace
 
 int run_eval(EvalArgs args) {
   eval::EvalSettings& settings = args.settings;
+  if (!args.spectral_terms.empty()) {
+    settings.spectral.weights = {};
+    for (const auto& name : args.spectral_terms)
+      for (std::size_t k = 0; k < eval::spectral_term_names.size(); ++k)
+        if (name == eval::spectral_term_names[k]) settings.spectral.weights[k] = 1.0;
+  }
+  if (!args.calibration.empty()) {
+    auto constants = calibration_from(args.calibration);
+    if (!constants) return refuse(args.calibration, constants.error());
+    settings.spectral.constants = *constants;
+  }
   for (const auto& name : args.variants) {
     const auto variant = eval::variant_from_name(name);
     if (!variant || *variant == eval::Variant::original)
       return refuse("eval", Error{ErrorCode::bad_parameter, "unknown variant '" + name +
-                                                                "' (rotate_xy, rotate_yz, scale_xy, scale_yz, keep75, keep50, keep25)"});
+                                                                "' (rotate_xy, rotate_yz, scale_xy, scale_yz, keep75, keep50, keep25, scale3, remesh)"});
     settings.variants.push_back(*variant);
   }
   if (!args.no_cache) settings.features.cache_dir = args.cache.empty() ? default_cache_dir() : fs::path(args.cache);

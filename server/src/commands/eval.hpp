@@ -18,6 +18,8 @@ struct EvalArgs {
   std::string cache;                  ///< empty: the default cache folder
   bool no_cache = false;
   std::string title;                  ///< empty: the labels file's name
+  std::vector<std::string> spectral_terms;  ///< empty: the product's three
+  std::filesystem::path calibration;  ///< a metrics.json whose spectral constants to rank with
 };
 
 /// Writes metrics.json, metrics.csv and pr.svg into `out` and prints the

@@ -24,6 +24,14 @@ Signature random_signature(std::mt19937_64& rng) {
   return signature(d);
 }
 
+RankOptions options(std::size_t k, unsigned threads, const MatchOptions& match = {}) {
+  RankOptions o;
+  o.match = match;
+  o.k = k;
+  o.threads = threads;
+  return o;
+}
+
 void require_ordered(const std::vector<RankedHit>& hits) {
   for (std::size_t i = 1; i < hits.size(); ++i) {
     const bool ok = hits[i - 1].score > hits[i].score ||
@@ -53,7 +61,7 @@ TEST_CASE("rank returns the k best, best first, with the partial scores", "[core
     REQUIRE(h.terms[1] == m.maximum_score);
   }
   // No entry outside the top 10 beats the 10th.
-  const auto all = rank(query, collection, RankOptions{o.match, 0, 1});
+  const auto all = rank(query, collection, options(0, 1, o.match));
   REQUIRE(all.size() == collection.size());
   require_ordered(all);
   for (std::size_t i = 0; i < 10; ++i) REQUIRE(all[i].index == hits[i].index);
@@ -63,7 +71,7 @@ TEST_CASE("rank breaks ties by ascending index", "[core][rank]") {
   std::mt19937_64 rng(12);
   const Signature s = random_signature(rng);
   std::vector<Signature> collection(50, s);
-  const auto hits = rank(s, collection, RankOptions{{}, 5, 1});
+  const auto hits = rank(s, collection, options(5, 1));
   REQUIRE(hits.size() == 5);
   for (std::size_t i = 0; i < 5; ++i) REQUIRE(hits[i].index == i);
 }
@@ -75,8 +83,8 @@ TEST_CASE("rank gives the same list on one thread and on several", "[core][rank]
   // Duplicates make ties across the threads' chunks.
   for (int i = 0; i < 300; ++i) collection.push_back(collection[static_cast<std::size_t>(i * 7)]);
   const Signature query = collection[3];
-  const auto one = rank(query, collection, RankOptions{{}, 0, 1});
-  const auto four = rank(query, collection, RankOptions{{}, 0, 4});
+  const auto one = rank(query, collection, options(0, 1));
+  const auto four = rank(query, collection, options(0, 4));
   REQUIRE(one.size() == four.size());
   for (std::size_t i = 0; i < one.size(); ++i) {
     REQUIRE(one[i].index == four[i].index);
@@ -85,8 +93,8 @@ TEST_CASE("rank gives the same list on one thread and on several", "[core][rank]
   REQUIRE(rank(query, {}, RankOptions{}).empty());
   // The pruned top-k (bounds, one heap per thread) is the head of the full list.
   for (unsigned threads : {1u, 2u, 3u}) {
-    const auto top = rank(query, collection, RankOptions{{0.3, 0.6}, 25, threads});
-    const auto full = rank(query, collection, RankOptions{{0.3, 0.6}, 0, 1});
+    const auto top = rank(query, collection, options(25, threads, {0.3, 0.6}));
+    const auto full = rank(query, collection, options(0, 1, {0.3, 0.6}));
     REQUIRE(top.size() == 25);
     for (std::size_t i = 0; i < top.size(); ++i) {
       REQUIRE(top[i].index == full[i].index);
@@ -99,7 +107,7 @@ TEST_CASE("rank_d2 orders by D2 similarity", "[core][rank]") {
   auto histogram = [](std::vector<float> h) { D2Descriptor d; d.histogram = std::move(h); return d; };
   const std::vector<D2Descriptor> collection{histogram({0, 0, 1, 0}), histogram({1, 0, 0, 0}),
                                              histogram({0.5f, 0.5f, 0, 0}), histogram({1, 0, 0, 0})};
-  const auto hits = rank_d2(histogram({1, 0, 0, 0}), collection, RankOptions{{}, 3, 0});
+  const auto hits = rank_d2(histogram({1, 0, 0, 0}), collection, options(3, 0));
   REQUIRE(hits.size() == 3);
   REQUIRE(hits[0].index == 1);
   REQUIRE(hits[1].index == 3);

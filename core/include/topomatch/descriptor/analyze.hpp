@@ -39,6 +39,9 @@ struct AnalyzeOptions {
   /// stay those of the file as read, and a warning says which variant it is.
   std::optional<Matrix3> transform;
   double keep_fraction = 1.0;
+  /// Then, when not 0, isotropic remeshing to this many times the mean edge
+  /// length (`remeshed`): an invariance variant, not one of the paper's.
+  double remesh_edge_factor = 0.0;
 };
 
 struct Analysis {
@@ -58,9 +61,10 @@ struct Analysis {
 /// `base` making only the points and what `method` compares.
 AnalyzeOptions analyze_options_for(Method method, AnalyzeOptions base);
 
-/// read_mesh + (variant) + describe + describe_spectral + describe_shapedna
+/// read_mesh + (variant: transform, decimation, remeshing) + describe + describe_spectral + describe_shapedna
 /// + describe_d2, as options ask. Errors: those of read_mesh, decimated and
-/// the describe functions; bad_parameter for keep_fraction outside (0, 1].
+/// remeshed and the describe functions; bad_parameter for keep_fraction
+/// outside (0, 1].
 /// `execution` is describe()'s.
 Expected<Analysis> analyze(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
                            const AnalyzeOptions& options = {}, const Execution& execution = {});

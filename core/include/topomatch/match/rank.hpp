@@ -15,9 +15,10 @@
 namespace topomatch {
 
 struct RankOptions {
-  MatchOptions match;
+  MatchOptions match;                ///< the paper method's W_t, W_s
   std::size_t k = 10;    ///< results returned; 0 = all
   unsigned threads = 0;  ///< 0 = hardware concurrency (used only for large collections)
+  SpectralCalibration spectral;      ///< the spectral method's constants
 };
 
 struct RankedHit {

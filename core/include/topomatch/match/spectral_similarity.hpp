@@ -66,6 +66,7 @@ SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignatu
 /// `similarity` is exp(-(cost / c_points) / tau).
 struct PointsMatch {
   double score = 0.0;
+  double distance = 0.0;  ///< d, the mean cost per point of the larger set
   std::vector<PointMatch> pairs;
 };
 PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,

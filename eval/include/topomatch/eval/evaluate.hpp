@@ -9,7 +9,9 @@
 #include "topomatch/eval/variants.hpp"
 #include "topomatch/descriptor/method.hpp"
 #include "topomatch/match/model_similarity.hpp"
+#include "topomatch/match/spectral_similarity.hpp"
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -35,9 +37,27 @@ struct LabeledModel {
 /// that puts the mean score of two models of one class (originals, not
 /// variants) at 0.95; ShapeDNA's median distance.
 struct Calibration {
-  std::map<std::string, double> medians;  ///< per term ("spectrum", "shapedna", "hks"), or "distance"
-  double tau = 0.0;                       ///< spectral only
+  /// Per term ("spectrum", "shapedna", "hks", "points"), or "distance".
+  std::map<std::string, double> medians;
+  double tau = 0.0;                       ///< spectral only, for the weights ranked with
   std::size_t pairs = 0;
+};
+
+/// The spectral method's terms, in the order of SpectralTermWeights.
+inline constexpr std::array<const char*, 4> spectral_term_names{"spectrum", "shapedna", "hks", "points"};
+/// How much each term counts in the fused distance D = sum w_k d_k / c_k /
+/// sum w_k: the product ranks by the three global terms alone; an ablation
+/// turns some off or ranks by the points too.
+using SpectralTermWeights = std::array<double, 4>;
+inline constexpr SpectralTermWeights product_weights{1.0, 1.0, 1.0, 0.0};
+
+/// How the spectral method ranks in an evaluation.
+struct SpectralRanking {
+  SpectralCalibration constants;          ///< the product's unless told otherwise
+  SpectralTermWeights weights = product_weights;
+  /// Measure the constants on the collection evaluated and rank with those
+  /// ("choose on this set"); `constants` are then ignored.
+  bool calibrate = false;
 };
 
 /// The measures of one method over one collection.
@@ -53,13 +73,18 @@ struct MethodResult {
   double within_class_similarity = 0.0;   ///< mean similarity of two different models of one class
   double between_class_similarity = 0.0;  ///< mean similarity of two models of different classes
   double pair_us = 0.0;                   ///< mean wall time of one comparison, microseconds
-  std::optional<Calibration> calibration;  ///< spectral and ShapeDNA
+  std::optional<Calibration> calibration;  ///< spectral and ShapeDNA: measured on this collection
+  /// Spectral: the constants and weights it ranked with.
+  std::optional<SpectralCalibration> ranked_with;
+  SpectralTermWeights weights = product_weights;
 };
 
 /// `method` over `models` (each must carry the method's descriptor,
 /// asserted): each model with a class of two or more is a query; queries
-/// alone in their class are skipped. `match` is the paper method's W_t, W_s.
-MethodResult evaluate(Method method, std::span<const LabeledModel> models, const MatchOptions& match);
+/// alone in their class are skipped. `match` is the paper method's W_t, W_s;
+/// `spectral` how the spectral method ranks.
+MethodResult evaluate(Method method, std::span<const LabeledModel> models, const MatchOptions& match,
+                      const SpectralRanking& spectral = {});
 
 /// What to evaluate: a labels file over a data folder, methods and protocol.
 struct EvalSettings {
@@ -70,6 +95,7 @@ struct EvalSettings {
   bool paper_protocol = false;        ///< each file plus its variants
   std::vector<Variant> variants;      ///< paper protocol: the variants used; empty = all seven
   MatchOptions match;
+  SpectralRanking spectral;
   FeatureOptions features;            ///< extraction options (part of the cache key), jobs, cache
 };
 
