@@ -8,7 +8,10 @@ FUZZ_TARGETS ?= fuzz_read_mesh fuzz_multipart fuzz_query_string fuzz_blob fuzz_r
 DEMO_DB    ?= demo.db
 PORT       ?= 8080
 
-.PHONY: setup configure build test bench demo fuzz asan clean
+SCALE_MODELS ?= 100000
+SHARED_DATA ?= ../shared/data
+
+.PHONY: setup configure build test bench bench-scale demo fuzz asan clean
 
 setup:
 	@./.ci/install-packages docker/packages-build.txt
@@ -27,6 +30,14 @@ test: build
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target benchmarks
 	./tests/bench/run-all $(BUILD)
+
+# A collection of SCALE_MODELS models (docs/scaling.md): recall, latency,
+# memory, start-up and throughput. Builds the database once and reuses it.
+bench-scale: build
+	cmake --build $(BUILD) -j $(JOBS) --target bench_scale
+	./$(BUILD)/tests/bench_scale --db $(BUILD)/scale-$(SCALE_MODELS).db --models $(SCALE_MODELS) \
+	  $$([ -d $(SHARED_DATA) ] && echo --shared $(SHARED_DATA))
+	python3 tests/bench/scale_serve.py $(BUILD)/server/topomatch $(BUILD)/scale-$(SCALE_MODELS).db
 
 demo: build
 	./docs/demo-serve.sh $(BUILD)/server/topomatch $(DEMO_DB) $(PORT)

@@ -18,6 +18,8 @@ paths:
         - $ref: '#/components/parameters/ws'
         - $ref: '#/components/parameters/method'
         - $ref: '#/components/parameters/explain'
+        - $ref: '#/components/parameters/exact'
+        - $ref: '#/components/parameters/candidates'
         - $ref: '#/components/parameters/format'
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
@@ -45,6 +47,8 @@ paths:
         - $ref: '#/components/parameters/ws'
         - $ref: '#/components/parameters/method'
         - $ref: '#/components/parameters/explain'
+        - $ref: '#/components/parameters/exact'
+        - $ref: '#/components/parameters/candidates'
       responses:
         '200':
           description: The query model and the ranked results
@@ -83,6 +87,7 @@ paths:
         - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
         - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 1000, default: 50}}
         - {name: label, in: query, schema: {type: string}, description: only models with exactly this label}
+        - {name: after, in: query, schema: {type: integer, minimum: 0, default: 0}, description: 'only ids above this one: the previous page''s next_after'}
       responses:
         '200':
           description: The page and the total matching the filter
@@ -95,6 +100,7 @@ paths:
                   total: {type: integer}
                   offset: {type: integer}
                   limit: {type: integer}
+                  next_after: {type: [integer, 'null'], description: the last id of a full page (the next page's after); null after the last page}
         '400': {$ref: '#/components/responses/Error'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
   /api/v1/models/{id}:
@@ -188,6 +194,8 @@ components:
     wt: {name: wt, in: query, description: W_t of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
     ws: {name: ws, in: query, description: W_s of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
     method: {name: method, in: query, description: 'spectral (the default), paper (topo is its former name), shapedna or d2', schema: {type: string, enum: [spectral, paper, topo, shapedna, d2], default: spectral}}
+    exact: {name: exact, in: query, description: 'rank every stored model rather than re-rank the prefilter''s candidates (1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
+    candidates: {name: candidates, in: query, description: 'candidates the spectral prefilter gives this search to re-rank exactly (default the server''s --candidates)', schema: {type: integer, minimum: 10, maximum: 10000}}
     explain: {name: explain, in: query, description: 'add each result''s point pairs and the query''s points (methods spectral and paper; 1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
     format: {name: format, in: query, description: 'mesh format; default: Content-Type, file name, then sniffed', schema: {type: string, enum: [off, obj, ply, stl]}}
   requestBodies:
@@ -285,5 +293,6 @@ components:
       properties:
         query: {type: object}
         method: {type: string}
+        prefiltered: {type: boolean, description: 'the results are the exact ranking of the prefilter''s candidates (spectral method, large collections, exact not set)'}
         results: {type: array, items: {$ref: '#/components/schemas/Hit'}}
         took_ms: {type: number}

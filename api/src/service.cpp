@@ -103,6 +103,10 @@ Expected<Upload> upload_of(const Request& request, const Target& target) {
   return upload;
 }
 
+/// The most candidates a search may ask the prefilter for: beyond this an
+/// exact search (exact=1) is as fast.
+constexpr std::size_t max_candidates = 10000;
+
 struct SearchParams {
   storage::SearchOptions search;
   bool explain = false;
@@ -119,6 +123,12 @@ Expected<SearchParams> search_params(const Target& target, const ServiceOptions&
   if (!ws) return std::unexpected(ws.error());
   auto explain = bool_param(target, "explain", false);
   if (!explain) return std::unexpected(explain.error());
+  auto exact = bool_param(target, "exact", false);
+  if (!exact) return std::unexpected(exact.error());
+  auto candidates = int_param(target, "candidates", 0, 10, static_cast<std::int64_t>(max_candidates));
+  if (!candidates) return std::unexpected(candidates.error());
+  params.search.exact = *exact;
+  params.search.candidates = static_cast<std::size_t>(*candidates);
   if (auto method = target.param("method")) {
     auto parsed = method_from_name(*method);
     if (!parsed)
@@ -210,17 +220,17 @@ private:
     for (const auto& hit : hits) {
       json entry = hit_json(hit, method);
       if (points) {
-        auto row = data->row(hit.id);
-        if (!row) continue;  // removed since the ranking; its pairs are gone with it
+        auto ref = data->find(hit.id);
+        if (!ref) continue;  // removed since the ranking; its pairs are gone with it
         std::vector<PointMatch> pairs;
         if (method == Method::spectral) {
-          const SpectralSignature* stored = data->spectral.of_row(*row);
+          const SpectralSignature* stored = ref->spectral();
           if (!stored || !query.spectral) continue;
           PointsMatch m = spectral_points_match(*query.spectral, *stored);
           entry["terms"]["points"] = m.score;
           pairs = std::move(m.pairs);
         } else {
-          pairs = model_similarity(*query.paper, data->signatures[*row], params.search.rank.match, true).pairs;
+          pairs = model_similarity(*query.paper, ref->signature(), params.search.rank.match, true).pairs;
         }
         if (params.explain) {
           auto stored = index_.descriptor(hit.id);
@@ -238,7 +248,7 @@ private:
 
   Expected<Response> search(const Request& request, const Target& target) {
     auto start = Clock::now();
-    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "format"}); !ok) {
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "format"}); !ok) {
       return std::unexpected(ok.error());
     }
     auto params = search_params(target, options_);
@@ -253,7 +263,7 @@ private:
     auto results = results_json(*hits, query, &analysis->topo, *params);
     if (!results) return std::unexpected(results.error());
     json body{{"query", query_summary_json(*analysis)}, {"method", std::string(to_string(params->search.method))},
-              {"results", std::move(*results)}};
+              {"prefiltered", index_.prefiltered(params->search)}, {"results", std::move(*results)}};
     if (params->explain) body["query"]["points"] = points_json(analysis->topo, analysis->spectral ? &*analysis->spectral : nullptr);
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
@@ -261,19 +271,19 @@ private:
 
   Expected<Response> similar(const Target& target, const RouteMatch& match) {
     auto start = Clock::now();
-    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain"}); !ok) return std::unexpected(ok.error());
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates"}); !ok) return std::unexpected(ok.error());
     auto id = model_id(match);
     if (!id) return std::unexpected(id.error());
     auto params = search_params(target, options_);
     if (!params) return std::unexpected(params.error());
     auto data = index_.snapshot();
-    auto row = data->row(*id);
-    if (!row) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(*id));
+    auto ref = data->find(*id);
+    if (!ref) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(*id));
     auto hits = index_.search_similar(*id, params->search);
     if (!hits) return std::unexpected(hits.error());
     storage::QueryDescriptors query;
-    query.paper = data->signatures[*row];
-    if (const auto* s = data->spectral.of_row(*row)) query.spectral = *s;
+    query.paper = ref->signature();
+    if (const auto* s = ref->spectral()) query.spectral = *s;
     std::optional<Descriptor> query_descriptor;
     if (params->explain) {
       auto stored = index_.descriptor(*id);
@@ -282,10 +292,11 @@ private:
     }
     auto results = results_json(*hits, query, query_descriptor ? &*query_descriptor : nullptr, *params);
     if (!results) return std::unexpected(results.error());
-    json query_json{{"id", *id}, {"name", data->names[*row]}};
-    query_json["label"] = data->labels[*row] ? json(*data->labels[*row]) : json(nullptr);
+    json query_json{{"id", *id}, {"name", ref->name()}};
+    query_json["label"] = ref->label() ? json(*ref->label()) : json(nullptr);
     json body{{"query", std::move(query_json)},
               {"method", std::string(to_string(params->search.method))},
+              {"prefiltered", index_.prefiltered(params->search)},
               {"results", std::move(*results)}};
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
@@ -307,10 +318,13 @@ private:
   }
 
   Expected<Response> list_models(const Target& target) {
-    if (auto ok = only_params(target, {"offset", "limit", "label"}); !ok) return std::unexpected(ok.error());
+    if (auto ok = only_params(target, {"offset", "limit", "label", "after"}); !ok) return std::unexpected(ok.error());
     storage::ModelQuery query;
     auto offset = int_param(target, "offset", 0, 0, std::numeric_limits<std::int64_t>::max());
     if (!offset) return std::unexpected(offset.error());
+    auto after = int_param(target, "after", 0, 0, std::numeric_limits<std::int64_t>::max());
+    if (!after) return std::unexpected(after.error());
+    query.after = *after;
     auto limit = int_param(target, "limit", static_cast<std::int64_t>(query.limit), 1,
                            static_cast<std::int64_t>(storage::ModelQuery::max_page_size));
     if (!limit) return std::unexpected(limit.error());
@@ -321,10 +335,11 @@ private:
     if (!page) return std::unexpected(page.error());
     json models = json::array();
     for (const auto& summary : page->models) models.push_back(summary_json(summary));
-    return json_response(200, json{{"models", std::move(models)},
-                                   {"total", page->total},
-                                   {"offset", query.offset},
-                                   {"limit", query.limit}});
+    json body{{"models", std::move(models)}, {"total", page->total}, {"offset", query.offset}, {"limit", query.limit}};
+    if (query.after) body["after"] = query.after;
+    // The cursor of the next page, when there may be one: pass it as `after`.
+    body["next_after"] = page->models.size() == query.limit ? json(page->models.back().id) : json(nullptr);
+    return json_response(200, body);
   }
 
   Expected<Response> get_model(const Target& target, const RouteMatch& match) {

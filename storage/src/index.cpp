@@ -1,5 +1,8 @@
 #include "topomatch/storage/index.hpp"
 
+#include <algorithm>
+#include <future>
+
 namespace topomatch::storage {
 
 struct Index::State {
@@ -10,6 +13,14 @@ struct Index::State {
   std::mutex write_mutex;       ///< held across a Store write and the snapshot change that follows it
   std::optional<CollectionOptions> collection;
   std::vector<std::string> warnings;
+  std::optional<Prefilter> prefilter;
+  PrefilterReport prefilter_report;
+  std::int64_t followed_seq = 0;     ///< change log entries up to this one are in the snapshot
+  std::int64_t data_version = -1;    ///< the writer's PRAGMA data_version when last followed
+
+  ~State() {
+    if (prefilter) (void)prefilter->save();
+  }
 
   State(Store w, std::vector<Store> r, Snapshot s)
       : writer(std::move(w)), readers(std::move(r)), snapshot(std::move(s)) {}
@@ -19,6 +30,28 @@ Index::Index(std::unique_ptr<State> state) : state_(std::move(state)) {}
 Index::Index(Index&&) noexcept = default;
 Index& Index::operator=(Index&&) noexcept = default;
 Index::~Index() = default;
+
+namespace {
+
+/// The exact ranking of `candidates` by the spectral method, best first.
+std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignature& query,
+                                std::span<const ModelId> candidates, const SearchOptions& options) {
+  std::vector<SnapshotHit> hits;
+  hits.reserve(candidates.size());
+  for (const ModelId id : candidates) {
+    const auto ref = data.find(id);
+    if (!ref) continue;  // removed since the prefilter saw it
+    const SpectralSignature* s = ref->spectral();
+    if (!s) continue;
+    const SpectralScores scores = spectral_scores(query, *s, options.rank.spectral);
+    hits.push_back(SnapshotHit{id, ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks}});
+  }
+  std::sort(hits.begin(), hits.end(), better_hit);
+  if (options.rank.k != 0 && hits.size() > options.rank.k) hits.resize(options.rank.k);
+  return hits;
+}
+
+}  // namespace
 
 Expected<Index> Index::open(const std::filesystem::path& path, const IndexOptions& options) {
   auto writer = Store::open(path, options.store);
@@ -34,15 +67,40 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
       readers.push_back(std::move(*reader));
     }
   }
+  // The change log position first: a change committed while the snapshot
+  // loads is then applied again by follow(), which is harmless.
+  auto followed = writer->last_change();
+  if (!followed) return std::unexpected(followed.error());
+  auto data_version = writer->data_version();
+  if (!data_version) return std::unexpected(data_version.error());
+  // The prefilter's file is read and checked on a thread of its own while
+  // the snapshot loads (both take seconds at a million models).
+  const bool with_prefilter = options.prefilter && options.prefilter->enabled;
+  const auto prefilter_file =
+      options.prefilter_file.empty() ? prefilter_file_for(writer->path()) : options.prefilter_file;
+  std::future<Prefilter> preloading;
+  if (with_prefilter)
+    preloading = std::async(std::launch::async, [&] { return Prefilter::preload(prefilter_file, *options.prefilter); });
   // The snapshot is loaded on a reader when there is one, so that it never
   // holds the writer's connection for the length of a large scan.
   auto snapshot = Snapshot::load(readers.empty() ? *writer : readers.front());
+  std::optional<Prefilter> preloaded;
+  if (preloading.valid()) preloaded = preloading.get();
   if (!snapshot) return std::unexpected(snapshot.error());
   auto collection = writer->collection_options();
   if (!collection) return std::unexpected(collection.error());
 
   auto state = std::make_unique<State>(std::move(*writer), std::move(readers), std::move(*snapshot));
   state->collection = *collection;
+  state->followed_seq = *followed;
+  state->data_version = *data_version;
+  if (preloaded) {
+    if (auto ok = preloaded->reconcile(*state->snapshot.data(), &state->prefilter_report); !ok)
+      return std::unexpected(ok.error());
+    state->prefilter = std::move(*preloaded);
+    if (auto saved = state->prefilter->save(); !saved)
+      state->warnings.push_back(saved.error().message + " (the prefilter works, but is rebuilt at the next start)");
+  }
   for (const ModelId id : state->snapshot.data()->corrupt)
     state->warnings.push_back("model " + std::to_string(id) + " is left out of the index: its stored descriptor is corrupt");
   if (state->collection && state->collection->others > 0)
@@ -73,12 +131,41 @@ const std::filesystem::path& Index::path() const noexcept { return state_->write
 std::shared_ptr<const SnapshotData> Index::snapshot() const { return state_->snapshot.data(); }
 std::size_t Index::size() const { return state_->snapshot.size(); }
 
+const Prefilter* Index::prefilter() const noexcept { return state_->prefilter ? &*state_->prefilter : nullptr; }
+Prefilter* Index::prefilter() noexcept { return state_->prefilter ? &*state_->prefilter : nullptr; }
+const PrefilterReport& Index::prefilter_report() const noexcept { return state_->prefilter_report; }
+
+Expected<void> Index::save_prefilter() {
+  if (!state_->prefilter) return {};
+  return state_->prefilter->save();
+}
+
+bool Index::prefiltered(const SearchOptions& options) const {
+  return state_->prefilter && options.method == Method::spectral && !options.exact && options.rank.k != 0 &&
+         state_->snapshot.size() >= state_->prefilter->options().min_models;
+}
+
 Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, const SearchOptions& options) const {
-  return state_->snapshot.search(query, options);
+  if (!prefiltered(options) || !query.spectral) return state_->snapshot.search(query, options);
+  const auto data = state_->snapshot.data();
+  if (data->missing(Method::spectral) > 0) return state_->snapshot.search(query, options);  // says to reindex
+  const std::size_t n =
+      std::max(options.candidates ? options.candidates : state_->prefilter->options().candidates, options.rank.k);
+  const auto candidates = state_->prefilter->candidates(*query.spectral, n);
+  if (candidates.empty()) return state_->snapshot.search(query, options);  // signatures of other lengths
+  return rerank(*data, *query.spectral, candidates, options);
 }
 
 Expected<std::vector<SnapshotHit>> Index::search_similar(ModelId id, const SearchOptions& options) const {
-  return state_->snapshot.search_similar(id, options);
+  if (!prefiltered(options)) return state_->snapshot.search_similar(id, options);
+  auto query = query_of_stored(*state_->snapshot.data(), id, options.method);
+  if (!query) return std::unexpected(query.error());
+  SearchOptions inner = options;
+  if (options.exclude_self) ++inner.rank.k;
+  auto hits = search(*query, inner);
+  if (!hits) return hits;
+  if (options.exclude_self) drop_self(*hits, id, options.rank.k);
+  return hits;
 }
 
 Store& Index::reader() const {
@@ -100,15 +187,63 @@ Expected<Stored> Index::put(const NewModel& model) {
   const std::lock_guard lock(state_->write_mutex);
   auto put = state_->writer.put(model);
   if (!put) return std::unexpected(put.error());
-  if (!put->existed) state_->snapshot.insert(snapshot_entry(put->id, model));
+  if (!put->existed) {
+    SnapshotEntry entry = snapshot_entry(put->id, model);
+    if (state_->prefilter && entry.spectral) state_->prefilter->add(put->id, *entry.spectral);
+    state_->snapshot.insert(std::move(entry));
+  }
   auto record = state_->writer.get(put->id);
   if (!record) return std::unexpected(record.error());
   return Stored{std::move(*record), put->existed};
 }
 
+Expected<std::size_t> Index::follow() {
+  const std::lock_guard lock(state_->write_mutex);
+  auto version = state_->writer.data_version();
+  if (!version) return std::unexpected(version.error());
+  if (*version == state_->data_version) return std::size_t{0};
+  std::size_t applied = 0;
+  for (;;) {
+    auto changes = state_->writer.changes_since(state_->followed_seq, 10000);
+    if (!changes) return std::unexpected(changes.error());
+    if (changes->empty()) break;
+    std::vector<SnapshotEntry> entries;
+    const auto flush = [&] {
+      for (const auto& e : entries)
+        if (state_->prefilter && e.spectral) state_->prefilter->add(e.id, *e.spectral);
+      state_->snapshot.insert(std::move(entries));
+      entries.clear();
+    };
+    for (const Change& c : *changes) {
+      std::optional<SnapshotEntry> entry;
+      bool gone = c.removed;
+      if (!gone) {
+        auto read = state_->writer.index_row(c.id, [&](const IndexRow& row) { entry = snapshot_entry_of(row); });
+        if (!read && read.error().code != ErrorCode::not_found) return std::unexpected(read.error());
+        gone = !read || !entry;  // deleted since, or corrupt: not ranked
+      }
+      if (gone) {
+        flush();  // keep the order of a put and a later remove of one id
+        if (state_->prefilter) state_->prefilter->remove(c.id);
+        state_->snapshot.erase(c.id);
+      } else {
+        entries.push_back(std::move(*entry));
+      }
+      state_->followed_seq = c.seq;
+      ++applied;
+    }
+    flush();
+  }
+  state_->data_version = *version;
+  return applied;
+}
+
 Expected<void> Index::remove(ModelId id) {
   const std::lock_guard lock(state_->write_mutex);
   if (auto removed = state_->writer.remove(id); !removed) return std::unexpected(removed.error());
+  // Out of the prefilter first: a search between the two steps finds a
+  // candidate the snapshot no longer has and skips it.
+  if (state_->prefilter) state_->prefilter->remove(id);
   state_->snapshot.erase(id);
   return {};
 }

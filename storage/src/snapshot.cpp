@@ -19,19 +19,19 @@ std::size_t string_bytes(const std::string& s) noexcept {
 
 std::size_t signature_heap_bytes(const Signature& s) noexcept { return s.memory_bytes() - sizeof(Signature); }
 
-/// The snapshot as one entry per model, and back: changes are rare and copy
-/// everything anyway (copy-on-write), so they work on this form.
-std::vector<SnapshotEntry> entries_of(const SnapshotData& data) {
-  std::vector<SnapshotEntry> out(data.size());
-  for (std::size_t row = 0; row < data.size(); ++row) {
-    out[row].id = data.ids[row];
-    out[row].name = data.names[row];
-    out[row].label = data.labels[row];
-    out[row].signature = data.signatures[row];
+/// A segment as one entry per model, and back: a change rebuilds the
+/// segments it touches from this form.
+std::vector<SnapshotEntry> entries_of(const SnapshotSegment& seg) {
+  std::vector<SnapshotEntry> out(seg.size());
+  for (std::size_t row = 0; row < seg.size(); ++row) {
+    out[row].id = seg.ids[row];
+    out[row].name = seg.names[row];
+    out[row].label = seg.labels[row];
+    out[row].signature = seg.signatures[row];
   }
-  for (std::size_t i = 0; i < data.d2.rows.size(); ++i) out[data.d2.rows[i]].d2 = data.d2.values[i];
-  for (std::size_t i = 0; i < data.spectral.rows.size(); ++i) out[data.spectral.rows[i]].spectral = data.spectral.values[i];
-  for (std::size_t i = 0; i < data.shapedna.rows.size(); ++i) out[data.shapedna.rows[i]].shapedna = data.shapedna.values[i];
+  for (std::size_t i = 0; i < seg.d2.rows.size(); ++i) out[seg.d2.rows[i]].d2 = seg.d2.values[i];
+  for (std::size_t i = 0; i < seg.spectral.rows.size(); ++i) out[seg.spectral.rows[i]].spectral = seg.spectral.values[i];
+  for (std::size_t i = 0; i < seg.shapedna.rows.size(); ++i) out[seg.shapedna.rows[i]].shapedna = seg.shapedna.values[i];
   return out;
 }
 
@@ -42,43 +42,80 @@ void append(SnapshotColumn<T>& column, std::optional<T>&& value, std::size_t row
   column.rows.push_back(static_cast<std::uint32_t>(row));
 }
 
-std::shared_ptr<SnapshotData> data_of(std::vector<SnapshotEntry>&& entries, std::vector<ModelId> corrupt) {
-  auto data = std::make_shared<SnapshotData>();
-  const std::size_t n = entries.size();
-  data->ids.reserve(n);
-  data->names.reserve(n);
-  data->labels.reserve(n);
-  data->signatures.reserve(n);
+/// entries[begin, end), sorted by id, as one segment.
+std::shared_ptr<const SnapshotSegment> segment_of(std::vector<SnapshotEntry>& entries, std::size_t begin, std::size_t end) {
+  auto seg = std::make_shared<SnapshotSegment>();
+  const std::size_t n = end - begin;
+  seg->ids.reserve(n);
+  seg->names.reserve(n);
+  seg->labels.reserve(n);
+  seg->signatures.reserve(n);
   for (std::size_t row = 0; row < n; ++row) {
-    SnapshotEntry& e = entries[row];
-    data->ids.push_back(e.id);
-    data->names.push_back(std::move(e.name));
-    data->labels.push_back(std::move(e.label));
-    data->signatures.push_back(std::move(e.signature));
-    append(data->d2, std::move(e.d2), row);
-    append(data->spectral, std::move(e.spectral), row);
-    append(data->shapedna, std::move(e.shapedna), row);
+    SnapshotEntry& e = entries[begin + row];
+    seg->ids.push_back(e.id);
+    seg->names.push_back(std::move(e.name));
+    seg->labels.push_back(std::move(e.label));
+    seg->signatures.push_back(std::move(e.signature));
+    append(seg->d2, std::move(e.d2), row);
+    append(seg->spectral, std::move(e.spectral), row);
+    append(seg->shapedna, std::move(e.shapedna), row);
   }
+  return seg;
+}
+
+/// Sorted entries as full segments (the last one possibly short), appended to `out`.
+void append_segments(std::vector<SnapshotEntry>& entries, std::vector<std::shared_ptr<const SnapshotSegment>>& out) {
+  for (std::size_t begin = 0; begin < entries.size(); begin += snapshot_segment_models)
+    out.push_back(segment_of(entries, begin, std::min(entries.size(), begin + snapshot_segment_models)));
+}
+
+std::shared_ptr<SnapshotData> data_of(std::vector<std::shared_ptr<const SnapshotSegment>> segments,
+                                      std::vector<ModelId> corrupt) {
+  auto data = std::make_shared<SnapshotData>();
+  for (const auto& seg : segments) {
+    data->models += seg->size();
+    data->with_d2 += seg->d2.values.size();
+    data->with_spectral += seg->spectral.values.size();
+    data->with_shapedna += seg->shapedna.values.size();
+  }
+  data->segments = std::move(segments);
   data->corrupt = std::move(corrupt);
   return data;
 }
 
-SnapshotHit hit_of(const SnapshotData& data, std::size_t row, const RankedHit& h) {
-  return SnapshotHit{data.ids[row], data.names[row], data.labels[row], h.score, h.terms};
+/// Index of the segment that holds, or would hold, `id`: the last one whose
+/// first id is not above it (the first segment for smaller ids).
+std::size_t segment_for(const SnapshotData& data, ModelId id) {
+  const auto it = std::upper_bound(data.segments.begin(), data.segments.end(), id,
+                                   [](ModelId x, const auto& seg) { return x < seg->ids.front(); });
+  return it == data.segments.begin() ? 0 : static_cast<std::size_t>(it - data.segments.begin()) - 1;
+}
+
+SnapshotHit hit_of(const SnapshotSegment& seg, std::size_t row, const RankedHit& h) {
+  return SnapshotHit{seg.ids[row], seg.names[row], seg.labels[row], h.score, h.terms};
+}
+
+/// The best k of hits gathered segment by segment (k = 0: all).
+std::vector<SnapshotHit> best_of(std::vector<SnapshotHit> hits, std::size_t k) {
+  if (k != 0 && hits.size() > k) {
+    std::partial_sort(hits.begin(), hits.begin() + static_cast<std::ptrdiff_t>(k), hits.end(), better_hit);
+    hits.resize(k);
+  } else {
+    std::sort(hits.begin(), hits.end(), better_hit);
+  }
+  return hits;
 }
 
 /// rank() needs equal dimensions. A database caught half-way through a
 /// reindex to other bands (or D2 bins) holds both: rank against the rows that
 /// match the query, on a filtered copy, rather than read past a shorter vector.
 template <class T, class Size, class Rank>
-std::vector<SnapshotHit> rank_matching(const SnapshotData& data, std::span<const T> values,
-                                       std::span<const std::uint32_t> rows, const T& query, Size size, Rank rank_fn,
-                                       const RankOptions& options) {
-  std::vector<SnapshotHit> hits;
+void rank_matching(const SnapshotSegment& seg, std::span<const T> values, std::span<const std::uint32_t> rows,
+                   const T& query, Size size, Rank rank_fn, const RankOptions& options, std::vector<SnapshotHit>& hits) {
   const auto wanted = size(query);
   if (std::all_of(values.begin(), values.end(), [&](const T& v) { return size(v) == wanted; })) {
-    for (const RankedHit& h : rank_fn(query, values, options)) hits.push_back(hit_of(data, rows[h.index], h));
-    return hits;
+    for (const RankedHit& h : rank_fn(query, values, options)) hits.push_back(hit_of(seg, rows[h.index], h));
+    return;
   }
   std::vector<T> same;
   std::vector<std::uint32_t> same_rows;
@@ -87,8 +124,7 @@ std::vector<SnapshotHit> rank_matching(const SnapshotData& data, std::span<const
     same.push_back(values[i]);
     same_rows.push_back(rows[i]);
   }
-  for (const RankedHit& h : rank_fn(query, std::span<const T>(same), options)) hits.push_back(hit_of(data, same_rows[h.index], h));
-  return hits;
+  for (const RankedHit& h : rank_fn(query, std::span<const T>(same), options)) hits.push_back(hit_of(seg, same_rows[h.index], h));
 }
 
 std::string need_reindex(Method method, std::size_t missing, std::size_t total) {
@@ -125,24 +161,39 @@ SnapshotEntry snapshot_entry(ModelId id, const NewModel& model) {
   return e;
 }
 
-std::optional<std::size_t> SnapshotData::row(ModelId id) const noexcept {
+bool better_hit(const SnapshotHit& a, const SnapshotHit& b) noexcept {
+  return a.score > b.score || (a.score == b.score && a.id < b.id);
+}
+
+std::optional<SnapshotEntry> snapshot_entry_of(const IndexRow& r) {
+  auto sig = decode_signature(r.signature_blob);
+  SnapshotEntry e;
+  bool ok = sig.has_value();
+  const auto decode_into = [&ok](auto& slot, const std::optional<std::string_view>& blob, auto decode) {
+    if (!ok || !blob) return;
+    auto decoded = decode(*blob);
+    ok = decoded.has_value();
+    if (ok) slot = std::move(*decoded);
+  };
+  decode_into(e.d2, r.d2_blob, [](std::string_view b) { return decode_d2(b); });
+  decode_into(e.spectral, r.spectral_blob, [](std::string_view b) { return decode_spectral_signature(b); });
+  decode_into(e.shapedna, r.shapedna_blob, [](std::string_view b) { return decode_shapedna(b); });
+  if (!ok) return std::nullopt;
+  e.id = r.id;
+  e.name = std::string(r.name);
+  if (r.label) e.label = std::string(*r.label);
+  e.signature = std::move(*sig);
+  return e;
+}
+
+std::optional<std::size_t> SnapshotSegment::row(ModelId id) const noexcept {
   const auto it = std::lower_bound(ids.begin(), ids.end(), id);
   if (it == ids.end() || *it != id) return std::nullopt;
   return static_cast<std::size_t>(it - ids.begin());
 }
 
-std::size_t SnapshotData::missing(Method method) const noexcept {
-  switch (method) {
-    case Method::paper: return 0;
-    case Method::d2: return size() - d2.values.size();
-    case Method::spectral: return size() - spectral.values.size();
-    case Method::shapedna: return size() - shapedna.values.size();
-  }
-  return 0;
-}
-
-std::size_t SnapshotData::memory_bytes() const noexcept {
-  std::size_t bytes = sizeof(SnapshotData);
+std::size_t SnapshotSegment::memory_bytes() const noexcept {
+  std::size_t bytes = sizeof(SnapshotSegment);
   bytes += ids.capacity() * sizeof(ModelId);
   bytes += names.capacity() * sizeof(std::string);
   for (const auto& n : names) bytes += string_bytes(n);
@@ -156,6 +207,37 @@ std::size_t SnapshotData::memory_bytes() const noexcept {
   for (const auto& s : spectral.values) bytes += s.memory_bytes() - sizeof(SpectralSignature);
   bytes += shapedna.values.capacity() * sizeof(ShapeDnaDescriptor) + shapedna.rows.capacity() * sizeof(std::uint32_t);
   for (const auto& s : shapedna.values) bytes += s.eigenvalues.capacity() * sizeof(float);
+  return bytes;
+}
+
+std::optional<SnapshotRef> SnapshotData::find(ModelId id) const noexcept {
+  if (segments.empty()) return std::nullopt;
+  const SnapshotSegment& seg = *segments[segment_for(*this, id)];
+  const auto row = seg.row(id);
+  if (!row) return std::nullopt;
+  return SnapshotRef{&seg, *row};
+}
+
+std::vector<ModelId> SnapshotData::ids() const {
+  std::vector<ModelId> out;
+  out.reserve(models);
+  for (const auto& seg : segments) out.insert(out.end(), seg->ids.begin(), seg->ids.end());
+  return out;
+}
+
+std::size_t SnapshotData::missing(Method method) const noexcept {
+  switch (method) {
+    case Method::paper: return 0;
+    case Method::d2: return size() - with_d2;
+    case Method::spectral: return size() - with_spectral;
+    case Method::shapedna: return size() - with_shapedna;
+  }
+  return 0;
+}
+
+std::size_t SnapshotData::memory_bytes() const noexcept {
+  std::size_t bytes = sizeof(SnapshotData) + segments.capacity() * sizeof(segments[0]);
+  for (const auto& seg : segments) bytes += seg->memory_bytes();
   bytes += corrupt.capacity() * sizeof(ModelId);
   return bytes;
 }
@@ -179,31 +261,16 @@ Expected<Snapshot> Snapshot::load(Store& store) {
   std::vector<SnapshotEntry> entries;
   std::vector<ModelId> corrupt;
   auto rows = store.scan_index([&](const IndexRow& r) {
-    auto sig = decode_signature(r.signature_blob);
-    SnapshotEntry e;
-    bool ok = sig.has_value();
-    const auto decode_into = [&ok](auto& slot, const std::optional<std::string_view>& blob, auto decode) {
-      if (!ok || !blob) return;
-      auto decoded = decode(*blob);
-      ok = decoded.has_value();
-      if (ok) slot = std::move(*decoded);
-    };
-    decode_into(e.d2, r.d2_blob, [](std::string_view b) { return decode_d2(b); });
-    decode_into(e.spectral, r.spectral_blob, [](std::string_view b) { return decode_spectral_signature(b); });
-    decode_into(e.shapedna, r.shapedna_blob, [](std::string_view b) { return decode_shapedna(b); });
-    if (!ok) {
-      corrupt.push_back(r.id);
-      return;
-    }
-    e.id = r.id;
-    e.name = std::string(r.name);
-    if (r.label) e.label = std::string(*r.label);
-    e.signature = std::move(*sig);
-    entries.push_back(std::move(e));
+    if (auto e = snapshot_entry_of(r)) entries.push_back(std::move(*e));
+    else corrupt.push_back(r.id);
   });
   if (!rows) return std::unexpected(rows.error());
+  // scan_index reads in id order; sort anyway, the segments depend on it.
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::vector<std::shared_ptr<const SnapshotSegment>> segments;
+  append_segments(entries, segments);
   Snapshot s;
-  s.data_ = data_of(std::move(entries), std::move(corrupt));
+  s.data_ = data_of(std::move(segments), std::move(corrupt));
   return s;
 }
 
@@ -231,45 +298,76 @@ void Snapshot::insert(std::vector<SnapshotEntry> entries) {
     if (!unique.empty() && unique.back().id == e.id) unique.back() = std::move(e);
     else unique.push_back(std::move(e));
   }
-  std::vector<SnapshotEntry> current = entries_of(*old);
-  std::vector<SnapshotEntry> merged;
-  merged.reserve(current.size() + unique.size());
-  // Merge two sorted sequences; on equal ids the new entry replaces the old row.
-  std::size_t i = 0, j = 0;
-  while (i < current.size() || j < unique.size()) {
-    const bool take_new = j < unique.size() && (i == current.size() || unique[j].id <= current[i].id);
-    if (take_new) {
-      if (i < current.size() && unique[j].id == current[i].id) ++i;
-      merged.push_back(std::move(unique[j++]));
-    } else {
-      merged.push_back(std::move(current[i++]));
+  std::vector<ModelId> unique_ids;
+  unique_ids.reserve(unique.size());
+  for (const auto& e : unique) unique_ids.push_back(e.id);
+  // Each entry goes to the segment that covers its id; each touched segment
+  // is rebuilt with its new entries merged in (an equal id replaces the old
+  // row) and split when it outgrows the segment size. The others are shared.
+  std::vector<std::shared_ptr<const SnapshotSegment>> segments;
+  segments.reserve(old->segments.size() + unique.size() / snapshot_segment_models + 1);
+  std::size_t next = 0;  // first of `unique` not yet placed
+  for (std::size_t si = 0; si < old->segments.size(); ++si) {
+    const SnapshotSegment& seg = *old->segments[si];
+    const bool last = si + 1 == old->segments.size();
+    const ModelId next_first = last ? 0 : old->segments[si + 1]->ids.front();
+    std::size_t end = next;
+    while (end < unique.size() && (last || unique[end].id < next_first)) ++end;
+    if (end == next) {
+      segments.push_back(old->segments[si]);
+      continue;
     }
+    std::vector<SnapshotEntry> current = entries_of(seg);
+    std::vector<SnapshotEntry> merged;
+    merged.reserve(current.size() + (end - next));
+    std::size_t i = 0, j = next;
+    while (i < current.size() || j < end) {
+      const bool take_new = j < end && (i == current.size() || unique[j].id <= current[i].id);
+      if (take_new) {
+        if (i < current.size() && unique[j].id == current[i].id) ++i;
+        merged.push_back(std::move(unique[j++]));
+      } else {
+        merged.push_back(std::move(current[i++]));
+      }
+    }
+    append_segments(merged, segments);
+    next = end;
+  }
+  if (next < unique.size()) {  // an empty snapshot
+    std::vector<SnapshotEntry> rest(std::make_move_iterator(unique.begin() + static_cast<std::ptrdiff_t>(next)),
+                                    std::make_move_iterator(unique.end()));
+    append_segments(rest, segments);
   }
   // A model put again after a corrupt load is healthy now.
   std::vector<ModelId> corrupt = old->corrupt;
   std::erase_if(corrupt, [&](ModelId id) {
-    const auto it = std::lower_bound(merged.begin(), merged.end(), id, [](const SnapshotEntry& e, ModelId x) { return e.id < x; });
-    return it != merged.end() && it->id == id;
+    return std::binary_search(unique_ids.begin(), unique_ids.end(), id);
   });
-  auto next = data_of(std::move(merged), std::move(corrupt));
+  auto data = data_of(std::move(segments), std::move(corrupt));
   std::lock_guard read(read_mutex_);
-  data_ = std::move(next);
+  data_ = std::move(data);
 }
 
 bool Snapshot::erase(ModelId id) {
   std::lock_guard write(write_mutex_);
   const auto old = data();
-  const auto row = old->row(id);
   const bool was_corrupt = std::find(old->corrupt.begin(), old->corrupt.end(), id) != old->corrupt.end();
-  if (!row && !was_corrupt) return false;
-  std::vector<SnapshotEntry> entries = entries_of(*old);
-  if (row) entries.erase(entries.begin() + static_cast<std::ptrdiff_t>(*row));
+  const auto ref = old->find(id);
+  if (!ref && !was_corrupt) return false;
+  std::vector<std::shared_ptr<const SnapshotSegment>> segments = old->segments;
+  if (ref) {
+    const std::size_t si = segment_for(*old, id);
+    std::vector<SnapshotEntry> entries = entries_of(*segments[si]);
+    entries.erase(entries.begin() + static_cast<std::ptrdiff_t>(ref->row));
+    if (entries.empty()) segments.erase(segments.begin() + static_cast<std::ptrdiff_t>(si));
+    else segments[si] = segment_of(entries, 0, entries.size());
+  }
   std::vector<ModelId> corrupt = old->corrupt;
   std::erase(corrupt, id);
-  auto next = data_of(std::move(entries), std::move(corrupt));
+  auto data = data_of(std::move(segments), std::move(corrupt));
   std::lock_guard read(read_mutex_);
-  data_ = std::move(next);
-  return row.has_value();
+  data_ = std::move(data);
+  return ref.has_value();
 }
 
 Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& query, const SearchOptions& options) const {
@@ -279,86 +377,108 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& quer
     return make_error(ErrorCode::bad_parameter,
                       "the query has no " + std::string(to_string(method)) + " descriptor to search with");
   };
+  // Each segment gives its own best k; the best k of those are the answer.
+  std::vector<SnapshotHit> hits;
+  const RankOptions& rank_options = options.rank;
   switch (method) {
     case Method::d2: {
       if (!query.d2) return lacks();
-      return rank_matching<D2Descriptor>(
-          *data, data->d2.values, data->d2.rows, *query.d2, [](const D2Descriptor& d) { return d.histogram.size(); },
-          [](const D2Descriptor& q, std::span<const D2Descriptor> c, const RankOptions& o) { return rank_d2(q, c, o); },
-          options.rank);
+      for (const auto& seg : data->segments)
+        rank_matching<D2Descriptor>(
+            *seg, seg->d2.values, seg->d2.rows, *query.d2, [](const D2Descriptor& d) { return d.histogram.size(); },
+            [](const D2Descriptor& q, std::span<const D2Descriptor> c, const RankOptions& o) { return rank_d2(q, c, o); },
+            rank_options, hits);
+      return best_of(std::move(hits), rank_options.k);
     }
     case Method::spectral: {
       if (!query.spectral) return lacks();
       const std::size_t eigenvalues = query.spectral->log_spectrum.size();
-      const std::size_t other = static_cast<std::size_t>(std::count_if(
-          data->spectral.values.begin(), data->spectral.values.end(),
-          [&](const SpectralSignature& s) { return s.log_spectrum.size() != eigenvalues; }));
+      std::size_t other = 0;
+      for (const auto& seg : data->segments)
+        other += static_cast<std::size_t>(std::count_if(seg->spectral.values.begin(), seg->spectral.values.end(),
+                                                        [&](const SpectralSignature& s) {
+                                                          return s.log_spectrum.size() != eigenvalues;
+                                                        }));
       if (data->missing(method) + other > 0)
         return make_error(ErrorCode::conflict, need_reindex(method, data->missing(method) + other, data->size()));
-      std::vector<SnapshotHit> hits;
-      for (const RankedHit& h : rank_spectral(*query.spectral, data->spectral.values, options.rank))
-        hits.push_back(hit_of(*data, data->spectral.rows[h.index], h));
-      return hits;
+      for (const auto& seg : data->segments)
+        for (const RankedHit& h : rank_spectral(*query.spectral, seg->spectral.values, rank_options))
+          hits.push_back(hit_of(*seg, seg->spectral.rows[h.index], h));
+      return best_of(std::move(hits), rank_options.k);
     }
     case Method::shapedna: {
       if (!query.shapedna) return lacks();
       if (data->missing(method) > 0)
         return make_error(ErrorCode::conflict, need_reindex(method, data->missing(method), data->size()));
-      std::vector<SnapshotHit> hits;
-      for (const RankedHit& h : rank_shapedna(*query.shapedna, data->shapedna.values, options.rank))
-        hits.push_back(hit_of(*data, data->shapedna.rows[h.index], h));
-      return hits;
+      for (const auto& seg : data->segments)
+        for (const RankedHit& h : rank_shapedna(*query.shapedna, seg->shapedna.values, rank_options))
+          hits.push_back(hit_of(*seg, seg->shapedna.rows[h.index], h));
+      return best_of(std::move(hits), rank_options.k);
     }
     case Method::paper: break;
   }
   if (!query.paper) return lacks();
-  std::vector<std::uint32_t> all(data->size());
-  for (std::uint32_t r = 0; r < all.size(); ++r) all[r] = r;
   const std::uint16_t bands = query.paper->bands;
-  if (!data->signatures.empty() &&
-      std::none_of(data->signatures.begin(), data->signatures.end(), [&](const Signature& s) { return s.bands == bands; })) {
+  const bool any_bands = std::any_of(data->segments.begin(), data->segments.end(), [&](const auto& seg) {
+    return std::any_of(seg->signatures.begin(), seg->signatures.end(), [&](const Signature& s) { return s.bands == bands; });
+  });
+  if (data->size() > 0 && !any_bands) {
     return make_error(ErrorCode::bad_parameter, "query descriptor has " + std::to_string(bands) +
                                                     " bands; no stored model has that many");
   }
-  return rank_matching<Signature>(
-      *data, data->signatures, all, *query.paper, [](const Signature& s) { return s.bands; },
-      [](const Signature& q, std::span<const Signature> c, const RankOptions& o) { return rank(q, c, o); }, options.rank);
+  std::vector<std::uint32_t> all;
+  for (const auto& seg : data->segments) {
+    all.resize(seg->size());
+    for (std::uint32_t r = 0; r < all.size(); ++r) all[r] = r;
+    rank_matching<Signature>(
+        *seg, seg->signatures, all, *query.paper, [](const Signature& s) { return s.bands; },
+        [](const Signature& q, std::span<const Signature> c, const RankOptions& o) { return rank(q, c, o); },
+        rank_options, hits);
+  }
+  return best_of(std::move(hits), rank_options.k);
 }
 
-Expected<std::vector<SnapshotHit>> Snapshot::search_similar(ModelId id, const SearchOptions& options) const {
-  const auto data = this->data();
-  const auto row = data->row(id);
-  if (!row) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id) + " in the index");
+Expected<QueryDescriptors> query_of_stored(const SnapshotData& data, ModelId id, Method method) {
+  const auto ref = data.find(id);
+  if (!ref) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id) + " in the index");
   QueryDescriptors query;
   const auto none = [&] {
     return make_error(ErrorCode::not_found,
-                      "model " + std::to_string(id) + " has no " + std::string(to_string(options.method)) + " descriptor");
+                      "model " + std::to_string(id) + " has no " + std::string(to_string(method)) + " descriptor");
   };
-  switch (options.method) {
-    case Method::paper: query.paper = data->signatures[*row]; break;
+  switch (method) {
+    case Method::paper: query.paper = ref->signature(); break;
     case Method::d2:
-      if (const auto* d = data->d2.of_row(*row)) query.d2 = *d;
+      if (const auto* d = ref->d2()) query.d2 = *d;
       else return none();
       break;
     case Method::spectral:
-      if (const auto* s = data->spectral.of_row(*row)) query.spectral = *s;
+      if (const auto* s = ref->spectral()) query.spectral = *s;
       else return none();
       break;
     case Method::shapedna:
-      if (const auto* s = data->shapedna.of_row(*row)) query.shapedna = *s;
+      if (const auto* s = ref->shapedna()) query.shapedna = *s;
       else return none();
       break;
   }
+  return query;
+}
+
+Expected<std::vector<SnapshotHit>> Snapshot::search_similar(ModelId id, const SearchOptions& options) const {
+  auto query = query_of_stored(*data(), id, options.method);
+  if (!query) return std::unexpected(query.error());
   SearchOptions inner = options;
   // One more than asked, so that dropping the model itself still leaves k.
   if (options.exclude_self && inner.rank.k != 0) ++inner.rank.k;
-  auto hits = search(query, inner);
+  auto hits = search(*query, inner);
   if (!hits) return hits;
-  if (options.exclude_self) {
-    std::erase_if(*hits, [&](const SnapshotHit& h) { return h.id == id; });
-    if (options.rank.k != 0 && hits->size() > options.rank.k) hits->resize(options.rank.k);
-  }
+  if (options.exclude_self) drop_self(*hits, id, options.rank.k);
   return hits;
+}
+
+void drop_self(std::vector<SnapshotHit>& hits, ModelId id, std::size_t k) {
+  std::erase_if(hits, [&](const SnapshotHit& h) { return h.id == id; });
+  if (k != 0 && hits.size() > k) hits.resize(k);
 }
 
 }  // namespace topomatch::storage

@@ -5,6 +5,8 @@
 // tests/server/ingest_cli_test.cpp checks by killing `topomatch ingest`.
 #include "topomatch/storage/store.hpp"
 
+#include <zstd.h>
+
 #include "sqlite_handle.hpp"
 #include "topomatch/descriptor/analyze.hpp"
 #include "topomatch/base/sha256.hpp"
@@ -25,6 +27,28 @@ using detail::StatementUse;
 using detail::Transaction;
 
 namespace {
+
+/// Stored mesh bytes are zstd frames at level 3: 2.4-2.6x smaller on the
+/// shared sets' 5k-vertex OFF files (docs/scaling.md).
+std::string compressed(std::string_view bytes) {
+  std::string out(ZSTD_compressBound(bytes.size()), '\0');
+  const std::size_t n = ZSTD_compress(out.data(), out.size(), bytes.data(), bytes.size(), 3);
+  if (ZSTD_isError(n)) return {};  // cannot happen with a bound-sized buffer
+  out.resize(n);
+  return out;
+}
+
+/// nullopt for anything that is not one whole zstd frame of known size.
+std::optional<std::string> decompressed(std::string_view frame) {
+  const unsigned long long size = ZSTD_getFrameContentSize(frame.data(), frame.size());
+  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > (std::uint64_t{1} << 32))
+    return std::nullopt;
+  std::string out(static_cast<std::size_t>(size), '\0');
+  const std::size_t n = ZSTD_decompress(out.data(), out.size(), frame.data(), frame.size());
+  if (ZSTD_isError(n) || n != out.size()) return std::nullopt;
+  return out;
+}
+
 
 std::optional<MeshFormat> format_from_column(std::string_view text) noexcept { return mesh_format_from_name(text); }
 
@@ -64,7 +88,7 @@ struct Store::Impl {
 
   Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
       count_all, count_label, delete_model, select_mesh, model_exists, select_descriptor, descriptor_infos,
-      delete_descriptors, insert_ranking, select_ids, scan;
+      delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change;
 
   ~Impl() { sqlite3_close_v2(db); }
 
@@ -80,21 +104,21 @@ struct Store::Impl {
          "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"},
         {&insert_descriptor,
          "INSERT OR REPLACE INTO descriptors(model_id, method, format_version, blob) VALUES(?1, ?2, ?3, ?4)"},
-        {&insert_mesh, "INSERT OR REPLACE INTO meshes(model_id, bytes) VALUES(?1, ?2)"},
+        {&insert_mesh, "INSERT OR REPLACE INTO meshes(model_id, bytes, codec) VALUES(?1, ?2, ?3)"},
         {&select_model,
          "SELECT id, name, label, format, sha256, vertices, faces, created, "
          "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id), metadata, report FROM models WHERE id = ?1"},
         {&list_all,
          "SELECT id, name, label, format, sha256, vertices, faces, created, "
-         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models ORDER BY id LIMIT ?1 OFFSET ?2"},
+         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE id > ?4 ORDER BY id LIMIT ?1 OFFSET ?2"},
         {&list_label,
          "SELECT id, name, label, format, sha256, vertices, faces, created, "
-         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE label = ?3 "
+         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE label = ?3 AND id > ?4 "
          "ORDER BY id LIMIT ?1 OFFSET ?2"},
         {&count_all, "SELECT count(*) FROM models"},
         {&count_label, "SELECT count(*) FROM models WHERE label = ?1"},
         {&delete_model, "DELETE FROM models WHERE id = ?1"},
-        {&select_mesh, "SELECT bytes FROM meshes WHERE model_id = ?1"},
+        {&select_mesh, "SELECT bytes, codec FROM meshes WHERE model_id = ?1"},
         {&model_exists, "SELECT 1 FROM models WHERE id = ?1"},
         {&select_descriptor, "SELECT blob FROM descriptors WHERE model_id = ?1 AND method = ?2"},
         {&descriptor_infos,
@@ -107,6 +131,11 @@ struct Store::Impl {
         {&scan,
          "SELECT m.id, m.name, m.label, r.signature, r.d2, r.spectral, r.shapedna FROM models AS m "
          "LEFT JOIN ranking AS r ON r.model_id = m.id ORDER BY m.id"},
+        {&scan_one,
+         "SELECT m.id, m.name, m.label, r.signature, r.d2, r.spectral, r.shapedna FROM models AS m "
+         "LEFT JOIN ranking AS r ON r.model_id = m.id WHERE m.id = ?1"},
+        {&select_changes, "SELECT seq, model_id, op FROM changes WHERE seq > ?1 ORDER BY seq LIMIT ?2"},
+        {&last_change, "SELECT coalesce(max(seq), 0) FROM changes"},
     };
     for (const Item& item : items) {
       auto s = Statement::prepare(db, item.sql);
@@ -187,6 +216,9 @@ struct Store::Impl {
     return blob;
   }
 
+  /// Store::put's work inside a write transaction the caller holds.
+  Expected<PutResult> put_locked(const NewModel& model);
+
   Expected<void> write_descriptors(ModelId id, const NewModel& m) {
     RankingRow row;
     row.version = m.topo.format_version;
@@ -228,6 +260,8 @@ struct Store::Impl {
   }
 
   Expected<void> create_or_migrate();
+  /// v1, v2 or v3 to v4 inside the caller's transaction.
+  Expected<void> migrate_to_v4(int version);
 };
 
 namespace {
@@ -265,11 +299,26 @@ Expected<void> Store::Impl::create_or_migrate() {
   // Another process may have migrated between the check and the lock.
   version = user_version();
   if (!version) return std::unexpected(version.error());
+  if (*version == schema_version) return tx->commit();
   if (*version == 0) {
-    if (auto ok = execute(db, std::string(schema::v3).c_str()); !ok) return ok;
+    for (const auto sql : {schema::v3, schema::v4_meshes_codec, schema::v4_additions})
+      if (auto ok = execute(db, std::string(sql).c_str()); !ok) return ok;
     return tx->commit();
   }
-  if (*version == 1) {
+  if (*version < 4) {
+    if (auto ok = migrate_to_v4(*version); !ok) return ok;
+    return tx->commit();
+  }
+  return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(*version));
+}
+
+Expected<void> Store::Impl::migrate_to_v4(int version) {
+  const auto v3_to_v4 = [this]() -> Expected<void> {
+    for (const auto sql : {schema::v4_meshes_codec, schema::v4_additions})
+      if (auto ok = execute(db, std::string(sql).c_str()); !ok) return ok;
+    return {};
+  };
+  if (version == 1) {
     if (auto ok = execute(db, std::string(schema::migrate_v1_to_v2).c_str()); !ok) return ok;
     // v2 ranks from the `ranking` table: derive it for every v1 model. A v1
     // topo blob that fails validation gets no ranking row: that model is
@@ -300,18 +349,18 @@ Expected<void> Store::Impl::create_or_migrate() {
       if (rc != SQLITE_DONE) return sqlite_error(db, "migrate v1");
     }
     if (auto ok = execute(db, std::string(schema::migrate_v2_to_v3).c_str()); !ok) return ok;
+    if (auto ok = v3_to_v4(); !ok) return ok;
     if (auto ok = prepare_all(); !ok) return ok;
     for (Pending& p : pending) {
       RankingRow row{p.version, std::move(p.signature), std::move(p.d2), std::nullopt, std::nullopt};
       if (auto ok = write_ranking(p.id, row); !ok) return ok;
     }
-    return tx->commit();
+    return {};
   }
-  if (*version == 2) {
+  if (version == 2)
     if (auto ok = execute(db, std::string(schema::migrate_v2_to_v3).c_str()); !ok) return ok;
-    return tx->commit();
-  }
-  return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(*version));
+  if (version == 2 || version == 3) return v3_to_v4();
+  return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(version));
 }
 
 Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -339,7 +388,7 @@ Expected<Store> Store::open(const std::filesystem::path& path, const StoreOption
       if (auto ok = execute(impl->db, pragma); !ok) return std::unexpected(ok.error());
     }
   }
-  for (const char* pragma : {"PRAGMA foreign_keys = ON", "PRAGMA synchronous = FULL"}) {
+  for (const char* pragma : {"PRAGMA foreign_keys = ON", "PRAGMA synchronous = FULL", "PRAGMA recursive_triggers = ON"}) {
     if (auto ok = execute(impl->db, pragma); !ok) return std::unexpected(ok.error());
   }
   if (auto ok = impl->create_or_migrate(); !ok) return std::unexpected(ok.error());
@@ -347,22 +396,18 @@ Expected<Store> Store::open(const std::filesystem::path& path, const StoreOption
   return Store(std::move(impl));
 }
 
-Expected<PutResult> Store::put(const NewModel& model) {
+Expected<PutResult> Store::Impl::put_locked(const NewModel& model) {
   assert(model.sha256 == sha256_hex(std::as_bytes(std::span(model.mesh_bytes.data(), model.mesh_bytes.size()))));
-  std::lock_guard lock(impl_->mutex);
-  Impl& s = *impl_;
-  auto tx = Transaction::begin(s.db, true);
-  if (!tx) return std::unexpected(tx.error());
   {
-    StatementUse use(s.find_sha);
+    StatementUse use(find_sha);
     use.bind(1, std::string_view(model.sha256));
     const int rc = use.step();
     if (rc == SQLITE_ROW) return PutResult{use.int64(0), true};
-    if (rc != SQLITE_DONE) return sqlite_error(s.db, "find by sha256");
+    if (rc != SQLITE_DONE) return sqlite_error(db, "find by sha256");
   }
   ModelId id = 0;
   {
-    StatementUse use(s.insert_model);
+    StatementUse use(insert_model);
     use.bind(1, std::string_view(model.name));
     use.bind(2, model.label);
     use.bind(3, std::string_view(model.metadata));
@@ -371,18 +416,44 @@ Expected<PutResult> Store::put(const NewModel& model) {
     use.bind(6, static_cast<std::int64_t>(model.report.vertices));
     use.bind(7, static_cast<std::int64_t>(model.report.faces));
     use.bind_blob(8, encode_mesh_report(model.report));
-    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "insert model");
-    id = sqlite3_last_insert_rowid(s.db);
+    if (use.step() != SQLITE_DONE) return sqlite_error(db, "insert model");
+    id = sqlite3_last_insert_rowid(db);
   }
-  if (auto ok = s.write_descriptors(id, model); !ok) return std::unexpected(ok.error());
-  if (s.options.keep_mesh) {
-    StatementUse use(s.insert_mesh);
+  if (auto ok = write_descriptors(id, model); !ok) return std::unexpected(ok.error());
+  if (options.keep_mesh) {
+    const std::string packed = compressed(model.mesh_bytes);
+    StatementUse use(insert_mesh);
     use.bind(1, id);
-    use.bind_blob(2, model.mesh_bytes);
-    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "insert mesh bytes");
+    use.bind_blob(2, packed);
+    use.bind(3, std::string_view("zstd"));
+    if (use.step() != SQLITE_DONE) return sqlite_error(db, "insert mesh bytes");
+  }
+  return PutResult{id, false};
+}
+
+Expected<PutResult> Store::put(const NewModel& model) {
+  std::lock_guard lock(impl_->mutex);
+  auto tx = Transaction::begin(impl_->db, true);
+  if (!tx) return std::unexpected(tx.error());
+  auto put = impl_->put_locked(model);
+  if (!put) return put;
+  if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
+  return put;
+}
+
+Expected<std::vector<PutResult>> Store::put_all(std::span<const NewModel> models) {
+  std::lock_guard lock(impl_->mutex);
+  auto tx = Transaction::begin(impl_->db, true);
+  if (!tx) return std::unexpected(tx.error());
+  std::vector<PutResult> out;
+  out.reserve(models.size());
+  for (const NewModel& model : models) {
+    auto put = impl_->put_locked(model);
+    if (!put) return std::unexpected(put.error());
+    out.push_back(*put);
   }
   if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
-  return PutResult{id, false};
+  return out;
 }
 
 Expected<ModelRecord> Store::get(ModelId id) {
@@ -432,6 +503,7 @@ Expected<ModelPage> Store::list(const ModelQuery& query) {
     use.bind(1, static_cast<std::int64_t>(query.limit));
     use.bind(2, static_cast<std::int64_t>(query.offset));
     if (query.label) use.bind(3, std::string_view(*query.label));
+    use.bind(4, query.after);
     int rc;
     while ((rc = use.step()) == SQLITE_ROW) page.models.push_back(summary_from(use));
     if (rc != SQLITE_DONE) return sqlite_error(s.db, "list models");
@@ -469,7 +541,13 @@ Expected<std::optional<std::string>> Store::mesh_bytes(ModelId id) {
   StatementUse use(impl_->select_mesh);
   use.bind(1, id);
   const int rc = use.step();
-  if (rc == SQLITE_ROW) return std::optional<std::string>(std::string(use.blob(0)));
+  if (rc == SQLITE_ROW) {
+    if (use.text(1) == "raw") return std::optional<std::string>(std::string(use.blob(0)));
+    auto bytes = use.text(1) == "zstd" ? decompressed(use.blob(0)) : std::nullopt;
+    if (!bytes)
+      return make_error(ErrorCode::corrupt_record, "model " + std::to_string(id) + ": the stored mesh bytes do not decode");
+    return std::optional<std::string>(std::move(*bytes));
+  }
   if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "select mesh bytes");
   return std::optional<std::string>();
 }
@@ -585,10 +663,13 @@ Expected<void> Store::replace_descriptors(ModelId id, const NewModel& model) {
 
 Expected<std::optional<CollectionOptions>> Store::collection_options() {
   std::lock_guard lock(impl_->mutex);
-  // Only the heads: the points of a large collection are never decoded here.
+  // Only the heads, counted by the schema's triggers: a large collection's
+  // blobs are never read here.
+  static_assert(descriptor_options_head_bytes == 38 && spectral_options_head_bytes == 28,
+                "the descriptor_heads triggers (schema.hpp) cut heads of these lengths");
   auto s = Statement::prepare(impl_->db,
-                              "SELECT substr(blob, 1, ?1), count(*), min(model_id), format_version FROM descriptors "
-                              "WHERE method = 'topo' GROUP BY 1, 4");
+                              "SELECT head, models, first_model, format_version FROM descriptor_heads "
+                              "WHERE method = 'topo'");
   if (!s) return std::unexpected(s.error());
   struct Group {
     DescriptorOptions options;
@@ -598,7 +679,6 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
   std::vector<Group> groups;
   std::uint64_t outdated = 0;
   StatementUse use(*s);
-  use.bind(1, static_cast<std::int64_t>(descriptor_options_head_bytes));
   int rc;
   while ((rc = use.step()) == SQLITE_ROW) {
     // An unreadable head is a corrupt model, reported when it is read.
@@ -629,8 +709,8 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
 
   // The spectral descriptors the same way, and what lacks one.
   auto spectral = Statement::prepare(impl_->db,
-                                     "SELECT substr(blob, 1, ?1), count(*), min(model_id), format_version FROM descriptors "
-                                     "WHERE method = 'spectral' GROUP BY 1, 4");
+                                     "SELECT head, models, first_model, format_version FROM descriptor_heads "
+                                     "WHERE method = 'spectral'");
   if (!spectral) return std::unexpected(spectral.error());
   struct SpectralGroup {
     SpectralOptions options;
@@ -641,7 +721,6 @@ Expected<std::optional<CollectionOptions>> Store::collection_options() {
   std::uint64_t with_spectral = 0;
   {
     StatementUse sg(*spectral);
-    sg.bind(1, static_cast<std::int64_t>(spectral_options_head_bytes));
     while ((rc = sg.step()) == SQLITE_ROW) {
       const auto models = static_cast<std::uint64_t>(sg.int64(1));
       with_spectral += models;
@@ -713,6 +792,53 @@ Expected<std::uint64_t> Store::scan_index(const std::function<void(const IndexRo
   if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "scan index");
   if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
   return n;
+}
+
+Expected<std::vector<Change>> Store::changes_since(std::int64_t seq, std::size_t limit) {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->select_changes);
+  use.bind(1, seq);
+  use.bind(2, static_cast<std::int64_t>(limit));
+  std::vector<Change> out;
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) out.push_back({use.int64(0), use.int64(1), use.text(2) == "remove"});
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "read the change log");
+  return out;
+}
+
+Expected<std::int64_t> Store::last_change() {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->last_change);
+  if (use.step() != SQLITE_ROW) return sqlite_error(impl_->db, "read the change log");
+  return use.int64(0);
+}
+
+Expected<std::int64_t> Store::data_version() {
+  std::lock_guard lock(impl_->mutex);
+  auto st = Statement::prepare(impl_->db, "PRAGMA data_version");
+  if (!st) return std::unexpected(st.error());
+  StatementUse use(*st);
+  if (use.step() != SQLITE_ROW) return sqlite_error(impl_->db, "data_version");
+  return use.int64(0);
+}
+
+Expected<void> Store::index_row(ModelId id, const std::function<void(const IndexRow&)>& row) {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->scan_one);
+  use.bind(1, id);
+  const int rc = use.step();
+  if (rc == SQLITE_DONE) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+  if (rc != SQLITE_ROW) return sqlite_error(impl_->db, "read index row");
+  IndexRow r;
+  r.id = use.int64(0);
+  r.name = use.text(1);
+  if (!use.is_null(2)) r.label = use.text(2);
+  r.signature_blob = use.blob(3);
+  if (!use.is_null(4)) r.d2_blob = use.blob(4);
+  if (!use.is_null(5)) r.spectral_blob = use.blob(5);
+  if (!use.is_null(6)) r.shapedna_blob = use.blob(6);
+  row(r);
+  return {};
 }
 
 const std::filesystem::path& Store::path() const noexcept { return impl_->path; }

@@ -174,6 +174,16 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     CHECK(f.call("GET", "/api/v1/models?limit=0").status == 400);
     CHECK(f.call("GET", "/api/v1/models?limit=1001").status == 400);
     CHECK(f.call("GET", "/api/v1/models?offset=-1").status == 400);
+    // By cursor: each page's next_after is the next page's after, null at the end.
+    auto first = json::parse(f.call("GET", "/api/v1/models?limit=2").body);
+    REQUIRE(first["models"].size() == 2);
+    CHECK(first["next_after"] == a1);
+    auto rest = json::parse(f.call("GET", "/api/v1/models?limit=2&after=" + std::to_string(a1)).body);
+    REQUIRE(rest["models"].size() == 1);
+    CHECK(rest["models"][0]["id"] == t);
+    CHECK(rest["next_after"].is_null());
+    CHECK(rest["total"] == 3);
+    CHECK(f.call("GET", "/api/v1/models?after=-3").status == 400);
   }
 
   SECTION("get shows metadata, mesh report and points") {
@@ -316,7 +326,8 @@ TEST_CASE("concurrent ingest and delete leave the snapshot holding exactly the s
   std::set<std::int64_t> stored;
   for (const auto& model : listed["models"]) stored.insert(model["id"].get<std::int64_t>());
   const auto data = f.index.snapshot();
-  std::set<std::int64_t> ranked(data->ids.begin(), data->ids.end());
+  const auto ids = data->ids();
+  std::set<std::int64_t> ranked(ids.begin(), ids.end());
   CHECK(ranked == stored);
   CHECK(stored.size() == ingests / 2);
   CHECK(std::all_of(stored.begin(), stored.end(), [](std::int64_t id) { return id % 2 == 0; }));
@@ -349,11 +360,18 @@ TEST_CASE("search parameters are validated and named", "[api][service]") {
   Fixture f;
   const std::string& torus = mesh_off(ShapeKind::torus);
   for (const char* query : {"k=0", "k=1001", "k=x", "wt=1.5", "ws=-0.1", "wt=abc", "method=zz", "explain=maybe",
-                            "format=png", "kk=3", "method=d2&explain=1"}) {
+                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5",
+                            "candidates=10001", "candidates=x"}) {
     INFO(query);
     auto response = f.call("POST", std::string("/api/v1/search?") + query, torus);
     CHECK(response.status == 400);
     CHECK(error_code(response) == "bad_parameter");
+  }
+  // A collection below the prefilter's size is ranked exhaustively, exact or not.
+  for (const char* query : {"exact=1", "exact=0&candidates=50", ""}) {
+    auto response = f.call("POST", std::string("/api/v1/search?") + query, torus);
+    REQUIRE(response.status == 200);
+    CHECK(json::parse(response.body)["prefiltered"] == false);
   }
   auto k = f.call("POST", "/api/v1/search?k=0", torus);
   CHECK(json::parse(k.body)["error"]["message"].get<std::string>().find("'k'") != std::string::npos);

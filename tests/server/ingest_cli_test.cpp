@@ -134,7 +134,8 @@ TEST_CASE("a killed ingest never loses or damages what it reported committed", "
   std::size_t killed_with_commits = 0;
   // Kill delays are drawn from [0, window_ms). How long a batch takes depends on
   // the machine and its load, so a run that finishes before its kill shrinks the
-  // window to that run's length: the kills keep landing inside the batch.
+  // window to that run's length, and one killed before its first commit widens
+  // it: the kills keep landing inside the batch.
   int window_ms = 400;
 
   while (kills < 24 && runs < 120) {
@@ -166,6 +167,9 @@ TEST_CASE("a killed ingest never loses or damages what it reported committed", "
 
     const auto lines = ingest_lines(read_file(out), "committed");
     if (was_killed && !lines.empty()) ++killed_with_commits;
+    // On a loaded machine start-up alone can outlast the window: a kill that
+    // found nothing committed widens it, so that kills reach the batch too.
+    if (was_killed && lines.empty()) window_ms = std::min(8000, window_ms * 3 / 2);
     for (const auto& row : lines) {
       REQUIRE(row.size() == 4);
       committed[row[2]] = row[1];

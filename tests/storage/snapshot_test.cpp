@@ -49,23 +49,86 @@ TEST_CASE("insert keeps rows sorted by id and replaces equal ids", "[storage][sn
   snap.insert({entry(5, 5), entry(2, 2), entry(9, 9)});
   snap.insert(entry(7, 7, "cat"));
   auto data = snap.data();
-  CHECK(data->ids == std::vector<ModelId>{2, 5, 7, 9});
-  CHECK(data->row(7) == std::optional<std::size_t>(2));
-  CHECK(data->labels[2] == std::optional<std::string>("cat"));
-  CHECK_FALSE(data->row(3).has_value());
-  CHECK(data->d2.values.size() == 4);
-  CHECK(data->d2.rows == std::vector<std::uint32_t>{0, 1, 2, 3});
+  CHECK(data->ids() == std::vector<ModelId>{2, 5, 7, 9});
+  REQUIRE(data->find(7));
+  CHECK(data->find(7)->row == 2);
+  CHECK(data->find(7)->label() == std::optional<std::string>("cat"));
+  CHECK_FALSE(data->find(3).has_value());
+  CHECK(data->with_d2 == 4);
+  CHECK(data->segments.front()->d2.rows == std::vector<std::uint32_t>{0, 1, 2, 3});
 
   SnapshotEntry replaced = entry(5, 50, "dog");
   replaced.d2.reset();
   snap.insert(std::move(replaced));
   auto after = snap.data();
-  CHECK(after->ids == std::vector<ModelId>{2, 5, 7, 9});
-  CHECK(after->labels[1] == std::optional<std::string>("dog"));
-  CHECK(after->d2.rows == std::vector<std::uint32_t>{0, 2, 3});
+  CHECK(after->ids() == std::vector<ModelId>{2, 5, 7, 9});
+  CHECK(after->find(5)->label() == std::optional<std::string>("dog"));
+  CHECK(after->find(5)->d2() == nullptr);
+  CHECK(after->segments.front()->d2.rows == std::vector<std::uint32_t>{0, 2, 3});
   // The pointer taken before the change still shows the old contents.
-  CHECK(data->labels[1] == std::nullopt);
-  CHECK(data->d2.values.size() == 4);
+  CHECK(data->find(5)->label() == std::nullopt);
+  CHECK(data->with_d2 == 4);
+}
+
+TEST_CASE("a change copies only the segment it touches", "[storage][snapshot]") {
+  Snapshot snap;
+  std::vector<SnapshotEntry> many;
+  const std::size_t n = 3 * snapshot_segment_models + 10;
+  for (std::size_t i = 1; i <= n; ++i) many.push_back(entry(static_cast<ModelId>(2 * i), static_cast<std::uint32_t>(i)));
+  snap.insert(std::move(many));
+  const auto before = snap.data();
+  REQUIRE(before->size() == n);
+  REQUIRE(before->segments.size() == 4);
+  // A new id past the end goes into the last segment; the others are shared.
+  snap.insert(entry(static_cast<ModelId>(2 * n + 2), 7));
+  auto after = snap.data();
+  CHECK(after->size() == n + 1);
+  for (std::size_t s = 0; s + 1 < before->segments.size(); ++s) CHECK(after->segments[s] == before->segments[s]);
+  CHECK(after->segments.back() != before->segments.back());
+  // An id between two stored ones lands in the segment covering it, in order.
+  snap.insert(entry(3, 3));
+  after = snap.data();
+  // The full first segment splits in two; the next one is still shared.
+  REQUIRE(after->segments.size() == 5);
+  CHECK(after->segments[0] != before->segments[0]);
+  CHECK(after->segments[2] == before->segments[1]);
+  const auto ids = after->ids();
+  CHECK(std::is_sorted(ids.begin(), ids.end()));
+  CHECK(after->find(3).has_value());
+  // A segment grown past its size splits, and erasing empties and drops segments.
+  std::vector<SnapshotEntry> odd;
+  for (std::size_t i = 0; i < snapshot_segment_models; ++i)
+    odd.push_back(entry(static_cast<ModelId>(2 * i + 5), static_cast<std::uint32_t>(i)));
+  snap.insert(std::move(odd));
+  after = snap.data();
+  for (const auto& seg : after->segments) CHECK(seg->size() <= snapshot_segment_models);
+  CHECK(after->size() == n + 2 + snapshot_segment_models);
+  for (const ModelId id : after->ids()) snap.erase(id);
+  CHECK(snap.data()->segments.empty());
+  CHECK(snap.size() == 0);
+}
+
+TEST_CASE("ranking over many segments equals ranking them as one list", "[storage][snapshot]") {
+  Snapshot snap;
+  std::vector<SnapshotEntry> many;
+  std::vector<Signature> all;
+  for (std::uint32_t i = 1; i <= 2 * snapshot_segment_models + 5; ++i) {
+    many.push_back(entry(i, i % 97));  // repeated signatures: ties, broken by ascending id
+    all.push_back(many.back().signature);
+  }
+  snap.insert(std::move(many));
+  const Signature query = signature(synthetic_descriptor(13));
+  auto hits = snap.search(query_of(query, std::nullopt), options(Method::paper, 25));
+  REQUIRE(hits);
+  RankOptions whole;
+  whole.k = 25;
+  whole.threads = 1;
+  const auto expected = rank(query, all, whole);
+  REQUIRE(hits->size() == expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    CHECK((*hits)[i].id == static_cast<ModelId>(expected[i].index + 1));
+    CHECK((*hits)[i].score == expected[i].score);
+  }
 }
 
 TEST_CASE("erase removes one model", "[storage][snapshot]") {
@@ -74,10 +137,9 @@ TEST_CASE("erase removes one model", "[storage][snapshot]") {
   CHECK(snap.erase(2));
   CHECK_FALSE(snap.erase(2));
   auto data = snap.data();
-  CHECK(data->ids == std::vector<ModelId>{1, 3});
-  CHECK(data->names.size() == 2);
-  CHECK(data->signatures.size() == 2);
-  CHECK(data->d2.rows == std::vector<std::uint32_t>{0, 1});
+  CHECK(data->ids() == std::vector<ModelId>{1, 3});
+  CHECK(data->size() == 2);
+  CHECK(data->segments.front()->d2.rows == std::vector<std::uint32_t>{0, 1});
 }
 
 TEST_CASE("search ranks with core's rank() and maps back to ids", "[storage][snapshot]") {
@@ -163,10 +225,10 @@ TEST_CASE("load reads every stored model and skips corrupt ones", "[storage][sna
   auto data = snap->data();
   CHECK(data->size() == 11);
   CHECK(data->corrupt == std::vector<ModelId>{ids[4]});
-  CHECK_FALSE(data->row(ids[4]).has_value());
-  CHECK(data->labels[0] == std::optional<std::string>("c0"));
-  CHECK(data->names[1] == "model_1.off");
-  CHECK(data->d2.values.size() == 11);
+  CHECK_FALSE(data->find(ids[4]).has_value());
+  CHECK(data->find(ids[0])->label() == std::optional<std::string>("c0"));
+  CHECK(data->find(ids[1])->name() == "model_1.off");
+  CHECK(data->with_d2 == 11);
   // What was loaded ranks like what was inserted directly.
   Snapshot direct;
   for (std::uint32_t i = 0; i < 12; ++i) {
@@ -199,13 +261,11 @@ TEST_CASE("readers see whole models while a writer inserts and erases", "[storag
       while (!done) {
         auto data = snap.data();
         const std::size_t n = data->size();
-        if (data->names.size() != n || data->labels.size() != n || data->signatures.size() != n ||
-            data->d2.values.size() != n || !std::is_sorted(data->ids.begin(), data->ids.end())) {
-          ++torn;
-        }
-        for (std::size_t i = 0; i < n; ++i) {
-          if (data->names[i] != "model_" + std::to_string(data->ids[i]) + ".off") ++torn;
-        }
+        const auto ids = data->ids();
+        if (ids.size() != n || data->with_d2 != n || !std::is_sorted(ids.begin(), ids.end())) ++torn;
+        data->for_each([&](const SnapshotRef& ref) {
+          if (ref.name() != "model_" + std::to_string(ref.id()) + ".off") ++torn;
+        });
         auto hits = snap.search(query_of(query, std::nullopt), options(Method::paper, 5));
         if (!hits) ++torn;
       }

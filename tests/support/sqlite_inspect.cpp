@@ -57,4 +57,26 @@ std::optional<D2Descriptor> stored_d2(const std::filesystem::path& path, std::in
   return std::move(*d2);
 }
 
+void exec_sql(const std::filesystem::path& path, const std::string& sql) {
+  sqlite3* raw = nullptr;
+  if (sqlite3_open(path.string().c_str(), &raw) != SQLITE_OK) {
+    sqlite3_close(raw);
+    throw std::runtime_error("cannot open " + path.string());
+  }
+  Db db(raw, &sqlite3_close);
+  char* error = nullptr;
+  if (sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw std::runtime_error("exec: " + message);
+  }
+}
+
+std::int64_t query_int(const std::filesystem::path& path, const std::string& sql) {
+  Db db = open_read_only(path);
+  Statement st = prepare(db.get(), sql.c_str());
+  if (sqlite3_step(st.get()) != SQLITE_ROW) throw std::runtime_error("no row: " + sql);
+  return sqlite3_column_int64(st.get(), 0);
+}
+
 }  // namespace topomatch::testing

@@ -20,4 +20,10 @@ std::string integrity_check(const std::filesystem::path& db);
 /// does not decode.
 std::optional<D2Descriptor> stored_d2(const std::filesystem::path& db, std::int64_t id);
 
+/// Runs SQL on the file (created when missing), as a tool behind the Store's
+/// back would; throws std::runtime_error with SQLite's message on failure.
+void exec_sql(const std::filesystem::path& db, const std::string& sql);
+/// The first column of the first row of a query, as an integer.
+std::int64_t query_int(const std::filesystem::path& db, const std::string& sql);
+
 }  // namespace topomatch::testing

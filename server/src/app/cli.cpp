@@ -145,6 +145,9 @@ void add_search(CLI::App& app) {
       ->check(CLI::IsMember({"spectral", "paper", "topo", "shapedna", "d2"}))
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the results as JSON");
+  cmd->add_flag("--exact", args->exact, "--db: rank every stored model, not the prefilter's candidates");
+  cmd->add_option("--candidates", args->candidates, "--db: candidates the prefilter gives to re-rank exactly")
+      ->check(CLI::Range(std::size_t{10}, std::size_t{10000}));
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
   add_read_options(*cmd, args->read);
   cmd->callback([args] { exit_code() = run_search(*args); });
@@ -221,6 +224,8 @@ void add_models(CLI::App& app) {
   cmd->add_option("--db", args->db, "The database file")->required();
   cmd->add_option("--label", args->label, "Only models with this class label");
   cmd->add_option("--offset", args->offset, "Skip this many models (in id order)")->capture_default_str();
+  cmd->add_option("--after", args->after, "Only models with an id above this one (a cursor: fast however deep)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--limit", args->limit, "Show at most this many; 0 = all")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON: {total, offset, models: [...]}");
   cmd->callback([args] { exit_code() = run_models(*args); });
@@ -247,6 +252,20 @@ void add_reindex(CLI::App& app) {
                 "Plain LSD without the depth-first check (Table 3)");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->callback([args] { exit_code() = run_reindex(*args); });
+}
+
+void add_prefilter_options(CLI::App& cmd, storage::PrefilterOptions& prefilter) {
+  cmd.add_flag("!--no-prefilter", prefilter.enabled,
+               "Rank every model for every search instead of re-ranking the prefilter's candidates (docs/scaling.md)")
+      ->envname("TOPOMATCH_PREFILTER");
+  cmd.add_option("--candidates", prefilter.candidates, "Candidates the prefilter gives a search to re-rank exactly")
+      ->envname("TOPOMATCH_CANDIDATES")
+      ->check(CLI::Range(std::size_t{10}, std::size_t{10000}))
+      ->capture_default_str();
+  cmd.add_option("--prefilter-min-models", prefilter.min_models,
+                 "Below this many models every search ranks them all")
+      ->envname("TOPOMATCH_PREFILTER_MIN_MODELS")
+      ->capture_default_str();
 }
 
 void add_serve(CLI::App& app) {
@@ -300,6 +319,10 @@ void add_serve(CLI::App& app) {
                    "TOPOMATCH_WRITE_TIMEOUT_MS");
   add_milliseconds(*cmd, "--shutdown-timeout-ms", config.shutdown_timeout,
                    "after SIGINT/SIGTERM, wait for requests in flight", "TOPOMATCH_SHUTDOWN_TIMEOUT_MS");
+  add_prefilter_options(*cmd, args->prefilter);
+  add_milliseconds(*cmd, "--follow-ms", args->follow,
+                   "apply other processes' ingests and deletes to this server's index this often (0 = never)",
+                   "TOPOMATCH_FOLLOW_MS");
   cmd->callback([args] { exit_code() = run_serve(*args); });
 }
 

@@ -15,7 +15,9 @@ namespace topomatch::cli {
 Expected<storage::Store> existing_store(const std::filesystem::path& path, bool read_only);
 
 /// The same as an Index (store, snapshot, collection options), for commands
-/// that rank. Errors: io_error, those of Index::open.
-Expected<storage::Index> existing_index(const std::filesystem::path& path, bool read_only);
+/// that rank; with `prefilter`, the spectral prefilter too (loaded from its
+/// file, or built and saved when it can be). Errors: io_error, those of
+/// Index::open.
+Expected<storage::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter = false);
 
 }  // namespace topomatch::cli

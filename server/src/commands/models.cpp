@@ -24,6 +24,7 @@ int run_models(const ModelsArgs& args) {
   st::ModelQuery query;
   query.label = args.label;
   query.offset = args.offset;
+  query.after = args.after;
   for (;;) {
     const std::uint64_t wanted = args.limit == 0 ? st::ModelQuery::max_page_size
                                                  : std::min<std::uint64_t>(st::ModelQuery::max_page_size,
@@ -33,7 +34,9 @@ int run_models(const ModelsArgs& args) {
     if (!page) return refuse(args.db, page.error());
     total = page->total;
     models.insert(models.end(), page->models.begin(), page->models.end());
-    query.offset += page->models.size();
+    // The next page by cursor: deep pages cost no more than the first.
+    if (!page->models.empty()) query.after = page->models.back().id;
+    query.offset = 0;
     if (page->models.size() < wanted || (args.limit != 0 && models.size() >= args.limit)) break;
   }
   if (args.json) {

@@ -12,6 +12,7 @@ struct ModelsArgs {
   std::filesystem::path db;
   std::optional<std::string> label;
   std::uint64_t offset = 0;
+  std::int64_t after = 0;  ///< only ids above this one
   std::uint64_t limit = 0;  ///< 0: every model
   bool json = false;
 };

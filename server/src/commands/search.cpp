@@ -220,7 +220,7 @@ int search_files(const SearchArgs& args, Method method) {
 }
 
 int search_db(const SearchArgs& args, Method method) {
-  auto index = existing_index(args.db, true);
+  auto index = existing_index(args.db, true, true);
   if (!index) return refuse(args.db, index.error());
   for (const std::string& warning : index->warnings()) warn(args.db, warning);
   const auto data = index->snapshot();
@@ -239,6 +239,8 @@ int search_db(const SearchArgs& args, Method method) {
   options.method = method;
   options.rank.k = args.k;
   options.rank.match = args.match;
+  options.exact = args.exact;
+  options.candidates = args.candidates;
   auto hits = index->search(storage::query_descriptors(*query), options);
   if (!hits) return refuse(args.query, hits.error());
   print_hits(args, method, hits->size(), [&](std::size_t r, nlohmann::json& hit) {
@@ -255,6 +257,7 @@ int search_db(const SearchArgs& args, Method method) {
      [&](nlohmann::json& j) {
        j["db"] = args.db.string();
        j["models"] = data->size();
+       j["prefiltered"] = index->prefiltered(options);
      });
   return 0;
 }

@@ -22,6 +22,8 @@ struct SearchArgs {
   bool json = false;
   unsigned jobs = 2;                           ///< files extracted at the same time
   ReadOptions read;                            ///< limits and cleaning for every mesh read
+  bool exact = false;                          ///< db: rank every model, not the prefilter's candidates
+  std::size_t candidates = 0;                  ///< db: prefilter candidates; 0 = the default
 };
 
 /// Prints the ranking (a table, or JSON). Exactly one of targets and db must

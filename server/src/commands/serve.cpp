@@ -51,15 +51,55 @@ int run_serve(ServeArgs args) {
     options.admin_token = std::move(*token);
   }
 
-  auto index = storage::Index::open(args.db);
+  const auto opening = std::chrono::steady_clock::now();
+  storage::IndexOptions index_options;
+  index_options.prefilter = args.prefilter;
+  auto index = storage::Index::open(args.db, index_options);
   if (!index) {
     spdlog::error("cannot open {}: {}", args.db.string(), index.error().message);
     return 1;
   }
+  if (const auto* prefilter = index->prefilter()) {
+    const auto& r = index->prefilter_report();
+    if (r.built)
+      spdlog::info("prefilter: built for {} models in {:.1f} s ({})", prefilter->size(), r.seconds, r.why_built);
+    else
+      spdlog::info("prefilter: loaded {} models in {:.1f} s (reconciled: {} added, {} removed, {} replaced)",
+                   prefilter->size(), r.seconds, r.added, r.removed, r.replaced);
+  }
+  spdlog::info("opened {} in {:.1f} s", args.db.string(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count());
   // Queries and uploads are described as the stored models were (after
   // `reindex --bands 30`, a default query would match nothing).
   if (index->collection()) options.analyze.descriptor = index->collection()->options;
   for (const std::string& warning : index->warnings()) spdlog::warn("{}", warning);
+
+  // Follow the database: another process (topomatch ingest/remove, a second
+  // server) may change it; a takedown reaches this server within --follow-ms.
+  std::jthread follower;
+  if (args.follow.count() > 0) {
+    follower = std::jthread([&index, period = args.follow](std::stop_token stop) {
+      std::mutex m;
+      std::condition_variable_any cv;
+      auto last_warning = std::chrono::steady_clock::time_point{};
+      while (!stop.stop_requested()) {
+        {
+          std::unique_lock lock(m);
+          cv.wait_for(lock, stop, period, [] { return false; });
+        }
+        if (stop.stop_requested()) break;
+        auto applied = index->follow();
+        if (!applied) {
+          if (std::chrono::steady_clock::now() - last_warning > std::chrono::seconds(60)) {
+            spdlog::warn("following the database: {}", applied.error().message);
+            last_warning = std::chrono::steady_clock::now();
+          }
+        } else if (*applied > 0) {
+          spdlog::info("followed {} changes made by other processes ({} models)", *applied, index->size());
+        }
+      }
+    });
+  }
 
   api::Service service(*index, options);
   http::WorkerPool pool(config.workers, config.queue_capacity);
@@ -108,6 +148,8 @@ int run_serve(ServeArgs args) {
   done_cv.notify_all();
   if (watchdog.joinable()) watchdog.join();
   pool.stop();
+  follower = {};  // joined before the index it follows is saved and closed
+  if (auto saved = index->save_prefilter(); !saved) spdlog::warn("{}", saved.error().message);
   spdlog::info("stopped");
   return 0;
 }

@@ -4,7 +4,9 @@
 
 #include "http/serve_config.hpp"
 #include "topomatch/api/service.hpp"
+#include "topomatch/storage/prefilter.hpp"
 
+#include <chrono>
 #include <filesystem>
 
 namespace topomatch::cli {
@@ -14,6 +16,10 @@ struct ServeArgs {
   std::filesystem::path admin_token_file;  ///< empty: admin endpoints disabled
   http::ServeConfig config;
   api::ServiceOptions service;
+  storage::PrefilterOptions prefilter;
+  /// How often the snapshot follows what other processes changed in the
+  /// database (Index::follow); 0 = never.
+  std::chrono::milliseconds follow{1000};
 };
 
 /// Serves until SIGINT or SIGTERM, then exits 0 once requests in flight are

@@ -9,10 +9,13 @@
 // one that is not. Reads (get, list, descriptor, ...) run on their own
 // read-only connections: the database is in WAL mode, so they never wait
 // behind a write transaction and see only committed models. Searches read
-// the snapshot alone. Every member function is thread-safe.
+// the snapshot, and with a prefilter (prefilter.hpp) the spectral method's
+// searches re-rank its candidates exactly rather than rank every model.
+// Every member function is thread-safe.
 #pragma once
 
 #include "topomatch/base/error.hpp"
+#include "topomatch/storage/prefilter.hpp"
 #include "topomatch/storage/snapshot.hpp"
 #include "topomatch/storage/store.hpp"
 
@@ -32,6 +35,11 @@ struct IndexOptions {
   /// Read-only connections for reads, used in turn. An in-memory database
   /// (":memory:", private to one connection) reads on the writer instead.
   unsigned readers = 2;
+  /// The spectral method's prefilter, kept in `prefilter_file` (default
+  /// prefilter_file_for(path)); none: every search ranks every model, and
+  /// nothing is built (what one-off commands that only write want).
+  std::optional<PrefilterOptions> prefilter;
+  std::filesystem::path prefilter_file;
 };
 
 /// What put() made of a model: its row as now stored, and whether it was
@@ -63,9 +71,11 @@ public:
   // Ranking, on the snapshot.
   std::shared_ptr<const SnapshotData> snapshot() const;
   std::size_t size() const;
-  /// Snapshot::search.
+  /// Snapshot::search; for the spectral method with a prefilter, unless
+  /// options.exact or k = 0 or the collection is smaller than the
+  /// prefilter's min_models, the exact ranking of the prefilter's candidates.
   Expected<std::vector<SnapshotHit>> search(const QueryDescriptors& query, const SearchOptions& options = {}) const;
-  /// Snapshot::search_similar.
+  /// Snapshot::search_similar, with the prefilter as search().
   Expected<std::vector<SnapshotHit>> search_similar(ModelId id, const SearchOptions& options = {}) const;
 
   // Reads, on a read connection: the Store functions of the same names.
@@ -86,6 +96,25 @@ public:
   Expected<void> remove(ModelId id);
 
   const std::filesystem::path& path() const noexcept;
+
+  /// Applies what other processes changed in the database since open or the
+  /// last call (their ingests, deletes and reindexes, from the change log
+  /// the schema's triggers write): the snapshot and the prefilter follow the
+  /// file. Cheap when nothing changed (one PRAGMA data_version). `serve`
+  /// calls it every --follow-ms. Returns the changes applied. Errors:
+  /// database_error, database_busy.
+  Expected<std::size_t> follow();
+
+  /// The prefilter, or nullptr; what opening it found.
+  const Prefilter* prefilter() const noexcept;
+  Prefilter* prefilter() noexcept;
+  const PrefilterReport& prefilter_report() const noexcept;
+  /// Prefilter::save (nothing to do without one). The destructor saves too,
+  /// ignoring errors; a prefilter file that missed changes is reconciled at
+  /// the next open.
+  Expected<void> save_prefilter();
+  /// Whether a search with these options would use the prefilter.
+  bool prefiltered(const SearchOptions& options) const;
 
 private:
   struct State;

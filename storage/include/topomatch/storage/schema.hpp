@@ -92,7 +92,7 @@ CREATE TABLE ranking(
 PRAGMA user_version = 2;
 )sql";
 
-/// Version 3 (current), as a fresh database gets it: v2 plus, in `ranking`,
+/// Version 3, as a fresh database got it: v2 plus, in `ranking`,
 /// the spectral method's signature and the ShapeDNA eigenvalues of every
 /// model (NULL until a model has them: databases migrated from v2 get them
 /// from `reindex`).
@@ -137,6 +137,61 @@ inline constexpr std::string_view migrate_v2_to_v3 = R"sql(
 ALTER TABLE ranking ADD COLUMN spectral BLOB;
 ALTER TABLE ranking ADD COLUMN shapedna BLOB;
 PRAGMA user_version = 3;
+)sql";
+
+/// What v4 adds to v3, shared by a fresh database and the migration: the
+/// codec of each stored mesh ('raw', or 'zstd' for the rows written since),
+/// the change log that lets every process serving the file follow the
+/// ingests and deletes of the others (Index::follow), and the count of
+/// descriptors per options head (blob.hpp: the first 38 bytes of a topo
+/// blob, 28 of a spectral one), which is what Store::collection_options
+/// reads at start instead of every blob. Triggers keep both, so no writer
+/// can forget to: a ranking row written or rewritten is a 'put', a model
+/// deleted is a 'remove'. The Store turns recursive_triggers on, so that an
+/// INSERT OR REPLACE counts the row it replaces out of descriptor_heads.
+inline constexpr std::string_view v4_additions = R"sql(
+CREATE TABLE changes(
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  model_id INTEGER NOT NULL,
+  op TEXT NOT NULL CHECK (op IN ('put', 'remove'))
+);
+CREATE TRIGGER changes_ranking_insert AFTER INSERT ON ranking BEGIN
+  INSERT INTO changes(model_id, op) VALUES (new.model_id, 'put');
+END;
+CREATE TRIGGER changes_ranking_update AFTER UPDATE ON ranking BEGIN
+  INSERT INTO changes(model_id, op) VALUES (new.model_id, 'put');
+END;
+CREATE TRIGGER changes_model_delete AFTER DELETE ON models BEGIN
+  INSERT INTO changes(model_id, op) VALUES (old.id, 'remove');
+END;
+CREATE TABLE descriptor_heads(
+  method TEXT NOT NULL,
+  head BLOB NOT NULL,
+  format_version INTEGER NOT NULL,
+  models INTEGER NOT NULL,
+  first_model INTEGER NOT NULL,
+  PRIMARY KEY(method, head, format_version)
+);
+INSERT INTO descriptor_heads
+  SELECT method, substr(blob, 1, CASE method WHEN 'topo' THEN 38 ELSE 28 END), format_version, count(*), min(model_id)
+  FROM descriptors WHERE method IN ('topo', 'spectral') GROUP BY 1, 2, 3;
+CREATE TRIGGER descriptor_heads_insert AFTER INSERT ON descriptors WHEN new.method IN ('topo', 'spectral') BEGIN
+  INSERT INTO descriptor_heads VALUES (new.method, substr(new.blob, 1, CASE new.method WHEN 'topo' THEN 38 ELSE 28 END),
+                                       new.format_version, 1, new.model_id)
+    ON CONFLICT(method, head, format_version) DO UPDATE SET models = models + 1;
+END;
+CREATE TRIGGER descriptor_heads_delete AFTER DELETE ON descriptors WHEN old.method IN ('topo', 'spectral') BEGIN
+  UPDATE descriptor_heads SET models = models - 1
+    WHERE method = old.method AND format_version = old.format_version
+      AND head = substr(old.blob, 1, CASE old.method WHEN 'topo' THEN 38 ELSE 28 END);
+  DELETE FROM descriptor_heads WHERE models <= 0;
+END;
+PRAGMA user_version = 4;
+)sql";
+
+/// Version 4 (current): v3, meshes.codec, and the change log.
+inline constexpr std::string_view v4_meshes_codec = R"sql(
+ALTER TABLE meshes ADD COLUMN codec TEXT NOT NULL DEFAULT 'raw';
 )sql";
 
 }  // namespace topomatch::storage::schema

@@ -102,7 +102,10 @@ struct PutResult {
 /// A page of the model list, ordered by ascending id.
 struct ModelQuery {
   std::optional<std::string> label;  ///< only models with exactly this label
-  std::uint64_t offset = 0;
+  std::uint64_t offset = 0;          ///< rows skipped (after `after`): O(offset) for SQLite
+  /// Only ids above this one: the page after the one that ended at `after`,
+  /// found through the primary key (or the label index) however deep.
+  ModelId after = 0;
   std::uint64_t limit = 50;          ///< rows returned at most; must be in 1..max_page_size
   static constexpr std::uint64_t max_page_size = 1000;
 };
@@ -131,6 +134,14 @@ struct IndexRow {
   std::optional<std::string_view> shapedna_blob;  ///< encode_shapedna
 };
 
+/// One entry of the change log: model `id` was stored or rewritten ('put'),
+/// or deleted.
+struct Change {
+  std::int64_t seq = 0;
+  ModelId id = 0;
+  bool removed = false;
+};
+
 /// The extraction options of a collection's topo descriptors: a query must be
 /// described with them to be matched at all (ranking compares only
 /// descriptors of equal bands).
@@ -156,7 +167,7 @@ public:
   /// Schema version written to PRAGMA user_version by this build. Opening an
   /// older database migrates it in one transaction; a newer one is refused
   /// (database_error) so that an old binary never damages a newer file.
-  static constexpr int schema_version = 3;
+  static constexpr int schema_version = 4;
 
   /// Opens (creating when allowed) the database at `path`, or an in-memory one
   /// for ":memory:" (private to this Store). Sets WAL, foreign keys and the
@@ -176,6 +187,21 @@ public:
   /// read back: non-finite numbers, curvature sizes differing from bands),
   /// database_error.
   Expected<PutResult> put(const NewModel& model);
+
+  /// The change log (schema.hpp, v4): entries after `seq`, oldest first, at
+  /// most `limit`. Errors: database_error.
+  Expected<std::vector<Change>> changes_since(std::int64_t seq, std::size_t limit = 100000);
+  /// The newest change's seq (0 for none).
+  Expected<std::int64_t> last_change();
+  /// SQLite's PRAGMA data_version: changes when another connection commits.
+  Expected<std::int64_t> data_version();
+  /// One model's IndexRow (what scan_index gives), as owned strings.
+  /// Errors: not_found, database_error.
+  Expected<void> index_row(ModelId id, const std::function<void(const IndexRow&)>& row);
+
+  /// put() of every model in one transaction: all stored or none (tools that
+  /// write many models at once; one commit instead of one each).
+  Expected<std::vector<PutResult>> put_all(std::span<const NewModel> models);
 
   /// Errors: not_found, corrupt_record (the stored mesh report fails validation).
   Expected<ModelRecord> get(ModelId id);

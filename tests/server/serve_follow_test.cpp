@@ -1,0 +1,82 @@
+// Two processes on one database file: what one ingests or deletes reaches the
+// other's rankings within --follow-ms (issue: a takedown must take effect
+// everywhere).
+#include "cli_run.hpp"
+#include "serve_support.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <thread>
+
+using namespace topomatch;
+using namespace topomatch::testing;
+using json = nlohmann::json;
+
+namespace {
+
+/// The ids `similar` ranks for a query model, or nullopt when it answers 404.
+std::optional<std::vector<int>> similar_ids(int port, int query) {
+  auto r = http_call(port, "GET", "/api/v1/models/" + std::to_string(query) + "/similar?k=50&method=paper");
+  if (r.status == 404) return std::nullopt;
+  REQUIRE(r.status == 200);
+  const json body = json::parse(r.body);
+  std::vector<int> ids;
+  for (const auto& hit : body.at("results")) ids.push_back(hit.at("id").get<int>());
+  return ids;
+}
+
+/// Polls `done` every 50 ms for up to `seconds`; true when it held.
+template <class F>
+bool within(double seconds, F done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return done();
+}
+
+bool contains(const std::vector<int>& ids, int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); }
+
+}  // namespace
+
+TEST_CASE("serve follows ingests and deletes made by other processes on its database", "[server][serve][follow]") {
+  TempDir dir;
+  write_file(dir / "token", "let-me-in\n");
+  const auto db = dir / "shared.db";
+  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
+  ServerProcess a(db, dir / "a.log", {"--admin-token-file", (dir / "token").string(), "--follow-ms", "200"});
+  ServerProcess b(db, dir / "b.log", {"--follow-ms", "200"});
+
+  std::vector<int> ids;
+  for (int pose = 0; pose < 3; ++pose) {
+    auto r = http_call(a.port(), "POST", "/api/v1/admin/models?name=c" + std::to_string(pose),
+                       generated_off(ShapeKind::creature, pose, 1200), {bearer});
+    REQUIRE(r.status == 201);
+    ids.push_back(json::parse(r.body)["id"].get<int>());
+  }
+  // Ingested through a: b ranks them within a second.
+  std::string last;
+  const bool followed = within(3.0, [&] {
+    auto seen = similar_ids(b.port(), ids[0]);
+    last = seen ? json(*seen).dump() : "404";
+    return seen && contains(*seen, ids[1]) && contains(*seen, ids[2]);
+  });
+  INFO("ids " << json(ids).dump() << ", b ranks " << last);
+  CHECK(followed);
+
+  // Removed by the command line while both serve: neither ranks it, nor
+  // answers similar for it.
+  auto removed = run_topomatch(dir, "remove --db '" + db.string() + "' " + std::to_string(ids[2]));
+  INFO(removed.err);
+  REQUIRE(removed.exit_code == 0);
+  for (const ServerProcess* server : {&a, &b}) {
+    CHECK(within(3.0, [&] {
+      auto seen = similar_ids(server->port(), ids[0]);
+      return seen && !contains(*seen, ids[2]) && !similar_ids(server->port(), ids[2]);
+    }));
+    CHECK(http_call(server->port(), "GET", "/api/v1/models/" + std::to_string(ids[2])).status == 404);
+  }
+  CHECK(b.log_text().find("followed") != std::string::npos);
+}

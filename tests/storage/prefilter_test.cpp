@@ -1,0 +1,232 @@
+#include "topomatch/storage/prefilter.hpp"
+
+#include "topomatch/descriptor/analyze.hpp"
+#include "topomatch/mesh/write_mesh.hpp"
+#include "topomatch/shapes/generate_shape.hpp"
+#include "topomatch/storage/index.hpp"
+
+#include "synthetic_collection.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <set>
+
+using namespace topomatch;
+using namespace topomatch::storage;
+using topomatch::testing::TempDir;
+
+namespace {
+
+/// Real descriptors of generated creatures (six species), extracted once.
+const std::vector<NewModel>& creature_bases() {
+  static const std::vector<NewModel> made = [] {
+    std::vector<NewModel> out;
+    for (int species = 0; species < 6; ++species) {
+      ShapeOptions o;
+      o.limbs = 4 + species % 3;
+      o.species = species;
+      o.target_vertices = 1500;
+      auto shape = generate_shape(o);
+      REQUIRE(shape);
+      const std::string bytes = mesh_bytes(shape->mesh, MeshFormat::off);
+      auto analysis = analyze(std::as_bytes(std::span(bytes.data(), bytes.size())), MeshFormat::off);
+      REQUIRE(analysis);
+      out.push_back(new_model("species" + std::to_string(species) + ".off", bytes, *analysis,
+                              "species" + std::to_string(species)));
+    }
+    return out;
+  }();
+  return made;
+}
+
+/// `classes` x `members` perturbed models written to a fresh database.
+void write_scale_collection(const std::filesystem::path& db, std::size_t classes, std::size_t members) {
+  auto store = Store::open(db);
+  REQUIRE(store);
+  std::vector<NewModel> batch;
+  for (std::size_t c = 0; c < classes; ++c)
+    for (std::size_t m = 0; m < members; ++m) batch.push_back(topomatch::testing::synthetic_scale_model(creature_bases()[c % 6], c, m));
+  REQUIRE(store->put_all(batch));
+}
+
+IndexOptions prefilter_options(std::size_t min_models = 0) {
+  IndexOptions o;
+  o.prefilter = PrefilterOptions{};
+  o.prefilter->min_models = min_models;
+  o.prefilter->candidates = 100;
+  return o;
+}
+
+std::vector<ModelId> hit_ids(const std::vector<SnapshotHit>& hits) {
+  std::vector<ModelId> out;
+  for (const auto& h : hits) out.push_back(h.id);
+  return out;
+}
+
+SearchOptions top_k(std::size_t k, bool exact) {
+  SearchOptions o;
+  o.rank.k = k;
+  o.exact = exact;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("prefilter vector: its distance is three times the spectral method's D", "[storage][prefilter]") {
+  const auto a = spectral_signature(*creature_bases()[0].spectral, creature_bases()[0].topo);
+  const auto b = spectral_signature(*creature_bases()[3].spectral, creature_bases()[3].topo);
+  const auto va = prefilter_vector(a), vb = prefilter_vector(b);
+  REQUIRE(va);
+  REQUIRE(vb);
+  CHECK(va->size() == prefilter_dimensions);
+  CHECK(prefilter_distance(va->data(), vb->data()) == Approx(3.0 * spectral_scores(a, b).distance).epsilon(1e-4));
+  CHECK(prefilter_distance(va->data(), va->data()) == 0.0f);
+  SpectralSignature short_one = a;
+  short_one.log_spectrum.resize(40);
+  CHECK_FALSE(prefilter_vector(short_one));
+}
+
+TEST_CASE("prefiltered search: recall@10 against the exhaustive ranking, and the same scores", "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "scale.db";
+  write_scale_collection(db, 150, 20);  // 3000 models
+  auto index = Index::open(db, prefilter_options());
+  REQUIRE(index);
+  REQUIRE(index->prefilter());
+  CHECK(index->prefilter_report().built);
+  CHECK(index->prefilter()->size() == 3000);
+  double overlap = 0.0;
+  const int queries = 60;
+  for (int q = 0; q < queries; ++q) {
+    const ModelId id = 1 + q * 47;
+    auto fast = index->search_similar(id, top_k(10, false));
+    auto exact = index->search_similar(id, top_k(10, true));
+    REQUIRE(fast);
+    REQUIRE(exact);
+    REQUIRE(fast->size() == 10);
+    const auto f = hit_ids(*fast), e = hit_ids(*exact);
+    const std::set<ModelId> want(e.begin(), e.end());
+    for (const ModelId x : f) overlap += want.count(x);
+    CHECK(std::find(f.begin(), f.end(), id) == f.end());  // itself left out
+    // Re-ranked exactly: a model found by both has the same score.
+    for (const auto& h : *fast)
+      for (const auto& g : *exact)
+        if (h.id == g.id) CHECK(h.score == g.score);
+  }
+  const double recall = overlap / (10.0 * queries);
+  INFO("recall@10 " << recall);
+  CHECK(recall >= 0.99);
+  CHECK(index->prefiltered(top_k(10, false)));
+  CHECK_FALSE(index->prefiltered(top_k(10, true)));
+  CHECK_FALSE(index->prefiltered(top_k(0, false)));
+}
+
+TEST_CASE("prefilter: ingest then search finds it, delete then search never returns it", "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "live.db";
+  write_scale_collection(db, 30, 10);
+  auto index = Index::open(db, prefilter_options());
+  REQUIRE(index);
+  // A member of a new class, and its twin: each other's nearest.
+  const NewModel twin_a = topomatch::testing::synthetic_scale_model(creature_bases()[1], 999, 1);
+  const NewModel twin_b = topomatch::testing::synthetic_scale_model(creature_bases()[1], 999, 2);
+  auto a = index->put(twin_a);
+  auto b = index->put(twin_b);
+  REQUIRE(a);
+  REQUIRE(b);
+  auto hits = index->search_similar(a->record.id, top_k(5, false));
+  REQUIRE(hits);
+  REQUIRE_FALSE(hits->empty());
+  CHECK(hits->front().id == b->record.id);
+  REQUIRE(index->remove(b->record.id));
+  for (const ModelId q : {a->record.id, ModelId{1}, ModelId{150}}) {
+    auto after = index->search_similar(q, top_k(50, false));
+    REQUIRE(after);
+    for (const auto& h : *after) CHECK(h.id != b->record.id);
+  }
+  CHECK(index->prefilter()->size() == 301);
+}
+
+TEST_CASE("prefilter file: reloaded, reconciled with the database, rebuilt when damaged", "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "kept.db";
+  write_scale_collection(db, 20, 10);
+  const auto file = prefilter_file_for(db);
+  {
+    auto index = Index::open(db, prefilter_options());
+    REQUIRE(index);
+    CHECK(index->prefilter_report().built);
+    CHECK(index->prefilter_report().why_built == "missing");
+  }
+  REQUIRE(std::filesystem::exists(file));
+  {
+    auto index = Index::open(db, prefilter_options());
+    REQUIRE(index);
+    INFO(index->prefilter_report().why_built);
+    CHECK(index->prefilter_report().loaded);
+    CHECK(index->prefilter_report().added == 0);
+    CHECK(index->prefilter_report().removed == 0);
+    CHECK(index->prefilter_report().replaced == 0);
+  }
+  // Changes made without the prefilter (a command-line ingest and remove) are
+  // picked up at the next open, as after a crash that lost the last save.
+  {
+    auto store = Store::open(db);
+    REQUIRE(store);
+    REQUIRE(store->put(topomatch::testing::synthetic_scale_model(creature_bases()[2], 500, 0)));
+    REQUIRE(store->remove(7));
+  }
+  {
+    auto index = Index::open(db, prefilter_options());
+    REQUIRE(index);
+    const auto& r = index->prefilter_report();
+    INFO(r.why_built);
+    CHECK(r.loaded);
+    CHECK(r.added == 1);
+    CHECK(r.removed == 1);
+    CHECK(index->prefilter()->size() == 200);
+    auto hits = index->search_similar(8, top_k(200, false));
+    REQUIRE(hits);
+    for (const auto& h : *hits) CHECK(h.id != 7);
+  }
+  // A damaged graph file is detected by its header and rebuilt, not trusted.
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(std::filesystem::file_size(file) / 2));
+    const char junk[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    f.write(junk, sizeof junk);
+  }
+  {
+    auto index = Index::open(db, prefilter_options());
+    REQUIRE(index);
+    CHECK(index->prefilter_report().built);
+    CHECK(index->prefilter_report().why_built.find("checksum") != std::string::npos);
+  }
+  // So is a truncated one, and a header of another format.
+  std::filesystem::resize_file(file, 100);
+  {
+    auto index = Index::open(db, prefilter_options());
+    REQUIRE(index);
+    CHECK(index->prefilter_report().built);
+  }
+  topomatch::testing::write_file(std::filesystem::path(file.string() + ".meta"), std::string(48, 'x'));
+  auto index = Index::open(db, prefilter_options());
+  REQUIRE(index);
+  CHECK(index->prefilter_report().why_built == "its header is of another format");
+}
+
+TEST_CASE("prefilter: small collections are ranked exhaustively", "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "small.db";
+  write_scale_collection(db, 5, 4);
+  auto index = Index::open(db, prefilter_options(4096));
+  REQUIRE(index);
+  CHECK_FALSE(index->prefiltered(top_k(10, false)));
+  auto hits = index->search_similar(1, top_k(10, false));
+  auto exact = index->search_similar(1, top_k(10, true));
+  REQUIRE(hits);
+  REQUIRE(exact);
+  CHECK(hit_ids(*hits) == hit_ids(*exact));
+}
