@@ -1,6 +1,7 @@
 #include "topomatch/storage/index.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <future>
 
 namespace topomatch::storage {
@@ -15,6 +16,7 @@ struct Index::State {
   std::vector<std::string> warnings;
   std::optional<Prefilter> prefilter;
   PrefilterReport prefilter_report;
+  double snapshot_seconds = 0.0;
   std::int64_t followed_seq = 0;     ///< change log entries up to this one are in the snapshot
   std::int64_t data_version = -1;    ///< the writer's PRAGMA data_version when last followed
 
@@ -83,7 +85,9 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
     preloading = std::async(std::launch::async, [&] { return Prefilter::preload(prefilter_file, *options.prefilter); });
   // The snapshot is loaded on a reader when there is one, so that it never
   // holds the writer's connection for the length of a large scan.
+  const auto loading = std::chrono::steady_clock::now();
   auto snapshot = Snapshot::load(readers.empty() ? *writer : readers.front());
+  const double snapshot_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loading).count();
   std::optional<Prefilter> preloaded;
   if (preloading.valid()) preloaded = preloading.get();
   if (!snapshot) return std::unexpected(snapshot.error());
@@ -93,13 +97,17 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
   auto state = std::make_unique<State>(std::move(*writer), std::move(readers), std::move(*snapshot));
   state->collection = *collection;
   state->followed_seq = *followed;
+  state->snapshot_seconds = snapshot_seconds;
   state->data_version = *data_version;
   if (preloaded) {
     if (auto ok = preloaded->reconcile(*state->snapshot.data(), &state->prefilter_report); !ok)
       return std::unexpected(ok.error());
     state->prefilter = std::move(*preloaded);
-    if (auto saved = state->prefilter->save(); !saved)
-      state->warnings.push_back(saved.error().message + " (the prefilter works, but is rebuilt at the next start)");
+    // A new graph is saved at once (building it again costs minutes at a
+    // million models); a reconciled one at shutdown, like every change.
+    if (state->prefilter_report.built)
+      if (auto saved = state->prefilter->save(); !saved)
+        state->warnings.push_back(saved.error().message + " (the prefilter works, but is rebuilt at the next start)");
   }
   for (const ModelId id : state->snapshot.data()->corrupt)
     state->warnings.push_back("model " + std::to_string(id) + " is left out of the index: its stored descriptor is corrupt");
@@ -134,6 +142,7 @@ std::size_t Index::size() const { return state_->snapshot.size(); }
 const Prefilter* Index::prefilter() const noexcept { return state_->prefilter ? &*state_->prefilter : nullptr; }
 Prefilter* Index::prefilter() noexcept { return state_->prefilter ? &*state_->prefilter : nullptr; }
 const PrefilterReport& Index::prefilter_report() const noexcept { return state_->prefilter_report; }
+double Index::snapshot_seconds() const noexcept { return state_->snapshot_seconds; }
 
 Expected<void> Index::save_prefilter() {
   if (!state_->prefilter) return {};

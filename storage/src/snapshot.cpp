@@ -258,19 +258,43 @@ Snapshot& Snapshot::operator=(Snapshot&& other) noexcept {
 }
 
 Expected<Snapshot> Snapshot::load(Store& store) {
-  std::vector<SnapshotEntry> entries;
+  // Rows come in id order: fill one segment's worth of entries at a time and
+  // build its segment, so the whole collection never exists twice.
+  std::vector<std::shared_ptr<const SnapshotSegment>> segments;
+  std::vector<SnapshotEntry> pending;
+  pending.reserve(snapshot_segment_models);
   std::vector<ModelId> corrupt;
+  bool ordered = true;
+  ModelId last = 0;
   auto rows = store.scan_index([&](const IndexRow& r) {
-    if (auto e = snapshot_entry_of(r)) entries.push_back(std::move(*e));
-    else corrupt.push_back(r.id);
+    auto e = snapshot_entry_of(r);
+    if (!e) {
+      corrupt.push_back(r.id);
+      return;
+    }
+    ordered = ordered && e->id > last;
+    last = e->id;
+    pending.push_back(std::move(*e));
+    if (pending.size() == snapshot_segment_models) {
+      segments.push_back(segment_of(pending, 0, pending.size()));
+      pending.clear();
+    }
   });
   if (!rows) return std::unexpected(rows.error());
-  // scan_index reads in id order; sort anyway, the segments depend on it.
-  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
-  std::vector<std::shared_ptr<const SnapshotSegment>> segments;
-  append_segments(entries, segments);
+  if (!pending.empty()) segments.push_back(segment_of(pending, 0, pending.size()));
   Snapshot s;
   s.data_ = data_of(std::move(segments), std::move(corrupt));
+  if (!ordered) {  // scan_index promises id order; never rank on a broken promise
+    std::vector<SnapshotEntry> all;
+    for (const auto& seg : s.data_->segments) {
+      auto part = entries_of(*seg);
+      std::move(part.begin(), part.end(), std::back_inserter(all));
+    }
+    Snapshot sorted;
+    sorted.insert(std::move(all));
+    sorted.data_ = data_of(sorted.data_->segments, s.data_->corrupt);
+    return sorted;
+  }
   return s;
 }
 

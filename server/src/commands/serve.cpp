@@ -67,8 +67,9 @@ int run_serve(ServeArgs args) {
       spdlog::info("prefilter: loaded {} models in {:.1f} s (reconciled: {} added, {} removed, {} replaced)",
                    prefilter->size(), r.seconds, r.added, r.removed, r.replaced);
   }
-  spdlog::info("opened {} in {:.1f} s", args.db.string(),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count());
+  spdlog::info("opened {} in {:.1f} s (snapshot {:.1f} s)", args.db.string(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count(),
+               index->snapshot_seconds());
   // Queries and uploads are described as the stored models were (after
   // `reindex --bands 30`, a default query would match nothing).
   if (index->collection()) options.analyze.descriptor = index->collection()->options;

@@ -109,6 +109,9 @@ public:
   const Prefilter* prefilter() const noexcept;
   Prefilter* prefilter() noexcept;
   const PrefilterReport& prefilter_report() const noexcept;
+  /// Wall seconds open() spent loading the snapshot (the prefilter's file
+  /// loads beside it: prefilter_report().seconds).
+  double snapshot_seconds() const noexcept;
   /// Prefilter::save (nothing to do without one). The destructor saves too,
   /// ignoring errors; a prefilter file that missed changes is reconciled at
   /// the next open.
