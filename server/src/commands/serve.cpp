@@ -34,6 +34,48 @@ Expected<std::string> token_from_file(const std::filesystem::path& path) {
   return token;
 }
 
+
+/// A thread that applies other processes' changes to `index` every `period`
+/// (Index::follow) until stopped; none for a period of 0. Errors are logged
+/// at most once a minute.
+std::jthread follow_database(storage::Index& index, std::chrono::milliseconds period) {
+  if (period.count() <= 0) return {};
+  return std::jthread([&index, period](std::stop_token stop) {
+    std::mutex m;
+    std::condition_variable_any cv;
+    auto last_warning = std::chrono::steady_clock::time_point{};
+    while (!stop.stop_requested()) {
+      {
+        std::unique_lock lock(m);
+        cv.wait_for(lock, stop, period, [] { return false; });
+      }
+      if (stop.stop_requested()) break;
+      auto applied = index.follow();
+      if (!applied) {
+        if (std::chrono::steady_clock::now() - last_warning > std::chrono::minutes(1)) {
+          spdlog::warn("following the database: {}", applied.error().message);
+          last_warning = std::chrono::steady_clock::now();
+        }
+      } else if (*applied > 0) {
+        spdlog::info("followed {} changes made by other processes ({} models)", *applied, index.size());
+      }
+    }
+  });
+}
+
+/// The start-up lines about what opening the index did.
+void log_opening(const storage::Index& index, const std::filesystem::path& db, double seconds) {
+  if (const auto* prefilter = index.prefilter()) {
+    const auto& r = index.prefilter_report();
+    if (r.built)
+      spdlog::info("prefilter: built for {} models in {:.1f} s ({})", prefilter->size(), r.seconds, r.why_built);
+    else
+      spdlog::info("prefilter: loaded {} models in {:.1f} s (reconciled: {} added, {} removed, {} replaced)",
+                   prefilter->size(), r.seconds, r.added, r.removed, r.replaced);
+  }
+  spdlog::info("opened {} in {:.1f} s (snapshot {:.1f} s)", db.string(), seconds, index.snapshot_seconds());
+}
+
 }  // namespace
 
 int run_serve(ServeArgs args) {
@@ -59,17 +101,7 @@ int run_serve(ServeArgs args) {
     spdlog::error("cannot open {}: {}", args.db.string(), index.error().message);
     return 1;
   }
-  if (const auto* prefilter = index->prefilter()) {
-    const auto& r = index->prefilter_report();
-    if (r.built)
-      spdlog::info("prefilter: built for {} models in {:.1f} s ({})", prefilter->size(), r.seconds, r.why_built);
-    else
-      spdlog::info("prefilter: loaded {} models in {:.1f} s (reconciled: {} added, {} removed, {} replaced)",
-                   prefilter->size(), r.seconds, r.added, r.removed, r.replaced);
-  }
-  spdlog::info("opened {} in {:.1f} s (snapshot {:.1f} s)", args.db.string(),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count(),
-               index->snapshot_seconds());
+  log_opening(*index, args.db, std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count());
   // Queries and uploads are described as the stored models were (after
   // `reindex --bands 30`, a default query would match nothing).
   if (index->collection()) options.analyze.descriptor = index->collection()->options;
@@ -77,30 +109,7 @@ int run_serve(ServeArgs args) {
 
   // Follow the database: another process (topomatch ingest/remove, a second
   // server) may change it; a takedown reaches this server within --follow-ms.
-  std::jthread follower;
-  if (args.follow.count() > 0) {
-    follower = std::jthread([&index, period = args.follow](std::stop_token stop) {
-      std::mutex m;
-      std::condition_variable_any cv;
-      auto last_warning = std::chrono::steady_clock::time_point{};
-      while (!stop.stop_requested()) {
-        {
-          std::unique_lock lock(m);
-          cv.wait_for(lock, stop, period, [] { return false; });
-        }
-        if (stop.stop_requested()) break;
-        auto applied = index->follow();
-        if (!applied) {
-          if (std::chrono::steady_clock::now() - last_warning > std::chrono::seconds(60)) {
-            spdlog::warn("following the database: {}", applied.error().message);
-            last_warning = std::chrono::steady_clock::now();
-          }
-        } else if (*applied > 0) {
-          spdlog::info("followed {} changes made by other processes ({} models)", *applied, index->size());
-        }
-      }
-    });
-  }
+  std::jthread follower = follow_database(*index, args.follow);
 
   api::Service service(*index, options);
   http::WorkerPool pool(config.workers, config.queue_capacity);
