@@ -4,7 +4,7 @@
 // JSON object.
 //
 //   bench_scale --db scale.db --models 1000000 [--shared ../shared/data]
-//               [--queries 200] [--candidates 256]
+//               [--queries 200] [--candidates 256] [--m 16 --ef-construction 100]
 //
 // The database gets the real models of --shared (TOSCA and FAUST, extracted
 // and stored as they are, labels kept) and generated creatures, then
@@ -102,7 +102,7 @@ std::vector<NewModel> base_models(const fs::path& shared) {
 
 int main(int argc, char** argv) {
   fs::path db = "scale.db", shared;
-  std::size_t models = 10000, queries = 200, candidates = 256;
+  std::size_t models = 10000, queries = 200, candidates = 256, m = 0, ef_construction = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--db") db = value;
@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
     else if (flag == "--shared") shared = value;
     else if (flag == "--queries") queries = std::stoull(value);
     else if (flag == "--candidates") candidates = std::stoull(value);
+    else if (flag == "--m") m = std::stoull(value);
+    else if (flag == "--ef-construction") ef_construction = std::stoull(value);
     else {
       std::cerr << "unknown option " << flag << "\n";
       return 2;
@@ -163,10 +165,15 @@ int main(int argc, char** argv) {
   IndexOptions options;
   options.prefilter = PrefilterOptions{};
   options.prefilter->candidates = candidates;
+  if (m) options.prefilter->m = m;
+  if (ef_construction) options.prefilter->ef_construction = ef_construction;
   {
     const auto start = Clock::now();
     auto first = Index::open(db, options);
-    if (!first) return 1;
+    if (!first) {
+      std::cerr << db.string() << ": " << first.error().message << "\n";
+      return 1;
+    }
     out["first_open_s"] = ms_since(start) / 1000.0;
     out["prefilter_built"] = first->prefilter_report().built;
     out["prefilter_build_s"] = first->prefilter_report().seconds;
@@ -174,7 +181,10 @@ int main(int argc, char** argv) {
   const double rss_before = rss_mb();
   const auto start = Clock::now();
   auto index = Index::open(db, options);
-  if (!index) return 1;
+  if (!index) {
+    std::cerr << db.string() << ": " << index.error().message << "\n";
+    return 1;
+  }
   out["startup_s"] = ms_since(start) / 1000.0;
   out["rss_mb"] = rss_mb();
   out["rss_before_open_mb"] = rss_before;
@@ -211,7 +221,10 @@ int main(int argc, char** argv) {
     t = Clock::now();
     auto e = index->search_similar(picked[q], exact);
     exact_ms.push_back(ms_since(t));
-    if (!f || !e) return 1;
+    if (!f || !e) {
+      std::cerr << "search " << picked[q] << ": " << (f ? e.error().message : f.error().message) << "\n";
+      return 1;
+    }
     std::set<ModelId> want;
     for (const auto& h : *e) want.insert(h.id);
     std::size_t hit = 0;

@@ -80,3 +80,53 @@ TEST_CASE("serve follows ingests and deletes made by other processes on its data
   }
   CHECK(b.log_text().find("followed") != std::string::npos);
 }
+
+TEST_CASE("serve: a SIGKILL during ingests leaves prefilter and database in step after restart",
+          "[server][serve][prefilter][crash]") {
+  TempDir dir;
+  write_file(dir / "token", "let-me-in\n");
+  const auto db = dir / "killed.db";
+  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
+  const std::vector<std::string> args = {"--admin-token-file", (dir / "token").string(), "--prefilter-min-models", "0"};
+  std::vector<std::string> meshes;
+  for (int pose = 0; pose < 10; ++pose) meshes.push_back(generated_off(ShapeKind::creature, pose, 1000, 3 + pose % 3));
+  {
+    ServerProcess first(db, dir / "first.log", args);
+    // Three stored and saved with the graph at a clean stop...
+    for (int i = 0; i < 3; ++i)
+      REQUIRE(http_call(first.port(), "POST", "/api/v1/admin/models?name=m" + std::to_string(i), meshes[i], {bearer}).status == 201);
+    CHECK(first.stop() == 0);
+  }
+  {
+    // ...then more, and a SIGKILL while one is being ingested: the graph
+    // file on disk knows none of these.
+    ServerProcess second(db, dir / "second.log", args);
+    for (int i = 3; i < 7; ++i)
+      REQUIRE(http_call(second.port(), "POST", "/api/v1/admin/models?name=m" + std::to_string(i), meshes[i], {bearer}).status == 201);
+    std::thread late([&] {
+      (void)http_call(second.port(), "POST", "/api/v1/admin/models?name=late", meshes[7], {bearer});
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    second.stop(SIGKILL);
+    late.join();
+  }
+  ServerProcess third(db, dir / "third.log", args);
+  // The file was stale (saved with three models) and was reconciled, not trusted.
+  CHECK(third.log_text().find("prefilter: loaded") != std::string::npos);
+  CHECK(third.log_text().find("reconciled: 0 added") == std::string::npos);
+  const json listed = json::parse(http_call(third.port(), "GET", "/api/v1/models?limit=100").body);
+  std::vector<int> stored;
+  for (const auto& m : listed["models"]) stored.push_back(m["id"].get<int>());
+  REQUIRE(stored.size() >= 7);
+  // Every stored model is a candidate of every other, and nothing else is.
+  for (const int id : stored) {
+    auto r = http_call(third.port(), "GET", "/api/v1/models/" + std::to_string(id) + "/similar?k=100");
+    REQUIRE(r.status == 200);
+    const json body = json::parse(r.body);
+    CHECK(body["prefiltered"] == true);
+    std::vector<int> ranked;
+    for (const auto& hit : body["results"]) ranked.push_back(hit["id"].get<int>());
+    CHECK(ranked.size() == stored.size() - 1);
+    for (const int other : ranked) CHECK(contains(stored, other));
+  }
+}

@@ -35,8 +35,8 @@ struct PrefilterOptions {
   std::size_t candidates = 256;
   /// Below this many models every search is exhaustive: exact, and about as fast.
   std::size_t min_models = 4096;
-  std::size_t m = 16;                 ///< HNSW links per node
-  std::size_t ef_construction = 100;  ///< HNSW build-time beam width
+  std::size_t m = 32;                 ///< HNSW links per node
+  std::size_t ef_construction = 200;  ///< HNSW build-time beam width
   unsigned threads = 0;               ///< building from scratch; 0 = hardware concurrency
 };
 
