@@ -10,8 +10,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <fstream>
 #include <set>
+#include <thread>
 
 using namespace topomatch;
 using namespace topomatch::storage;
@@ -229,4 +231,59 @@ TEST_CASE("prefilter: small collections are ranked exhaustively", "[storage][pre
   REQUIRE(hits);
   REQUIRE(exact);
   CHECK(hit_ids(*hits) == hit_ids(*exact));
+}
+
+TEST_CASE("prefilter recall on the shared sets' real models inside a synthetic 20,000", "[storage][prefilter][shared]") {
+  const auto shared = topomatch::testing::shared_data_or_skip("prefilter recall on TOSCA and FAUST");
+  if (!shared) return;
+  // The real models (stored as they are), extracted two at a time.
+  std::vector<std::filesystem::path> files;
+  for (const char* set : {"tosca_r5k", "faust_r5k"})
+    for (const auto& entry : std::filesystem::directory_iterator(*shared / set))
+      if (entry.path().extension() == ".off") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() > 100);
+  std::vector<std::optional<NewModel>> real(files.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < files.size();) {
+      const std::string bytes = topomatch::testing::read_file(files[i]);
+      auto a = analyze(std::as_bytes(std::span(bytes.data(), bytes.size())), MeshFormat::off);
+      if (a) real[i] = new_model(files[i].filename().string(), bytes, *a, files[i].parent_path().filename().string());
+    }
+  };
+  std::thread helper(work);
+  work();
+  helper.join();
+  TempDir dir;
+  const auto db = dir / "mixed.db";
+  std::vector<ModelId> real_ids;
+  {
+    auto store = Store::open(db);
+    REQUIRE(store);
+    std::vector<NewModel> batch;
+    for (auto& m : real)
+      if (m) batch.push_back(std::move(*m));
+    const std::size_t n_real = batch.size();
+    for (std::size_t i = 0; batch.size() < 20000; ++i)
+      batch.push_back(topomatch::testing::synthetic_scale_model(batch[i % n_real], i / 12, i % 12));
+    auto put = store->put_all(batch);
+    REQUIRE(put);
+    for (std::size_t i = 0; i < n_real; ++i) real_ids.push_back((*put)[i].id);
+  }
+  auto index = Index::open(db, prefilter_options(4096));
+  REQUIRE(index);
+  double overlap = 0.0;
+  for (const ModelId id : real_ids) {
+    auto fast = index->search_similar(id, top_k(10, false));
+    auto exact = index->search_similar(id, top_k(10, true));
+    REQUIRE(fast);
+    REQUIRE(exact);
+    const auto e = hit_ids(*exact);
+    const std::set<ModelId> want(e.begin(), e.end());
+    for (const auto& h : *fast) overlap += want.count(h.id);
+  }
+  const double recall = overlap / (10.0 * static_cast<double>(real_ids.size()));
+  INFO("recall@10 over " << real_ids.size() << " real queries: " << recall);
+  CHECK(recall >= 0.99);
 }
