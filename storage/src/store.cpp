@@ -38,6 +38,20 @@ std::string compressed(std::string_view bytes) {
   return out;
 }
 
+/// The IndexRow of the scan statements' current row (id, name, label and
+/// the four ranking blobs, in that order); views into the statement.
+IndexRow index_row_of(StatementUse& use) {
+  IndexRow r;
+  r.id = use.int64(0);
+  r.name = use.text(1);
+  if (!use.is_null(2)) r.label = use.text(2);
+  r.signature_blob = use.blob(3);
+  if (!use.is_null(4)) r.d2_blob = use.blob(4);
+  if (!use.is_null(5)) r.spectral_blob = use.blob(5);
+  if (!use.is_null(6)) r.shapedna_blob = use.blob(6);
+  return r;
+}
+
 /// nullopt for anything that is not one whole zstd frame of known size.
 std::optional<std::string> decompressed(std::string_view frame) {
   const unsigned long long size = ZSTD_getFrameContentSize(frame.data(), frame.size());
@@ -778,15 +792,7 @@ Expected<std::uint64_t> Store::scan_index(const std::function<void(const IndexRo
   std::uint64_t n = 0;
   int rc;
   while ((rc = use.step()) == SQLITE_ROW) {
-    IndexRow r;
-    r.id = use.int64(0);
-    r.name = use.text(1);
-    if (!use.is_null(2)) r.label = use.text(2);
-    r.signature_blob = use.blob(3);
-    if (!use.is_null(4)) r.d2_blob = use.blob(4);
-    if (!use.is_null(5)) r.spectral_blob = use.blob(5);
-    if (!use.is_null(6)) r.shapedna_blob = use.blob(6);
-    row(r);
+    row(index_row_of(use));
     ++n;
   }
   if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "scan index");
@@ -829,15 +835,7 @@ Expected<void> Store::index_row(ModelId id, const std::function<void(const Index
   const int rc = use.step();
   if (rc == SQLITE_DONE) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
   if (rc != SQLITE_ROW) return sqlite_error(impl_->db, "read index row");
-  IndexRow r;
-  r.id = use.int64(0);
-  r.name = use.text(1);
-  if (!use.is_null(2)) r.label = use.text(2);
-  r.signature_blob = use.blob(3);
-  if (!use.is_null(4)) r.d2_blob = use.blob(4);
-  if (!use.is_null(5)) r.spectral_blob = use.blob(5);
-  if (!use.is_null(6)) r.shapedna_blob = use.blob(6);
-  row(r);
+  row(index_row_of(use));
   return {};
 }
 
