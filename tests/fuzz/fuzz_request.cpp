@@ -3,12 +3,16 @@
 // raw and multipart bodies, the format hint, auth, and the JSON answers built
 // from client bytes (names, labels, filenames may be any bytes). The input is
 // "METHOD\nTARGET\n" then "Name: value\n" header lines, an empty line and the
-// body. Reads go to one service over an in-memory store holding one model;
+// body. The head is first rendered as the server receives it (CRLF lines; a
+// header line that starts with a space is a folded continuation) and checked
+// by api::framing_error, as the server does before Beast parses it: a refused
+// head must be a 400, and is not handled further. Reads go to one service over an in-memory store holding one model;
 // admin writes go to a fresh empty service each time, so that no input
 // changes what later inputs see. Checks: the status is the one the error
 // table gives the code, every JSON answer parses, and no answer is
 // internal_error (an exception that reached the catch-all, or a broken invariant).
 #include "topomatch/api/http_error.hpp"
+#include "topomatch/api/request_head.hpp"
 #include "topomatch/api/service.hpp"
 
 #include <nlohmann/json.hpp>
@@ -120,9 +124,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   api::Request request;
   request.method = std::string(next_line(rest));
   request.target = std::string(next_line(rest));
+  std::string head = request.method + " " + request.target + " HTTP/1.1\r\n";
   for (int fields = 0; !rest.empty() && fields < 32; ++fields) {
     const std::string_view line = next_line(rest);
     if (line.empty()) break;
+    head += std::string(line) + "\r\n";
     const auto colon = line.find(':');
     const std::string_view name = line.substr(0, colon);
     std::string_view value = colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
@@ -130,6 +136,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     request.headers.push_back({std::string(name), std::string(value)});
   }
   request.body = std::string(rest);
+  if (const auto refused = api::framing_error(head)) {
+    check(refused->code == ErrorCode::bad_parameter && !refused->message.empty());
+    check(api::error_response(*refused).status == 400);
+    return 0;
+  }
 
   const auto kind = api::classify(request.method, request.target);
   const bool writes = kind.endpoint == "admin_ingest" || kind.endpoint == "admin_remove";

@@ -3,6 +3,7 @@
 #include "http_server.hpp"
 
 #include "topomatch/api/http_error.hpp"
+#include "topomatch/api/request_head.hpp"
 #include "topomatch/base/ms_since.hpp"
 
 #include <boost/asio/dispatch.hpp>
@@ -15,11 +16,14 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace topomatch::http {
 
@@ -119,10 +123,47 @@ private:
     phase_ = Phase::reading;
     timed_out_ = false;
     start_ = Clock::now();
+    arm(config_.read_timeout);
+    read_head();
+  }
+
+  // Beast unfolds obsolete line folding and acts on some transfer codings
+  // it cannot decode (gzip alone: no body at all, so the body is read as the
+  // next request), so the raw head is checked before Beast parses it:
+  // the buffer is filled until it holds the whole head, or more than the
+  // header limit, which Beast then refuses with 431.
+  void read_head() {
+    const std::string_view bytes(static_cast<const char*>(buffer_.data().data()), buffer_.size());
+    if (const auto end = bytes.find("\r\n\r\n"); end != std::string_view::npos) {
+      if (auto error = api::framing_error(bytes.substr(0, end + 2))) {
+        // Named in the log line and counted per route like any other refusal.
+        const std::string_view line = bytes.substr(0, bytes.find("\r\n"));
+        const auto space = line.find(' ');
+        method_ = std::string(line.substr(0, std::min<std::size_t>(space, 32)));
+        if (space != std::string_view::npos) {
+          const std::string_view rest = line.substr(space + 1);
+          target_ = std::string(rest.substr(0, std::min<std::size_t>(rest.find(' '), 2048)));
+        }
+        endpoint_ = api::classify(method_, target_).endpoint;
+        disarm();
+        return send(api::error_response(*error), true);
+      }
+      return parse_head();
+    }
+    if (bytes.size() > config_.max_header_bytes) return parse_head();
+    const std::size_t room = std::max<std::size_t>(1024, config_.max_header_bytes + 4 - bytes.size());
+    socket_.async_read_some(buffer_.prepare(std::min<std::size_t>(room, 16 * 1024)),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                              if (ec) return self->fail_read(ec);
+                              self->buffer_.commit(n);
+                              self->read_head();
+                            });
+  }
+
+  void parse_head() {
     parser_.emplace();
     parser_->header_limit(config_.max_header_bytes);
     parser_->body_limit(context_.service.options().max_body_bytes);
-    arm(config_.read_timeout);
     bhttp::async_read_header(socket_, buffer_, *parser_,
                             [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
   }

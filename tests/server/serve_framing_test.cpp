@@ -1,0 +1,85 @@
+// Request smuggling, over real sockets: each framing that a proxy in front
+// and this server could read differently is sent on one connection with a
+// second, "smuggled" request behind it. The server must answer 400, close the
+// connection, and never answer (nor log) the smuggled request.
+#include "serve_support.hpp"
+
+#include <nlohmann/json.hpp>
+
+using namespace topomatch;
+using namespace topomatch::testing;
+using json = nlohmann::json;
+
+namespace {
+/// A request that, when answered, shows in the log as "DELETE /api/v1/admin/models/77 ".
+const std::string smuggled = "DELETE /api/v1/admin/models/77 HTTP/1.1\r\nHost: x\r\n\r\n";
+
+std::string chunked(const std::string& body) {
+  char size[32];
+  std::snprintf(size, sizeof size, "%zx", body.size());
+  return std::string(size) + "\r\n" + body + "\r\n0\r\n\r\n";
+}
+
+struct Attack {
+  const char* name;
+  std::string bytes;
+};
+
+std::vector<Attack> attacks() {
+  const std::string post = "POST /api/v1/search HTTP/1.1\r\nHost: x\r\n";
+  return {
+      // Beast took gzip alone as "no body": the body became the next request.
+      {"Transfer-Encoding: gzip", post + "Transfer-Encoding: gzip\r\n\r\n" + smuggled},
+      {"Transfer-Encoding: identity with Content-Length",
+       post + "Transfer-Encoding: identity\r\nContent-Length: 0\r\n\r\n" + smuggled},
+      {"Content-Length then Transfer-Encoding: identity",
+       post + "Content-Length: 0\r\nTransfer-Encoding: identity\r\n\r\n" + smuggled},
+      {"Transfer-Encoding: gzip, chunked", post + "Transfer-Encoding: gzip, chunked\r\n\r\n" + chunked("x") + smuggled},
+      {"Transfer-Encoding: chunked, identity", post + "Transfer-Encoding: chunked, identity\r\n\r\n" + smuggled},
+      {"two Transfer-Encoding fields", post + "Transfer-Encoding: gzip\r\nTransfer-Encoding: chunked\r\n\r\n" +
+                                           chunked("x") + smuggled},
+      {"Transfer-Encoding: chunked with Content-Length",
+       post + "Transfer-Encoding: chunked\r\nContent-Length: 5\r\n\r\n" + chunked("x") + smuggled},
+      {"obs-fold in Transfer-Encoding", post + "Transfer-Encoding:\r\n chunked\r\n\r\n" + chunked("x") + smuggled},
+      {"obs-fold in another header", post + "Content-Length: 0\r\nX-Note: a\r\n\tb\r\n\r\n" + smuggled},
+      {"space before the colon", post + "Transfer-Encoding : chunked\r\n\r\n" + chunked("x") + smuggled},
+      {"bare LF inside the head", post + "X-Note: a\nContent-Length: 0\r\n\r\n" + smuggled},
+      {"Transfer-Encoding in HTTP/1.0",
+       "POST /api/v1/search HTTP/1.0\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked("x") + smuggled},
+  };
+}
+}  // namespace
+
+TEST_CASE("serve: framings a proxy could read differently are refused and the connection closed",
+          "[server][serve][smuggling]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  const int port = server.port();
+  for (const Attack& attack : attacks()) {
+    INFO(attack.name);
+    Connection c(port, std::chrono::seconds(10));
+    REQUIRE(c.send_all(attack.bytes));
+    auto reply = c.read_reply();
+    CHECK(reply.status == 400);
+    CHECK(reply.headers["connection"] == "close");
+    const auto body = json::parse(reply.body, nullptr, false);
+    REQUIRE_FALSE(body.is_discarded());
+    CHECK(body["error"]["code"] == "bad_parameter");
+    // Nothing more: the smuggled DELETE is never answered.
+    CHECK(c.closed_by_peer());
+  }
+  // Sound framing on the same server still works, chunked included, and keeps the connection.
+  {
+    Connection c(port, std::chrono::seconds(30));
+    REQUIRE(c.send_all("GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\n\r\n"
+                       "POST /api/v1/describe HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n" +
+                       chunked(generated_off(ShapeKind::torus, 0, 600))));
+    CHECK(c.read_reply().status == 200);
+    const auto described = c.read_reply();
+    CHECK(described.status == 200);
+  }
+  CHECK(server.stop() == 0);
+  const std::string log = server.log_text();
+  CHECK(occurrences(log, "DELETE /api/v1/admin/models/77") == 0);
+  CHECK(occurrences(log, "POST /api/v1/search 400 ") == attacks().size());
+}
