@@ -63,6 +63,22 @@ void Metrics::record_dropped(std::string_view endpoint) {
   ++dropped_[std::string(endpoint)];
 }
 
+void Metrics::record_accept_failure(std::string_view reason) {
+  std::lock_guard lock(mutex_);
+  ++accept_failures_[std::string(reason)];
+}
+
+void Metrics::record_connection_limit_reached() {
+  std::lock_guard lock(mutex_);
+  ++limit_reached_;
+}
+
+void Metrics::set_connections(std::uint64_t open, std::uint64_t limit) {
+  std::lock_guard lock(mutex_);
+  connections_open_ = open;
+  connections_limit_ = limit;
+}
+
 std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const {
   std::lock_guard lock(mutex_);
   std::string out;
@@ -88,6 +104,18 @@ std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t 
   for (const auto& [endpoint, count] : dropped_) {
     out += "topomatch_http_answers_dropped_total{endpoint=\"" + endpoint + "\"} " + std::to_string(count) + "\n";
   }
+  append_header(out, "topomatch_accept_failures_total", "counter",
+                "Connections the listener could not accept, by errno (EMFILE: out of file descriptors).");
+  for (const auto& [reason, count] : accept_failures_) {
+    out += "topomatch_accept_failures_total{reason=\"" + reason + "\"} " + std::to_string(count) + "\n";
+  }
+  append_header(out, "topomatch_connection_limit_reached_total", "counter",
+                "Times accepting paused because --max-connections were open.");
+  out += "topomatch_connection_limit_reached_total " + std::to_string(limit_reached_) + "\n";
+  append_header(out, "topomatch_connections_open", "gauge", "Client connections open.");
+  out += "topomatch_connections_open " + std::to_string(connections_open_) + "\n";
+  append_header(out, "topomatch_connections_max", "gauge", "The connection limit (--max-connections).");
+  out += "topomatch_connections_max " + std::to_string(connections_limit_) + "\n";
   append_header(out, "topomatch_worker_queue_depth", "gauge", "Heavy requests queued or running on a worker.");
   out += "topomatch_worker_queue_depth " + std::to_string(queue_depth) + "\n";
   append_header(out, "topomatch_models_stored", "gauge", "Models in the index.");

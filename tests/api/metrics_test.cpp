@@ -54,3 +54,19 @@ TEST_CASE("Metrics may be recorded from many threads", "[api][metrics]") {
   for (auto& t : threads) t.join();
   CHECK(metrics.prometheus_text(0, 0).find("status=\"200\"} 8000\n") != std::string::npos);
 }
+
+TEST_CASE("prometheus_text shows accept failures, limit pauses and open connections", "[api][metrics]") {
+  Metrics metrics;
+  metrics.record_accept_failure("EMFILE");
+  metrics.record_accept_failure("EMFILE");
+  metrics.record_accept_failure("ENFILE");
+  metrics.record_connection_limit_reached();
+  metrics.set_connections(7, 32);
+  const std::string text = metrics.prometheus_text(0, 0);
+  CHECK(text.find("# TYPE topomatch_accept_failures_total counter\n") != std::string::npos);
+  CHECK(text.find("topomatch_accept_failures_total{reason=\"EMFILE\"} 2\n") != std::string::npos);
+  CHECK(text.find("topomatch_accept_failures_total{reason=\"ENFILE\"} 1\n") != std::string::npos);
+  CHECK(text.find("topomatch_connection_limit_reached_total 1\n") != std::string::npos);
+  CHECK(text.find("topomatch_connections_open 7\n") != std::string::npos);
+  CHECK(text.find("topomatch_connections_max 32\n") != std::string::npos);
+}

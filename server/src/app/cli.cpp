@@ -301,6 +301,10 @@ void add_serve(CLI::App& app) {
   cmd->add_option("--max-faces", service.analyze.read.max_faces, "largest uploaded mesh, faces")
       ->envname("TOPOMATCH_MAX_FACES")
       ->capture_default_str();
+  cmd->add_option("--max-connections", config.max_connections,
+                  "client connections open at once (0 = the descriptor limit less a quarter, at least 32)")
+      ->envname("TOPOMATCH_MAX_CONNECTIONS")
+      ->capture_default_str();
   cmd->add_option("--extract-threads", service.extraction.threads,
                   "threads inside one extraction (0 = one below 20k vertices, else up to 8)")
       ->envname("TOPOMATCH_EXTRACT_THREADS")

@@ -10,6 +10,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -83,6 +85,11 @@ int run_serve(ServeArgs args) {
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
   const http::ServeConfig& config = args.config;
   if (args.config.workers == 0) args.config.workers = std::max(1u, std::thread::hardware_concurrency());
+  if (args.config.max_connections == 0) {
+    rlimit limit{};
+    const bool known = ::getrlimit(RLIMIT_NOFILE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY;
+    args.config.max_connections = http::default_max_connections(known ? limit.rlim_cur : 1u << 20);
+  }
   api::ServiceOptions& options = args.service;
   if (!args.admin_token_file.empty()) {
     auto token = token_from_file(args.admin_token_file);
@@ -123,9 +130,10 @@ int run_serve(ServeArgs args) {
   if (!options.admin_token) {
     spdlog::warn("admin endpoints are disabled (no --admin-token-file): POST/DELETE /api/v1/admin/... answer 403");
   }
-  spdlog::info("listening on http://{}:{} ({} models from {}, {} io threads, {} workers, queue {})",
+  spdlog::info("listening on http://{}:{} ({} models from {}, {} io threads, {} workers, queue {}, at most {} "
+               "connections)",
                endpoint->address().to_string(), endpoint->port(), index->size(), args.db.string(), config.io_threads,
-               config.workers, config.queue_capacity);
+               config.workers, config.queue_capacity, server.max_connections());
 
   // Shutdown: stop accepting and close idle connections; run() returns when
   // the last request in flight is answered, or the watchdog ends it.

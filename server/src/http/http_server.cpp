@@ -34,8 +34,18 @@ using tcp = net::ip::tcp;
 
 class Session : public std::enable_shared_from_this<Session> {
 public:
-  Session(tcp::socket socket, const SessionContext& context)
-      : socket_(std::move(socket)), timer_(socket_.get_executor()), context_(context), config_(context.config) {}
+  /// `slots` has counted this connection already; the session releases it when destroyed.
+  Session(tcp::socket socket, const SessionContext& context, std::shared_ptr<ConnectionSlots> slots)
+      : socket_(std::move(socket)), timer_(socket_.get_executor()), context_(context), config_(context.config),
+        slots_(std::move(slots)) {}
+  ~Session() {
+    // The socket closes first, so that the descriptor is free when the listener resumes.
+    beast::error_code ignored;
+    socket_.close(ignored);
+    slots_->release();
+  }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
   void run() {
     net::dispatch(socket_.get_executor(), [self = shared_from_this()] { self->wait_for_request(); });
@@ -349,6 +359,7 @@ private:
   net::steady_timer timer_;
   const SessionContext& context_;
   const ServeConfig& config_;
+  std::shared_ptr<ConnectionSlots> slots_;
   beast::flat_buffer buffer_;
   std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
   std::optional<bhttp::response<bhttp::empty_body>> continue_;
@@ -368,12 +379,72 @@ private:
   unsigned status_ = 0;
 };
 
-HttpServer::HttpServer(net::io_context& io, api::Service& service, WorkerPool& pool, const ServeConfig& config)
-    : io_(io), config_(config), context_{service, pool, config, stopping_}, acceptor_(net::make_strand(io)) {
-  service.set_queue_depth([&pool] { return static_cast<std::uint64_t>(pool.depth()); });
+ConnectionSlots::ConnectionSlots(std::size_t limit, api::Metrics& metrics) : limit_(limit), metrics_(metrics) {
+  metrics_.set_connections(0, limit_);
 }
 
-HttpServer::~HttpServer() = default;
+void ConnectionSlots::take() {
+  std::lock_guard lock(mutex_);
+  ++open_;
+  metrics_.set_connections(open_, limit_);
+}
+
+void ConnectionSlots::release() {
+  std::lock_guard lock(mutex_);
+  --open_;
+  metrics_.set_connections(open_, limit_);
+  if (on_release_) on_release_();
+}
+
+std::size_t ConnectionSlots::open() const {
+  std::lock_guard lock(mutex_);
+  return open_;
+}
+
+void ConnectionSlots::on_release(std::function<void()> callback) {
+  std::lock_guard lock(mutex_);
+  on_release_ = std::move(callback);
+}
+
+namespace {
+/// Accept failures that say the process or the system is out of something:
+/// retrying at once fails the same way, as fast as the loop can go.
+bool out_of_resources(const beast::error_code& ec) {
+  if (ec.category() != beast::system_category()) return false;
+  return ec.value() == EMFILE || ec.value() == ENFILE || ec.value() == ENOBUFS || ec.value() == ENOMEM;
+}
+
+std::string reason_of(const beast::error_code& ec) {
+  if (ec.category() == beast::system_category()) {
+    if (const char* name = ::strerrorname_np(ec.value())) return name;
+  }
+  return "other";
+}
+
+bool due(const std::optional<std::chrono::steady_clock::time_point>& last, std::chrono::milliseconds interval) {
+  return !last || std::chrono::steady_clock::now() - *last >= interval;
+}
+}  // namespace
+
+HttpServer::HttpServer(net::io_context& io, api::Service& service, WorkerPool& pool, const ServeConfig& config)
+    : io_(io),
+      config_(config),
+      context_{service, pool, config, stopping_},
+      acceptor_(net::make_strand(io)),
+      accept_timer_(acceptor_.get_executor()),
+      slots_(std::make_shared<ConnectionSlots>(std::max<std::size_t>(1, config.max_connections), service.metrics())) {
+  service.set_queue_depth([&pool] { return static_cast<std::uint64_t>(pool.depth()); });
+  // A closed connection frees a slot: resume accepting if the limit had paused it.
+  slots_->on_release([this] {
+    net::post(acceptor_.get_executor(), [this] {
+      if (!accept_paused_ || stopping_ || !acceptor_.is_open()) return;
+      accept_paused_ = false;
+      accept();
+    });
+  });
+}
+
+HttpServer::~HttpServer() { slots_->on_release(nullptr); }
 
 Expected<tcp::endpoint> HttpServer::listen() {
   beast::error_code ec;
@@ -389,21 +460,68 @@ Expected<tcp::endpoint> HttpServer::listen() {
                       "cannot listen on " + config_.host + ":" + std::to_string(config_.port) + ": " + ec.message());
   }
   auto bound = acceptor_.local_endpoint(ec);
-  accept();
+  net::dispatch(acceptor_.get_executor(), [this] { accept(); });
   return bound;
 }
 
 void HttpServer::accept() {
   acceptor_.async_accept(net::make_strand(io_), [this](beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
-    if (!ec) {
-      auto session = std::make_shared<Session>(std::move(socket), context_);
-      track(session);
-      session->run();
-    } else {
-      spdlog::warn("accept failed: {}", ec.message());
+    if (ec) return on_accept_error(ec);
+    if (unlogged_failures_ > 0 && due(failure_logged_, config_.accept_log_interval)) {
+      spdlog::warn("accepting again, after {} failed accept(s) since the last such line", unlogged_failures_);
+      unlogged_failures_ = 0;
+      failure_logged_ = std::chrono::steady_clock::now();
     }
-    if (!stopping_) accept();
+    backoff_ = std::chrono::milliseconds{0};
+    slots_->take();
+    auto session = std::make_shared<Session>(std::move(socket), context_, slots_);
+    track(session);
+    session->run();
+    accept_next();
+  });
+}
+
+// At the limit, no accept is pending: new connections wait in the kernel's
+// backlog, costing nothing here, until a session ends and frees its slot.
+void HttpServer::accept_next() {
+  if (stopping_) return;
+  if (slots_->open() < slots_->limit()) return accept();
+  accept_paused_ = true;
+  context_.service.metrics().record_connection_limit_reached();
+  ++unlogged_pauses_;
+  if (due(pause_logged_, config_.accept_log_interval)) {
+    spdlog::warn("connection limit of {} reached {} time(s) since the last such line: not accepting until a "
+                 "connection closes (--max-connections)",
+                 slots_->limit(), unlogged_pauses_);
+    unlogged_pauses_ = 0;
+    pause_logged_ = std::chrono::steady_clock::now();
+  }
+}
+
+// Failing accepts are retried after a pause, never at once, and logged at
+// most once per interval with their count: out of descriptors, the listening
+// socket stays readable, and an immediate retry would spin a core and write
+// a line per attempt.
+void HttpServer::on_accept_error(const beast::error_code& ec) {
+  context_.service.metrics().record_accept_failure(reason_of(ec));
+  if (out_of_resources(ec)) {
+    backoff_ = std::clamp(backoff_ * 2, config_.accept_backoff_min, config_.accept_backoff_max);
+  } else {
+    backoff_ = config_.accept_backoff_min;
+  }
+  ++unlogged_failures_;
+  if (due(failure_logged_, config_.accept_log_interval)) {
+    spdlog::warn("accept failed: {} ({}); {} failure(s) since the last such line; retrying in {} ms, and backing "
+                 "off while it fails",
+                 ec.message(), reason_of(ec), unlogged_failures_, backoff_.count());
+    unlogged_failures_ = 0;
+    failure_logged_ = std::chrono::steady_clock::now();
+  }
+  accept_timer_.expires_after(backoff_);
+  accept_timer_.async_wait([this](beast::error_code wait_ec) {
+    if (wait_ec || stopping_ || !acceptor_.is_open()) return;
+    accept();
   });
 }
 
@@ -424,6 +542,7 @@ void HttpServer::stop() {
   net::post(acceptor_.get_executor(), [this] {
     beast::error_code ignored;
     acceptor_.close(ignored);
+    accept_timer_.cancel();
   });
   std::lock_guard lock(sessions_mutex_);
   for (auto& weak : sessions_) {

@@ -12,15 +12,43 @@
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace topomatch::http {
 
 class Session;
+
+/// The count of open connections, shared by the listener and its sessions.
+/// Held by shared_ptr: a session may be destroyed after the server (an
+/// io_context stopped with its handlers still pending destroys them last).
+class ConnectionSlots {
+public:
+  ConnectionSlots(std::size_t limit, api::Metrics& metrics);
+  /// One more connection open.
+  void take();
+  /// One connection closed; calls the release callback, if any, under the lock.
+  void release();
+  std::size_t open() const;
+  std::size_t limit() const noexcept { return limit_; }
+  /// Called after each release (the listener resumes accepting); empty: nothing.
+  void on_release(std::function<void()> callback);
+
+private:
+  mutable std::mutex mutex_;
+  std::size_t open_ = 0;
+  const std::size_t limit_;
+  api::Metrics& metrics_;  ///< the Service's, which outlives the io_context
+  std::function<void()> on_release_;
+};
 
 /// What every session of one server shares. Everything must outlive the sessions.
 struct SessionContext {
@@ -45,9 +73,14 @@ public:
 
   /// Open connections (for the shutdown wait).
   std::size_t open_sessions();
+  /// The connection limit in force (config's, or the derived default).
+  std::size_t max_connections() const noexcept { return slots_->limit(); }
 
 private:
+  // All of these run on the acceptor's strand.
   void accept();
+  void accept_next();
+  void on_accept_error(const boost::system::error_code& ec);
   void track(const std::shared_ptr<Session>& session);
 
   boost::asio::io_context& io_;
@@ -55,6 +88,13 @@ private:
   std::atomic<bool> stopping_{false};
   SessionContext context_;
   boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer accept_timer_;
+  std::shared_ptr<ConnectionSlots> slots_;
+  bool accept_paused_ = false;  ///< at the connection limit: no accept pending
+  std::chrono::milliseconds backoff_{0};
+  /// Accept failures and limit pauses not yet logged, and when each was last logged.
+  std::uint64_t unlogged_failures_ = 0, unlogged_pauses_ = 0;
+  std::optional<std::chrono::steady_clock::time_point> failure_logged_, pause_logged_;
   std::mutex sessions_mutex_;
   std::vector<std::weak_ptr<Session>> sessions_;
 };

@@ -17,6 +17,20 @@ struct ServeConfig {
   std::size_t queue_capacity = 64;      ///< --queue, TOPOMATCH_QUEUE: heavy requests waiting; more get 503
   std::uint32_t max_header_bytes = 16 * 1024;  ///< request line plus headers; more is 431 (no big cookies here)
   std::size_t max_header_count = 64;           ///< header fields per request; more is 431
+  /// --max-connections, TOPOMATCH_MAX_CONNECTIONS: client connections open at
+  /// once; at the limit the listener stops accepting (new clients wait in the
+  /// kernel's backlog) until one closes. 0 = derived from the descriptor limit
+  /// (default_max_connections), so that sockets never use up the descriptors
+  /// SQLite and the server itself need.
+  std::size_t max_connections = 0;
+  /// After an accept failure for want of resources (EMFILE, ENFILE, ENOBUFS,
+  /// ENOMEM) the listener waits this long before the next attempt, doubling
+  /// up to accept_backoff_max while the failures go on; a failing accept is
+  /// never retried at once, which would spin a core.
+  std::chrono::milliseconds accept_backoff_min{10};
+  std::chrono::milliseconds accept_backoff_max{1000};
+  /// Accept failures are logged once per interval, with their count.
+  std::chrono::milliseconds accept_log_interval{10'000};
   /// Whole request (headers and body) from its first byte; a slower client gets 408.
   std::chrono::milliseconds read_timeout{30'000};
   /// Keep-alive connection waiting for its next request; then it is closed.
@@ -26,5 +40,10 @@ struct ServeConfig {
   /// After SIGINT/SIGTERM, how long requests in flight may take before exit.
   std::chrono::milliseconds shutdown_timeout{30'000};
 };
+
+/// The connection limit for a soft descriptor limit of `descriptor_limit`: the
+/// limit less a reserve of a quarter of it (at least 32) for the database
+/// files, the log, the listener and the event loop; at least 1.
+std::size_t default_max_connections(std::uint64_t descriptor_limit);
 
 }  // namespace topomatch::http

@@ -30,6 +30,12 @@ public:
   /// request was queued or running, or the write of the answer failed. Not
   /// counted in record_request, which counts answers sent.
   void record_dropped(std::string_view endpoint);
+  /// One failed accept(); `reason` names the errno (EMFILE, ENFILE, ...).
+  void record_accept_failure(std::string_view reason);
+  /// The connection limit was reached: accepting paused until a connection closes.
+  void record_connection_limit_reached();
+  /// The connections open now and the most allowed (gauges).
+  void set_connections(std::uint64_t open, std::uint64_t limit);
 
   /// The exposition text; `models_stored` and `queue_depth` become gauges.
   std::string prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const;
@@ -47,6 +53,10 @@ private:
   Histogram extraction_;
   std::uint64_t rejected_ = 0;
   std::map<std::string, std::uint64_t> dropped_;
+  std::map<std::string, std::uint64_t> accept_failures_;
+  std::uint64_t limit_reached_ = 0;
+  std::uint64_t connections_open_ = 0;
+  std::uint64_t connections_limit_ = 0;
 };
 
 }  // namespace topomatch::api

@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""The slow cases of the attack on `topomatch serve`, each a few seconds:
+
+  attacks.py TOPOMATCH CASE
+
+CASE is one of:
+  fd-exhaustion   descriptors used up (RLIMIT_NOFILE 64, a connection limit
+                  above it): the accept loop backs off instead of spinning, logs
+                  a line per interval, counts the failures, and recovers
+  connection-cap  the default limit derived from RLIMIT_NOFILE: no accept
+                  failure at all, one log line, and a waiting client is
+                  served once a connection closes
+
+Exit 0 on success, 1 with a message on failure, 77 when the case cannot run here.
+"""
+import http.client
+import os
+import re
+import resource
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+SKIP = 77
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+
+def fail(message):
+    print("FAIL: " + message, file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+    print("ok: " + message)
+
+
+class Server:
+    """`topomatch serve` on a free port, its log in a file."""
+
+    def __init__(self, binary, db, log, args=(), nofile=None):
+        self.log = log
+        limit = None if nofile is None else (lambda: resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile)))
+        with open(log, "wb") as out:
+            self.process = subprocess.Popen([binary, "serve", "--db", db, "--port", "0", *args], stdout=out,
+                                            stderr=subprocess.STDOUT, preexec_fn=limit)
+        deadline = time.time() + 30
+        while time.time() < deadline:
+            found = re.search(r"listening on http://127\.0\.0\.1:(\d+)", self.text())
+            if found:
+                self.port = int(found.group(1))
+                return
+            if self.process.poll() is not None:
+                fail("serve exited at start:\n" + self.text())
+            time.sleep(0.02)
+        self.process.kill()
+        fail("serve did not start:\n" + self.text())
+
+    def text(self):
+        with open(self.log, "rb") as f:
+            return f.read().decode("utf-8", "replace")
+
+    def cpu_seconds(self):
+        with open("/proc/%d/stat" % self.process.pid) as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime, stime
+
+    def request(self, method, target, body=None, headers=None, timeout=30):
+        connection = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
+        connection.request(method, target, body=body, headers=headers or {})
+        reply = connection.getresponse()
+        data = reply.read()
+        connection.close()
+        return reply.status, data
+
+    def metric(self, series):
+        _, text = self.request("GET", "/api/v1/metrics")
+        for line in text.decode().splitlines():
+            if line.startswith(series + " "):
+                return float(line.split()[-1])
+        return None
+
+    def stop(self):
+        self.process.terminate()
+        try:
+            self.process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+
+
+def idle_connections(port, count):
+    sockets = []
+    for _ in range(count):
+        s = socket.create_connection(("127.0.0.1", port), timeout=5)
+        sockets.append(s)
+    return sockets
+
+
+def case_fd_exhaustion(binary, scratch):
+    server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"),
+                    ["--max-connections", "1000"], nofile=64)
+    held = idle_connections(server.port, 100)
+    time.sleep(0.5)  # the listener meets EMFILE now
+    before = server.cpu_seconds()
+    time.sleep(3.0)
+    used = server.cpu_seconds() - before
+    lines = [l for l in server.text().splitlines() if "accept" in l]
+    print("server CPU over 3 s with descriptors used up: %.2f s; accept log lines: %d" % (used, len(lines)))
+    check(used < 0.3, "the accept loop does not spin (%.2f s of CPU in 3 s)" % used)
+    check(1 <= len(lines) <= 2, "accept failures logged once per interval, not per attempt (%d lines)" % len(lines))
+    check("EMFILE" in lines[0], "the line names the errno: " + lines[0])
+    for s in held:
+        s.close()
+    deadline = time.time() + 5
+    status = None
+    while time.time() < deadline and status != 200:
+        try:
+            status, _ = server.request("GET", "/api/v1/healthz", timeout=2)
+        except OSError:
+            time.sleep(0.05)
+    check(status == 200, "serving again once the descriptors are free")
+    failures = server.metric('topomatch_accept_failures_total{reason="EMFILE"}')
+    check(failures is not None and failures >= 1, "/metrics counts the EMFILE failures (%s)" % failures)
+    server.stop()
+
+
+def case_connection_cap(binary, scratch):
+    server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"), nofile=64)
+    found = re.search(r"at most (\d+) connections", server.text())
+    check(found is not None and int(found.group(1)) == 32, "the limit is derived from RLIMIT_NOFILE 64: 32")
+    held = idle_connections(server.port, 32)
+    time.sleep(0.3)
+    waiting = socket.create_connection(("127.0.0.1", server.port), timeout=5)
+    waiting.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    more = idle_connections(server.port, 48)
+    before = server.cpu_seconds()
+    time.sleep(2.0)
+    used = server.cpu_seconds() - before
+    check(used < 0.3, "at the limit the server is idle (%.2f s of CPU in 2 s)" % used)
+    waiting.settimeout(0.3)
+    try:
+        early = waiting.recv(100)
+    except socket.timeout:
+        early = None
+    check(early is None, "a client over the limit waits instead of being accepted")
+    held[0].close()
+    waiting.settimeout(5)
+    answer = waiting.recv(4096)
+    check(answer.startswith(b"HTTP/1.1 200"), "and is served once a connection closes")
+    for s in held[1:] + more:
+        s.close()
+    time.sleep(0.3)
+    text = server.text()
+    check("accept failed" not in text, "no accept ever failed")
+    pauses = [l for l in text.splitlines() if "connection limit of 32 reached" in l]
+    check(len(pauses) == 1, "the limit is logged once per interval (%d lines)" % len(pauses))
+    reached = server.metric("topomatch_connection_limit_reached_total")
+    check(reached is not None and reached >= 1, "/metrics counts the pauses (%s)" % reached)
+    check(server.metric("topomatch_connections_max") == 32, "/metrics shows the limit")
+    server.stop()
+
+
+CASES = {
+    "fd-exhaustion": case_fd_exhaustion,
+    "connection-cap": case_connection_cap,
+}
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3 or sys.argv[2] not in CASES:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    binary = sys.argv[1]
+    if len(sys.argv) > 3:
+        CASES[sys.argv[2]](binary, sys.argv[3])
+    else:
+        with tempfile.TemporaryDirectory(prefix="topomatch-attack-") as scratch:
+            CASES[sys.argv[2]](binary, scratch)
