@@ -278,7 +278,21 @@ private:
     if (!params) return std::unexpected(params.error());
     auto data = index_.snapshot();
     auto ref = data->find(*id);
-    if (!ref) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(*id));
+    if (!ref) {
+      // Stored but not rankable (its ranking row did not decode when the
+      // index loaded, or another process added it since the last follow):
+      // GET /models/{id} shows it, so it is not a 404.
+      auto record = index_.get(*id);
+      if (record) {
+        return make_error(ErrorCode::conflict,
+                          "model " + std::to_string(*id) +
+                              " is stored but not in the ranking index: its stored ranking data did not decode "
+                              "(see the server's start-up log; run `topomatch reindex` and restart the server), "
+                              "or another process has just added it");
+      }
+      if (record.error().code != ErrorCode::not_found) return std::unexpected(record.error());
+      return make_error(ErrorCode::not_found, "no model with id " + std::to_string(*id));
+    }
     auto hits = index_.search_similar(*id, params->search);
     if (!hits) return std::unexpected(hits.error());
     storage::QueryDescriptors query;

@@ -1,5 +1,7 @@
 #include "cli_run.hpp"
 #include "ingest_fixtures.hpp"
+#include "serve_support.hpp"
+#include "sqlite_inspect.hpp"
 #include "topomatch/storage/store.hpp"
 
 #include <catch2/catch.hpp>
@@ -76,4 +78,51 @@ TEST_CASE("after reindex --bands, search --db describes the query like the store
   CHECK(j["results"][0]["score"].get<double>() == Approx(1.0));
   for (std::size_t r = 1; r < 4; ++r) CHECK(j["results"][r - 1]["score"] >= j["results"][r]["score"]);
   CHECK(run.err.find("other options") == std::string::npos);
+}
+
+TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on such a model", "[server][reindex]") {
+  TempDir dir;
+  generated_meshes(dir / "meshes", 3);
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes")).exit_code == 0);
+  // A ranking signature overwritten (bit rot, a bad restore, a hand edit), and
+  // a topo descriptor too, whose read fails on every GET.
+  exec_sql(db, "UPDATE ranking SET signature = x'00' WHERE model_id = 2");
+  exec_sql(db, "UPDATE descriptors SET blob = x'00' WHERE model_id = 3 AND method = 'topo'");
+  {
+    ServerProcess server(db, dir / "serve.log");
+    const int port = server.port();
+    CHECK(server.log_text().find("model 2 is left out of the index") != std::string::npos);
+    CHECK(http_call(port, "GET", "/api/v1/models/2").status == 200);
+    // The model exists: similar must not say otherwise, and says what to do.
+    const auto similar = http_call(port, "GET", "/api/v1/models/2/similar");
+    CHECK(similar.status == 409);
+    const auto body = nlohmann::json::parse(similar.body);
+    CHECK(body["error"]["code"] == "conflict");
+    CHECK(body["error"]["message"].get<std::string>().find("reindex") != std::string::npos);
+    CHECK(http_call(port, "GET", "/api/v1/models/404/similar").status == 404);
+    // Its topo descriptor does not decode: a server-side failure.
+    CHECK(http_call(port, "GET", "/api/v1/models/3").status == 500);
+  }
+
+  auto run = run_topomatch(dir, "reindex --quiet --db " + quoted(db));
+  INFO(run.err);
+  CHECK(run.exit_code == 0);
+  std::vector<std::string> rebuilt;
+  for (const auto& line : ingest_lines(run.out, "rebuilt")) rebuilt.push_back(line[1]);
+  CHECK(rebuilt == std::vector<std::string>{"2", "3"});
+  {
+    auto store = st::Store::open(db);
+    REQUIRE(store);
+    for (st::ModelId id : {1, 2, 3}) {
+      INFO(id);
+      CHECK(store->validate(id));
+    }
+  }
+  ServerProcess server(db, dir / "serve2.log");
+  CHECK(server.log_text().find("left out of the index") == std::string::npos);
+  CHECK(http_call(server.port(), "GET", "/api/v1/models/3").status == 200);
+  const auto similar = http_call(server.port(), "GET", "/api/v1/models/2/similar");
+  REQUIRE(similar.status == 200);
+  CHECK(nlohmann::json::parse(similar.body)["results"].size() == 2);
 }
