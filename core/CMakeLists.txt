@@ -6,7 +6,7 @@
 #                       (CGAL, Eigen and Spectra, all PRIVATE)
 # docs/architecture.md says which headers are plain; tests/layering checks it.
 
-add_library(topomatch_base STATIC src/base/error.cpp src/base/read_file.cpp src/base/sha256.cpp src/base/write_file.cpp)
+add_library(topomatch_base STATIC src/base/cpu_budget.cpp src/base/error.cpp src/base/read_file.cpp src/base/sha256.cpp src/base/write_file.cpp)
 target_include_directories(topomatch_base PUBLIC include)
 target_link_libraries(topomatch_base PUBLIC Threads::Threads)
 

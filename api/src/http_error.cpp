@@ -11,7 +11,8 @@ unsigned http_status(ErrorCode code) noexcept {
     case ErrorCode::too_few_faces:
     case ErrorCode::zero_area:
     case ErrorCode::unrepairable_mesh:
-    case ErrorCode::descriptor_failed: return 422;
+    case ErrorCode::descriptor_failed:
+    case ErrorCode::budget_exceeded: return 422;
     case ErrorCode::mesh_too_large:
     case ErrorCode::input_too_large:
     case ErrorCode::body_too_large: return 413;

@@ -8,6 +8,7 @@
 #include "topomatch/api/multipart.hpp"
 #include "topomatch/api/query_string.hpp"
 #include "service_json.hpp"
+#include "topomatch/base/cpu_budget.hpp"
 #include "topomatch/base/ms_since.hpp"
 #include "topomatch/base/sha256.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
@@ -199,11 +200,30 @@ public:
   }
 
 private:
-  Expected<Analysis> analyzed(const Upload& upload, const AnalyzeOptions& options) {
+  /// The extraction of an upload. A query (search, describe: stored nowhere,
+  /// open to anyone) is held to the query limits and the CPU-time budget.
+  Expected<Analysis> analyzed(const Upload& upload, AnalyzeOptions options, bool query) {
+    Execution execution = options_.extraction;
+    std::optional<CpuBudget> budget;
+    if (query) {
+      options.read.max_vertices = std::min(options.read.max_vertices, options_.max_query_vertices);
+      options.read.max_faces = std::min(options.read.max_faces, options_.max_query_faces);
+      if (options_.query_cpu_budget.count() > 0) {
+        budget.emplace(options_.query_cpu_budget);
+        execution.budget = &*budget;
+      }
+    }
     auto start = Clock::now();
     auto analysis = analyze(std::as_bytes(std::span(upload.bytes.data(), upload.bytes.size())), upload.format, options,
-                            options_.extraction);
+                            execution);
     metrics_.record_extraction(ms_since(start) / 1000.0);
+    if (!analysis && query && analysis.error().code == ErrorCode::mesh_too_large) {
+      Error error = analysis.error();
+      error.message += " (the limit for meshes sent to search or describe: max_query_vertices " +
+                       std::to_string(options_.max_query_vertices) + ", max_query_faces " +
+                       std::to_string(options_.max_query_faces) + ")";
+      return std::unexpected(std::move(error));
+    }
     return analysis;
   }
 
@@ -255,7 +275,7 @@ private:
     if (!params) return std::unexpected(params.error());
     auto upload = upload_of(request, target);
     if (!upload) return std::unexpected(upload.error());
-    auto analysis = analyzed(*upload, analyze_options_for(params->search.method, options_.analyze));
+    auto analysis = analyzed(*upload, analyze_options_for(params->search.method, options_.analyze), true);
     if (!analysis) return std::unexpected(analysis.error());
     const storage::QueryDescriptors query = storage::query_descriptors(*analysis);
     auto hits = index_.search(query, params->search);
@@ -324,7 +344,7 @@ private:
     // ShapeDNA solves on the whole mesh: a baseline only ingest pays for.
     AnalyzeOptions options = options_.analyze;
     options.with_shapedna = false;
-    auto analysis = analyzed(*upload, options);
+    auto analysis = analyzed(*upload, options, true);
     if (!analysis) return std::unexpected(analysis.error());
     json body = analysis_json(*analysis);
     body["took_ms"] = ms_since(start);
@@ -390,7 +410,7 @@ private:
       return json_response(200, body);
     }
 
-    auto analysis = analyzed(*upload, options_.analyze);
+    auto analysis = analyzed(*upload, options_.analyze, false);
     if (!analysis) return std::unexpected(analysis.error());
     std::string name;
     if (auto given = target.param("name"); given && !given->empty()) {

@@ -431,3 +431,29 @@ TEST_CASE("classify tells the server which requests are heavy", "[api][service]"
   CHECK(classify("GET", "/nope").endpoint == "unmatched");
   CHECK(classify("GET", "bad target").endpoint == "unmatched");
 }
+
+TEST_CASE("search and describe uploads have their own vertex limit and CPU-time budget", "[api][service]") {
+  ServiceOptions options = Fixture::with_token();
+  options.max_query_vertices = 500;
+  Fixture small(options);
+  const std::string& big = mesh_off(ShapeKind::torus);  // 800 vertices
+  for (const char* target : {"/api/v1/search", "/api/v1/describe"}) {
+    INFO(target);
+    const auto refused = small.call("POST", target, big);
+    CHECK(refused.status == 413);
+    CHECK(error_code(refused) == "mesh_too_large");
+    CHECK(json::parse(refused.body)["error"]["message"].get<std::string>().find("max_query_vertices 500") !=
+          std::string::npos);
+  }
+  // Admin ingest keeps the general read limit.
+  CHECK(small.admin("POST", "/api/v1/admin/models?name=t", big).status == 201);
+
+  options = Fixture::with_token();
+  options.query_cpu_budget = std::chrono::milliseconds(1);
+  Fixture tight(options);
+  const auto costly = tight.call("POST", "/api/v1/search", big);
+  CHECK(costly.status == 422);
+  CHECK(error_code(costly) == "budget_exceeded");
+  CHECK(json::parse(costly.body)["error"]["message"].get<std::string>().find("1 ms") != std::string::npos);
+  CHECK(tight.admin("POST", "/api/v1/admin/models?name=t", big).status == 201);
+}

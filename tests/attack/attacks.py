@@ -10,10 +10,15 @@ CASE is one of:
   connection-cap  the default limit derived from RLIMIT_NOFILE: no accept
                   failure at all, one log line, and a waiting client is
                   served once a connection closes
+  big-upload      a 200k-vertex mesh sent to search costs a worker well under a
+                  second (413 naming the limit), as does one just under the
+                  query limit (answered, or 422 once the CPU budget is gone)
 
 Exit 0 on success, 1 with a message on failure, 77 when the case cannot run here.
 """
 import http.client
+import json
+import math
 import os
 import re
 import resource
@@ -100,6 +105,26 @@ def idle_connections(port, count):
     return sockets
 
 
+def torus_off(rings, segments):
+    """A closed torus with rings x segments vertices, as OFF text."""
+    lines = ["OFF", "%d %d 0" % (rings * segments, 2 * rings * segments)]
+    for i in range(rings):
+        u = 2 * math.pi * i / rings
+        for j in range(segments):
+            v = 2 * math.pi * j / segments
+            r = 1.0 + 0.35 * math.cos(v)
+            lines.append("%.6f %.6f %.6f" % (r * math.cos(u), r * math.sin(u), 0.35 * math.sin(v)))
+    for i in range(rings):
+        for j in range(segments):
+            a = i * segments + j
+            b = ((i + 1) % rings) * segments + j
+            c = ((i + 1) % rings) * segments + (j + 1) % segments
+            d = i * segments + (j + 1) % segments
+            lines.append("3 %d %d %d" % (a, b, c))
+            lines.append("3 %d %d %d" % (a, c, d))
+    return ("\n".join(lines) + "\n").encode()
+
+
 def case_fd_exhaustion(binary, scratch):
     server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"),
                     ["--max-connections", "1000"], nofile=64)
@@ -164,9 +189,38 @@ def case_connection_cap(binary, scratch):
     server.stop()
 
 
+def case_big_upload(binary, scratch):
+    server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"), ["--threads", "1"])
+    huge = torus_off(450, 450)  # 202,500 vertices
+    before = server.cpu_seconds()
+    start = time.time()
+    status, body = server.request("POST", "/api/v1/search", huge, {"Content-Type": "model/off"})
+    wall = time.time() - start
+    used = server.cpu_seconds() - before
+    error = json.loads(body)["error"]
+    print("200k-vertex search: %d in %.2f s wall, %.2f s server CPU" % (status, wall, used))
+    check(status == 413 and error["code"] == "mesh_too_large", "refused as too large: " + error["message"])
+    check("max_query_vertices" in error["message"], "the message names the limit")
+    check(used < 1.0, "at a cost under a second (%.2f s of CPU)" % used)
+
+    near = torus_off(240, 240)  # 57,600 vertices, under the default query limit
+    before = server.cpu_seconds()
+    start = time.time()
+    status, body = server.request("POST", "/api/v1/search", near, {"Content-Type": "model/off"})
+    wall = time.time() - start
+    used = server.cpu_seconds() - before
+    print("57.6k-vertex search: %d in %.2f s wall, %.2f s server CPU" % (status, wall, used))
+    check(status in (200, 422), "answered, or refused by the budget (%d)" % status)
+    if status == 422:
+        check(json.loads(body)["error"]["code"] == "budget_exceeded", "the refusal is budget_exceeded")
+    check(used < 1.5, "a worker is held about a second at most (%.2f s of CPU)" % used)
+    server.stop()
+
+
 CASES = {
     "fd-exhaustion": case_fd_exhaustion,
     "connection-cap": case_connection_cap,
+    "big-upload": case_big_upload,
 }
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ std::string_view to_string(ErrorCode code) noexcept {
     case ErrorCode::unrepairable_mesh: return "unrepairable_mesh";
     case ErrorCode::io_error: return "io_error";
     case ErrorCode::descriptor_failed: return "descriptor_failed";
+    case ErrorCode::budget_exceeded: return "budget_exceeded";
     case ErrorCode::not_found: return "not_found";
     case ErrorCode::conflict: return "conflict";
     case ErrorCode::corrupt_record: return "corrupt_record";

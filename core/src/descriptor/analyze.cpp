@@ -11,6 +11,7 @@
 #include "topomatch/mesh/read_mesh.hpp"
 
 #include "mesh_measure.hpp"
+#include "topomatch/base/cpu_budget.hpp"
 #include "topomatch/base/ms_since.hpp"
 
 #include <cstdint>
@@ -35,6 +36,10 @@ std::string variant_note(const AnalyzeOptions& options, std::uint64_t vertices_r
 Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point start, const AnalyzeOptions& options,
                                const Execution& execution) {
   if (!loaded) return std::unexpected(loaded.error());
+  const auto budget_left = [&](const char* stage) -> Expected<void> {
+    return execution.budget ? execution.budget->check(stage) : Expected<void>{};
+  };
+  if (auto ok = budget_left("reading"); !ok) return std::unexpected(ok.error());
   Analysis out;
   out.read_ms = ms_since(start);
   out.report = loaded->report;
@@ -65,6 +70,7 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
   out.topo = std::move(*topo);
   out.describe_ms = ms_since(describe_start);
   if (options.with_spectral) {
+    if (auto ok = budget_left("the topological points"); !ok) return std::unexpected(ok.error());
     const auto start_spectral = Clock::now();
     auto spectral = describe_spectral(loaded->mesh, out.topo, options.spectral);
     if (!spectral) return std::unexpected(spectral.error());
@@ -72,6 +78,7 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
     out.spectral_ms = ms_since(start_spectral);
   }
   if (options.with_shapedna) {
+    if (auto ok = budget_left("the spectral descriptor"); !ok) return std::unexpected(ok.error());
     const auto start_shapedna = Clock::now();
     auto shapedna = describe_shapedna(loaded->mesh);
     if (!shapedna) return std::unexpected(shapedna.error());
@@ -79,6 +86,7 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
     out.shapedna_ms = ms_since(start_shapedna);
   }
   if (options.with_d2) {
+    if (auto ok = budget_left("the descriptors before D2"); !ok) return std::unexpected(ok.error());
     const auto d2_start = Clock::now();
     auto d2 = describe_d2(loaded->mesh, options.d2);
     if (!d2) return std::unexpected(d2.error());

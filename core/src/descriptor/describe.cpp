@@ -13,6 +13,7 @@
 #include "topomatch/geodesic/mesh_graph.hpp"
 #include "topomatch/descriptor/topological_points.hpp"
 
+#include "topomatch/base/cpu_budget.hpp"
 #include "topomatch/base/ms_since.hpp"
 #include "topomatch/base/run_on_threads.hpp"
 
@@ -46,20 +47,26 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   out.mesh = report;
   out.options = options;
   auto stage = [&](const char* name, Clock::time_point t0) { out.timings.push_back({name, ms_since(t0)}); };
+  const auto budget_left = [&](const char* name) -> Expected<void> {
+    return execution.budget ? execution.budget->check(name) : Expected<void>{};
+  };
 
   auto t0 = Clock::now();
   const MeshGraph graph = mesh_graph(mesh);
   const DijkstraDistance solver(graph);
   stage("graph", t0);
+  if (auto ok = budget_left("graph"); !ok) return std::unexpected(ok.error());
 
   t0 = Clock::now();
   const std::vector<double> deficits = angle_deficits(graph);  // the sweep's apex placement reads them too
   const std::vector<double> curvature = normalized_curvature(deficits);
   stage("curvature", t0);
+  if (auto ok = budget_left("curvature"); !ok) return std::unexpected(ok.error());
 
   t0 = Clock::now();
   Diameter dia = diameter(graph, solver);
   stage("diameter", t0);
+  if (auto ok = budget_left("diameter"); !ok) return std::unexpected(ok.error());
   if (!(dia.length > 0.0) || dia.path.empty()) {
     return make_error(ErrorCode::descriptor_failed, "the mesh has no extent: every vertex is at distance 0");
   }
@@ -73,6 +80,7 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
                         topological_points(graph, dia.source_distances, dia.source, thresholds), deficits)
           : plain_lsd_points(graph, dia.source_distances);
   stage("sweep", t0);
+  if (auto ok = budget_left("sweep"); !ok) return std::unexpected(ok.error());
 
   // Per point: one distance field gives both G(t) and V(t).
   t0 = Clock::now();
@@ -91,6 +99,8 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
       std::vector<double> scratch(graph.vertex_count());
       std::vector<double> sum(graph.vertex_count(), 0.0);
       for (std::size_t i; (i = next.fetch_add(1)) < n_points;) {
+        // Points left undone once the budget is gone fail the call below.
+        if (execution.budget && execution.budget->exceeded()) break;
         const std::uint32_t v = critical[i].vertex;
         std::span<const double> d;
         if (v == dia.source) {
@@ -129,10 +139,12 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
     });
   }
   stage("points", t0);
+  if (auto ok = budget_left("points"); !ok) return std::unexpected(ok.error());
   if (exact) {
     t0 = Clock::now();
     range = exact_gsum_range(graph, solver, threads);
     stage("gsum_exact", t0);
+    if (auto ok = budget_left("gsum_exact"); !ok) return std::unexpected(ok.error());
   } else {
     // Max G lies at protrusion tips, i.e. at topological points; a point may
     // also beat the path search for the minimum.

@@ -72,12 +72,12 @@ void add_match_options(CLI::App& command, MatchOptions& options) {
 /// A duration flag in milliseconds, with its environment variable, whose
 /// default is what `value` holds.
 void add_milliseconds(CLI::App& command, const std::string& flag, std::chrono::milliseconds& value,
-                      const std::string& description, const std::string& env) {
+                      const std::string& description, const std::string& env, std::int64_t min = 1) {
   command
       .add_option_function<std::int64_t>(
           flag, [&value](const std::int64_t& ms) { value = std::chrono::milliseconds(ms); }, description)
       ->envname(env)
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{3'600'000}))
+      ->check(CLI::Range(min, std::int64_t{3'600'000}))
       ->default_str(std::to_string(value.count()));
 }
 
@@ -301,6 +301,17 @@ void add_serve(CLI::App& app) {
   cmd->add_option("--max-faces", service.analyze.read.max_faces, "largest uploaded mesh, faces")
       ->envname("TOPOMATCH_MAX_FACES")
       ->capture_default_str();
+  cmd->add_option("--max-query-vertices", service.max_query_vertices,
+                  "largest mesh sent to search or describe (never stored), vertices")
+      ->envname("TOPOMATCH_MAX_QUERY_VERTICES")
+      ->capture_default_str();
+  cmd->add_option("--max-query-faces", service.max_query_faces,
+                  "largest mesh sent to search or describe (never stored), faces")
+      ->envname("TOPOMATCH_MAX_QUERY_FACES")
+      ->capture_default_str();
+  add_milliseconds(*cmd, "--query-cpu-ms", service.query_cpu_budget,
+                   "CPU time one search or describe extraction may take; then 422 (0 = no limit)",
+                   "TOPOMATCH_QUERY_CPU_MS", 0);
   cmd->add_option("--max-connections", config.max_connections,
                   "client connections open at once (0 = the descriptor limit less a quarter, at least 32)")
       ->envname("TOPOMATCH_MAX_CONNECTIONS")

@@ -10,6 +10,7 @@
 #include "topomatch/base/execution.hpp"
 #include "topomatch/storage/index.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -26,6 +27,16 @@ struct ServiceOptions {
   AnalyzeOptions analyze;
   /// Threads inside one extraction (describe()'s execution).
   Execution extraction{1};
+  /// Limits of the uploads that are only searched or described, never
+  /// stored: the endpoints anyone may call. Below the general read limits
+  /// (which stay those of admin ingest) so that one request cannot hold a
+  /// worker for long: vertex and face counts (413 mesh_too_large) and the CPU
+  /// time of the extraction (422 budget_exceeded; 0 = no budget). The
+  /// defaults keep an extraction under about a second on a 2-core machine
+  /// (docs/operations.md).
+  std::uint64_t max_query_vertices = 60'000;
+  std::uint64_t max_query_faces = 120'000;
+  std::chrono::milliseconds query_cpu_budget{1000};
   /// The bearer token of the admin endpoints; nullopt or empty: admin disabled (403).
   std::optional<std::string> admin_token;
   std::uint64_t default_k = 10;   ///< results when the request has no k

@@ -24,6 +24,7 @@ enum class ErrorCode {
   io_error,                ///< a file could not be opened, read or written
   // Descriptor extraction (core).
   descriptor_failed,       ///< the mesh reads but no descriptor can be computed from it
+  budget_exceeded,         ///< the extraction used up the CPU-time budget it was given
   // Storage.
   not_found,               ///< no model (or route) with that id
   conflict,                ///< stored descriptors do not fit the request (an older build's, other options): reindex

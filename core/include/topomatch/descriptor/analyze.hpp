@@ -64,8 +64,8 @@ AnalyzeOptions analyze_options_for(Method method, AnalyzeOptions base);
 /// read_mesh + (variant: transform, decimation, remeshing) + describe + describe_spectral + describe_shapedna
 /// + describe_d2, as options ask. Errors: those of read_mesh, decimated and
 /// remeshed and the describe functions; bad_parameter for keep_fraction
-/// outside (0, 1].
-/// `execution` is describe()'s.
+/// outside (0, 1]. `execution` is describe()'s; its budget, if any, is
+/// checked after reading and between the descriptors too (budget_exceeded).
 Expected<Analysis> analyze(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
                            const AnalyzeOptions& options = {}, const Execution& execution = {});
 Expected<Analysis> analyze_file(const std::filesystem::path& path, const AnalyzeOptions& options = {},

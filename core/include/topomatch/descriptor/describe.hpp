@@ -14,7 +14,8 @@ namespace topomatch {
 /// has no usable geodesic structure (for example fewer than 4 vertices).
 /// `execution.threads` share out the per-point distance fields; 0 means one
 /// thread below 20k vertices (where a second costs more than it saves), else
-/// every core up to 8.
+/// every core up to 8. With `execution.budget`, budget_exceeded once it is
+/// used up (checked after each stage and between points).
 Expected<Descriptor> describe(const Mesh& mesh, const MeshReport& report, const DescriptorOptions& options = {},
                               const Execution& execution = {});
 

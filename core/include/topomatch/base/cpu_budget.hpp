@@ -1,0 +1,35 @@
+// A limit on the CPU time one computation may take, read from the CPU clock
+// of the thread that made the budget. Long computations check it between
+// steps and give up with budget_exceeded instead of holding a worker for as
+// long as the input makes them run.
+#pragma once
+
+#include "topomatch/base/error.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <string_view>
+
+namespace topomatch {
+
+class CpuBudget {
+public:
+  /// Starts counting now, on the calling thread's CPU clock. `limit` <= 0: no limit.
+  explicit CpuBudget(std::chrono::milliseconds limit);
+
+  /// CPU time the creating thread has used since construction. Callable from any thread.
+  std::chrono::nanoseconds used() const noexcept;
+  /// Whether used() is over the limit (never, without a limit).
+  bool exceeded() const noexcept;
+  std::chrono::milliseconds limit() const noexcept { return limit_; }
+
+  /// budget_exceeded naming `stage` and the limit, when exceeded(); else success.
+  Expected<void> check(std::string_view stage) const;
+
+private:
+  std::chrono::milliseconds limit_;
+  clockid_t clock_{};
+  std::chrono::nanoseconds start_{};
+};
+
+}  // namespace topomatch
