@@ -27,6 +27,7 @@ unsigned http_status(ErrorCode code) noexcept {
     case ErrorCode::timeout: return 408;
     case ErrorCode::busy:
     case ErrorCode::database_busy: return 503;
+    case ErrorCode::disk_full: return 507;  // RFC 4918 Insufficient Storage
     case ErrorCode::io_error:
     case ErrorCode::corrupt_record:
     case ErrorCode::database_error:

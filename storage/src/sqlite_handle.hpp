@@ -22,8 +22,9 @@ namespace topomatch::storage::detail {
 /// [SQLITE_BUSY]").
 inline std::unexpected<Error> sqlite_error_code(int rc, std::string_view context, std::string_view message) {
   const int primary = rc & 0xff;
-  const ErrorCode code =
-      primary == SQLITE_BUSY || primary == SQLITE_LOCKED ? ErrorCode::database_busy : ErrorCode::database_error;
+  const ErrorCode code = primary == SQLITE_BUSY || primary == SQLITE_LOCKED ? ErrorCode::database_busy
+                         : primary == SQLITE_FULL                           ? ErrorCode::disk_full
+                                                                            : ErrorCode::database_error;
   return make_error(code, std::string(context) + ": " + std::string(message) + " [" + sqlite3_errstr(rc) + ", code " +
                               std::to_string(rc) + "]");
 }

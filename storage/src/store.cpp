@@ -14,6 +14,10 @@
 #include "topomatch/storage/blob.hpp"
 #include "topomatch/storage/schema.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cassert>
 #include <mutex>
@@ -66,6 +70,18 @@ std::optional<std::string> decompressed(std::string_view frame) {
 
 std::optional<MeshFormat> format_from_column(std::string_view text) noexcept { return mesh_format_from_name(text); }
 
+/// Makes `path` a file of `bytes` allocated bytes, if it is not one already;
+/// best effort: without room, no (or a partial, removed) file.
+void ensure_reserve(const std::filesystem::path& path, std::uint64_t bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && static_cast<std::uint64_t>(st.st_blocks) * 512 >= bytes) return;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0600);
+  if (fd < 0) return;
+  const bool made = ::posix_fallocate(fd, 0, static_cast<off_t>(bytes)) == 0;
+  ::close(fd);
+  if (!made) ::unlink(path.c_str());
+}
+
 }  // namespace
 
 std::string_view descriptor_key(Method method) noexcept {
@@ -99,6 +115,7 @@ struct Store::Impl {
   std::filesystem::path path;
   StoreOptions options;
   std::mutex mutex;
+  std::filesystem::path reserve;  ///< the reserve file; empty: none (":memory:", read-only, reserve_bytes 0)
 
   Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
       count_all, count_label, delete_model, select_mesh, model_exists, select_descriptor, descriptor_infos,
@@ -407,6 +424,10 @@ Expected<Store> Store::open(const std::filesystem::path& path, const StoreOption
   }
   if (auto ok = impl->create_or_migrate(); !ok) return std::unexpected(ok.error());
   if (auto ok = impl->prepare_all(); !ok) return std::unexpected(ok.error());
+  if (!options.read_only && !memory && options.reserve_bytes > 0) {
+    impl->reserve = path.string() + "-reserve";
+    ensure_reserve(impl->reserve, options.reserve_bytes);
+  }
   return Store(std::move(impl));
 }
 
@@ -534,11 +555,24 @@ Expected<ModelPage> Store::list(const ModelQuery& query) {
 
 Expected<void> Store::remove(ModelId id) {
   std::lock_guard lock(impl_->mutex);
-  StatementUse use(impl_->delete_model);
-  use.bind(1, id);
-  if (use.step() != SQLITE_DONE) return sqlite_error(impl_->db, "delete model");
-  if (sqlite3_changes(impl_->db) == 0) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
-  return {};
+  Impl& s = *impl_;
+  const auto delete_once = [&]() -> Expected<void> {
+    StatementUse use(s.delete_model);
+    use.bind(1, id);
+    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "delete model");
+    if (sqlite3_changes(s.db) == 0) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
+    return {};
+  };
+  auto removed = delete_once();
+  // A full disk must not block the way out: an operator frees space by
+  // deleting. The reserve's blocks go back to the file system for the
+  // journal of this delete, and the delete runs again.
+  if (!removed && removed.error().code == ErrorCode::disk_full && !s.reserve.empty() &&
+      ::unlink(s.reserve.c_str()) == 0) {
+    removed = delete_once();
+  }
+  if (removed && !s.reserve.empty()) ensure_reserve(s.reserve, s.options.reserve_bytes);
+  return removed;
 }
 
 Expected<std::uint64_t> Store::count() {

@@ -13,6 +13,8 @@ CASE is one of:
   big-upload      a 200k-vertex mesh sent to search costs a worker well under a
                   second (413 naming the limit), as does one just under the
                   query limit (answered, or 422 once the CPU budget is gone)
+  full-disk       DELETE on a full disk succeeds (root only: a private mount
+                  namespace with a small tmpfs; skipped otherwise)
 
 Exit 0 on success, 1 with a message on failure, 77 when the case cannot run here.
 """
@@ -22,7 +24,9 @@ import math
 import os
 import re
 import resource
+import shutil
 import socket
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -217,10 +221,71 @@ def case_big_upload(binary, scratch):
     server.stop()
 
 
+def case_full_disk(binary, scratch):
+    if os.geteuid() != 0 or shutil.which("unshare") is None:
+        print("skipped: needs root and unshare for a private tmpfs mount")
+        sys.exit(SKIP)
+    if os.environ.get("TOPOMATCH_ATTACK_IN_NAMESPACE") != "1":
+        env = dict(os.environ, TOPOMATCH_ATTACK_IN_NAMESPACE="1")
+        result = subprocess.run(["unshare", "-m", "--propagation", "private", sys.executable, __file__, binary,
+                                 "full-disk", scratch], env=env)
+        sys.exit(result.returncode)
+    disk = os.path.join(scratch, "disk")
+    os.makedirs(disk, exist_ok=True)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=16m", "tmpfs", disk]).returncode != 0:
+        print("skipped: cannot mount a tmpfs here")
+        sys.exit(SKIP)
+    try:
+        db = os.path.join(disk, "m.db")
+        meshes = os.path.join(scratch, "meshes")
+        os.makedirs(meshes, exist_ok=True)
+        for i, (rings, segments) in enumerate([(30, 20), (34, 22), (38, 24)]):
+            with open(os.path.join(meshes, "t%d.off" % i), "wb") as f:
+                f.write(torus_off(rings, segments))
+        ingest = subprocess.run([binary, "ingest", "--quiet", "--db", db, meshes], capture_output=True)
+        check(ingest.returncode == 0, "three models ingested")
+        check(os.path.exists(db + "-reserve"), "the database has its reserve file")
+        token = os.path.join(scratch, "token")
+        with open(token, "w") as f:
+            f.write("tok")
+        server = Server(binary, db, os.path.join(scratch, "serve.log"), ["--admin-token-file", token])
+        filler = os.open(os.path.join(disk, "filler"), os.O_WRONLY | os.O_CREAT, 0o600)
+        for chunk in (1 << 20, 65536, 4096, 512):
+            try:
+                while True:
+                    os.write(filler, b"\0" * chunk)
+            except OSError:
+                pass
+        os.close(filler)
+        stat = os.statvfs(disk)
+        print("free on the disk: %d bytes" % (stat.f_bavail * stat.f_frsize))
+        auth = {"Authorization": "Bearer tok"}
+        status, body = server.request("POST", "/api/v1/admin/models?name=more", torus_off(44, 30), auth)
+        check(status == 507 and json.loads(body)["error"]["code"] == "disk_full",
+              "an ingest on the full disk is 507 disk_full (%d %s)" % (status, body[:120]))
+        status, body = server.request("DELETE", "/api/v1/admin/models/1", headers=auth)
+        check(status == 200, "DELETE works on the full disk (%d %s)" % (status, body[:200]))
+        check(server.request("GET", "/api/v1/models/1")[0] == 404, "the model is gone")
+        check(server.request("GET", "/api/v1/healthz")[0] == 200, "the server is healthy")
+        check(not os.path.exists(db + "-reserve"), "the reserve was given back for it")
+        os.remove(os.path.join(disk, "filler"))
+        status, _ = server.request("DELETE", "/api/v1/admin/models/2", headers=auth)
+        check(status == 200, "with room again, the next delete works")
+        check(os.path.exists(db + "-reserve"), "and makes the reserve again")
+        server.stop()
+        connection = sqlite3.connect(db)
+        check(connection.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "the database is intact")
+        check(connection.execute("SELECT COUNT(*) FROM models").fetchone()[0] == 1, "one model is left")
+        connection.close()
+    finally:
+        subprocess.run(["umount", "-l", disk])
+
+
 CASES = {
     "fd-exhaustion": case_fd_exhaustion,
     "connection-cap": case_connection_cap,
     "big-upload": case_big_upload,
+    "full-disk": case_full_disk,
 }
 
 if __name__ == "__main__":

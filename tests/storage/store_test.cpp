@@ -9,6 +9,8 @@
 #include <catch2/catch.hpp>
 #include <sqlite3.h>
 
+#include <sys/stat.h>
+
 #include <atomic>
 #include <chrono>
 #include <limits>
@@ -493,4 +495,35 @@ TEST_CASE("a database locked by another connection is database_busy, with SQLite
   REQUIRE(sqlite3_exec(other, "ROLLBACK", nullptr, nullptr, nullptr) == SQLITE_OK);
   sqlite3_close(other);
   CHECK(store.put(synthetic_model(31)));
+}
+
+TEST_CASE("a writable file database keeps an allocated reserve for deletes on a full disk", "[storage][store]") {
+  topomatch::testing::TempDir dir;
+  const auto db = dir / "models.db";
+  const std::filesystem::path reserve = db.string() + "-reserve";
+  StoreOptions options;
+  options.reserve_bytes = 1 << 20;
+  {
+    auto store = Store::open(db, options);
+    REQUIRE(store);
+    REQUIRE(std::filesystem::exists(reserve));
+    struct stat st {};
+    REQUIRE(::stat(reserve.c_str(), &st) == 0);
+    CHECK(static_cast<std::uint64_t>(st.st_blocks) * 512 >= options.reserve_bytes);  // allocated, not sparse
+    auto id = store->put(synthetic_model(1));
+    REQUIRE(id);
+    std::filesystem::remove(reserve);
+    // A delete with room makes the reserve again.
+    REQUIRE(store->remove(id->id));
+    CHECK(std::filesystem::exists(reserve));
+  }
+  std::filesystem::remove(reserve);
+  StoreOptions read_only = options;
+  read_only.read_only = true;
+  CHECK(Store::open(db, read_only));
+  CHECK_FALSE(std::filesystem::exists(reserve));
+  StoreOptions none = options;
+  none.reserve_bytes = 0;
+  CHECK(Store::open(db, none));
+  CHECK_FALSE(std::filesystem::exists(reserve));
 }

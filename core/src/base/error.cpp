@@ -22,6 +22,7 @@ std::string_view to_string(ErrorCode code) noexcept {
     case ErrorCode::corrupt_record: return "corrupt_record";
     case ErrorCode::database_error: return "database_error";
     case ErrorCode::database_busy: return "database_busy";
+    case ErrorCode::disk_full: return "disk_full";
     case ErrorCode::bad_parameter: return "bad_parameter";
     case ErrorCode::body_too_large: return "body_too_large";
     case ErrorCode::headers_too_large: return "headers_too_large";

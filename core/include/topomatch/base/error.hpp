@@ -31,6 +31,7 @@ enum class ErrorCode {
   corrupt_record,          ///< a stored blob or row failed validation
   database_error,          ///< SQLite reported an error
   database_busy,           ///< another connection held the database lock too long; retry later
+  disk_full,               ///< the disk holding the database has no room left for the write
   // Requests (api/server).
   bad_parameter,           ///< a query parameter or CLI option is malformed or out of range
   body_too_large,          ///< the request body is over the configured limit

@@ -11,7 +11,8 @@
 // they wait for each other up to StoreOptions::busy_timeout.
 //
 // Errors: every SQLite failure is ErrorCode::database_error (database_busy
-// when another connection held the lock past the busy timeout) with SQLite's
+// when another connection held the lock past the busy timeout, disk_full when
+// the disk had no room for a write) with SQLite's
 // message and result code; a stored blob that fails validation is
 // corrupt_record for that model.
 // Nothing here throws.
@@ -55,6 +56,12 @@ struct StoreOptions {
   bool read_only = false;       ///< open without write access (no migration: an old schema is an error)
   bool create = true;           ///< create the file when missing (ignored for ":memory:")
   std::chrono::milliseconds busy_timeout{10'000};  ///< how long to wait for another writer's lock
+  /// Bytes kept allocated in the file `<db>-reserve` next to a writable
+  /// database, so that a delete still has room for its journal when the disk
+  /// is full: remove() gives the reserve back to the file system and retries
+  /// when SQLite reports a full disk, and the reserve is made again by a
+  /// later open or remove once there is room. 0: no reserve.
+  std::uint64_t reserve_bytes = 8ull << 20;
 };
 
 /// One row of the model list: what GET /models and `topomatch models` show.
@@ -209,7 +216,9 @@ public:
   Expected<std::optional<ModelId>> find_by_sha256(std::string_view sha256_hex);
   /// Errors: bad_parameter (limit outside 1..max_page_size).
   Expected<ModelPage> list(const ModelQuery& query = {});
-  /// Deletes the model with its descriptors and mesh bytes. Errors: not_found.
+  /// Deletes the model with its descriptors and mesh bytes; on a full disk
+  /// too, using the reserve (StoreOptions::reserve_bytes). Errors: not_found,
+  /// disk_full (no reserve left and no room), database_error.
   Expected<void> remove(ModelId id);
   Expected<std::uint64_t> count();
 
