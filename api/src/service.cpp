@@ -34,11 +34,19 @@ Response json_response(unsigned status, const json& body) {
 }
 
 /// Refuses parameters the route does not know, so that a typo ("kk=5") is an
-/// error that names it rather than a silently ignored setting.
+/// error that names it rather than a silently ignored setting, and a parameter
+/// given twice ("k=2&k=3"), which two readers of the URL (a cache, a proxy's
+/// rule, this server) could take differently.
 Expected<void> only_params(const Target& target, std::initializer_list<std::string_view> known) {
-  for (const auto& [name, value] : target.query) {
+  for (std::size_t i = 0; i < target.query.size(); ++i) {
+    const std::string& name = target.query[i].first;
     if (std::find(known.begin(), known.end(), name) == known.end()) {
       return make_error(ErrorCode::bad_parameter, "unknown parameter '" + name + "'");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (target.query[j].first == name) {
+        return make_error(ErrorCode::bad_parameter, "parameter '" + name + "' is given more than once");
+      }
     }
   }
   return {};

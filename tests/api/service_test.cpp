@@ -432,6 +432,21 @@ TEST_CASE("classify tells the server which requests are heavy", "[api][service]"
   CHECK(classify("GET", "bad target").endpoint == "unmatched");
 }
 
+TEST_CASE("a parameter given twice is refused, naming it", "[api][service]") {
+  Fixture f;
+  const auto id = f.ingest(mesh_off(ShapeKind::torus), "torus", "ring");
+  for (const std::string& target : {"/api/v1/models/" + std::to_string(id) + "/similar?k=2&k=3",
+                                    std::string("/api/v1/models?limit=1&offset=0&limit=2"),
+                                    std::string("/api/v1/search?method=d2&method=paper")}) {
+    INFO(target);
+    const auto reply = f.call(target.find("search") != std::string::npos ? "POST" : "GET", target,
+                              mesh_off(ShapeKind::torus));
+    CHECK(reply.status == 400);
+    CHECK(error_code(reply) == "bad_parameter");
+    CHECK(json::parse(reply.body)["error"]["message"].get<std::string>().find("more than once") != std::string::npos);
+  }
+}
+
 TEST_CASE("search and describe uploads have their own vertex limit and CPU-time budget", "[api][service]") {
   ServiceOptions options = Fixture::with_token();
   options.max_query_vertices = 500;
