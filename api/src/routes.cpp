@@ -50,17 +50,20 @@ std::string allowed_methods(std::string_view path) {
     if (!path_matches(route.pattern, path, id)) continue;
     if (!allowed.empty()) allowed += ", ";
     allowed += route.method;
+    if (route.method == "GET") allowed += ", HEAD";
   }
   return allowed;
 }
 
 Expected<RouteMatch> match_route(std::string_view method, std::string_view path) {
   bool path_known = false;
+  // HEAD is GET without the body (RFC 9110 section 9.3.2): the server drops the body.
+  const std::string_view wanted = method == "HEAD" ? std::string_view("GET") : method;
   for (const auto& route : route_table) {
     std::optional<std::string> id;
     if (!path_matches(route.pattern, path, id)) continue;
     path_known = true;
-    if (route.method == method) return RouteMatch{&route, std::move(id)};
+    if (route.method == wanted) return RouteMatch{&route, std::move(id)};
   }
   if (path_known) {
     return make_error(ErrorCode::method_not_allowed,

@@ -39,7 +39,7 @@ TEST_CASE("match_route: 404 for unknown paths, 405 with the allowed methods", "[
   REQUIRE_FALSE(wrong);
   CHECK(wrong.error().code == ErrorCode::method_not_allowed);
   CHECK(allowed_methods("/api/v1/search") == "POST");
-  CHECK(allowed_methods("/api/v1/models") == "GET");
+  CHECK(allowed_methods("/api/v1/models") == "GET, HEAD");
   CHECK(allowed_methods("/nothing").empty());
 }
 

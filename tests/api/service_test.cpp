@@ -447,6 +447,20 @@ TEST_CASE("a parameter given twice is refused, naming it", "[api][service]") {
   }
 }
 
+TEST_CASE("HEAD is routed as GET; Allow lists it", "[api][service]") {
+  Fixture f;
+  const auto id = f.ingest(mesh_off(ShapeKind::torus), "torus", "ring");
+  const auto get = f.call("GET", "/api/v1/models/" + std::to_string(id));
+  const auto head = f.call("HEAD", "/api/v1/models/" + std::to_string(id));
+  CHECK(head.status == 200);
+  CHECK(head.body == get.body);  // the server, not the handler, leaves the body out
+  CHECK(f.call("HEAD", "/api/v1/healthz").status == 200);
+  const auto not_for_post = f.call("HEAD", "/api/v1/search");
+  CHECK(not_for_post.status == 405);
+  CHECK(f.call("PUT", "/api/v1/models").header("Allow") == "GET, HEAD");
+  CHECK(classify("HEAD", "/api/v1/models/1/similar").endpoint == "similar");
+}
+
 TEST_CASE("search and describe uploads have their own vertex limit and CPU-time budget", "[api][service]") {
   ServiceOptions options = Fixture::with_token();
   options.max_query_vertices = 500;

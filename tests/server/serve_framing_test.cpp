@@ -1,7 +1,7 @@
 // Request smuggling, over real sockets: each framing that a proxy in front
 // and this server could read differently is sent on one connection with a
 // second, "smuggled" request behind it. The server must answer 400, close the
-// connection, and never answer (nor log) the smuggled request.
+// connection, and never answer (nor log) the smuggled request. Also: HEAD.
 #include "serve_support.hpp"
 
 #include <nlohmann/json.hpp>
@@ -82,4 +82,25 @@ TEST_CASE("serve: framings a proxy could read differently are refused and the co
   const std::string log = server.log_text();
   CHECK(occurrences(log, "DELETE /api/v1/admin/models/77") == 0);
   CHECK(occurrences(log, "POST /api/v1/search 400 ") == attacks().size());
+}
+
+TEST_CASE("serve: HEAD answers as GET without a body, and keep-alive framing holds", "[server][serve]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  Connection c(server.port());
+  REQUIRE(c.send_all("HEAD /api/v1/healthz HTTP/1.1\r\nHost: x\r\n\r\nGET /api/v1/healthz HTTP/1.1\r\nHost: x\r\n\r\n"));
+  auto head = c.read_reply(true);
+  CHECK(head.status == 200);
+  CHECK(head.body.empty());
+  const auto get = c.read_reply();
+  REQUIRE(get.status == 200);
+  // The HEAD answer announced the GET's length; the GET's bytes came next, not the HEAD's.
+  CHECK(head.headers["content-length"] == std::to_string(get.body.size()));
+  CHECK(json::parse(get.body)["status"] == "ok");
+  Connection other(server.port());
+  REQUIRE(other.send_all("HEAD /api/v1/search HTTP/1.1\r\nHost: x\r\n\r\nGET /api/v1/healthz HTTP/1.1\r\nHost: x\r\n\r\n"));
+  auto not_allowed = other.read_reply(true);
+  CHECK(not_allowed.status == 405);
+  CHECK(not_allowed.headers["allow"] == "POST");
+  CHECK(other.read_reply().status == 200);
 }

@@ -67,9 +67,10 @@ public:
     return true;
   }
 
-  /// Reads one response (Content-Length framed); status 0 when the server
-  /// closed before a complete response.
-  HttpReply read_reply() {
+  /// Reads one response (Content-Length framed; with `to_head`, the answer
+  /// to a HEAD request, which has no body whatever its Content-Length says);
+  /// status 0 when the server closed before a complete response.
+  HttpReply read_reply(bool to_head = false) {
     HttpReply reply;
     std::size_t header_end;
     while ((header_end = buffer_.find("\r\n\r\n")) == std::string::npos) {
@@ -93,7 +94,8 @@ public:
       auto value_start = line.find_first_not_of(' ', colon + 1);
       reply.headers[name] = value_start == std::string::npos ? "" : line.substr(value_start);
     }
-    std::size_t length = reply.headers.count("content-length") ? std::stoul(reply.headers["content-length"]) : 0;
+    std::size_t length =
+        !to_head && reply.headers.count("content-length") ? std::stoul(reply.headers["content-length"]) : 0;
     while (buffer_.size() < length) {
       if (!fill()) return reply;
     }

@@ -317,7 +317,13 @@ private:
     response_->body() = std::move(answer.body);
     keep_alive_ = keep_alive_ && !close_after && !stopping_ && !context_.stopping;
     response_->keep_alive(keep_alive_);
-    response_->prepare_payload();
+    if (method_ == "HEAD") {
+      // The headers a GET would get, Content-Length included, and no body.
+      response_->content_length(response_->body().size());
+      response_->body().clear();
+    } else {
+      response_->prepare_payload();
+    }
     status_ = answer.status;
     arm(config_.write_timeout);
     bhttp::async_write(socket_, *response_, [self = shared_from_this()](beast::error_code ec, std::size_t bytes) {

@@ -33,9 +33,10 @@ struct RouteMatch {
 /// The route for `method` and the decoded `path`. Errors: not_found when no
 /// pattern matches the path; method_not_allowed when patterns match but none
 /// for this method (the message lists the allowed ones; see allowed_methods).
+/// HEAD matches the GET routes: the caller sends the answer without its body.
 Expected<RouteMatch> match_route(std::string_view method, std::string_view path);
 
-/// The methods some route accepts for `path`, comma-separated ("GET, POST"), for
+/// The methods some route accepts for `path`, comma-separated ("GET, HEAD, POST"), for
 /// the Allow header of a 405; empty when no route matches the path.
 std::string allowed_methods(std::string_view path);
 
