@@ -101,8 +101,12 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
     CHECK(body["error"]["code"] == "conflict");
     CHECK(body["error"]["message"].get<std::string>().find("reindex") != std::string::npos);
     CHECK(http_call(port, "GET", "/api/v1/models/404/similar").status == 404);
-    // Its topo descriptor does not decode: a server-side failure.
+    // A server-side failure: 500, and logged at error level, not info.
     CHECK(http_call(port, "GET", "/api/v1/models/3").status == 500);
+    CHECK(server.stop() == 0);
+    const std::string log = server.log_text();
+    CHECK(log.find(" error GET /api/v1/models/3 500 ") != std::string::npos);
+    CHECK(log.find(" info GET /api/v1/models/2 200 ") != std::string::npos);
   }
 
   auto run = run_topomatch(dir, "reindex --quiet --db " + quoted(db));

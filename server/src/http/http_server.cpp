@@ -341,7 +341,9 @@ private:
                    seconds * 1000.0);
       context_.service.metrics().record_dropped(endpoint_);
     } else {
-      spdlog::info("{} {} {} {} {:.1f}ms", method, path(), status_, bytes, seconds * 1000.0);
+      // A 5xx is the server's failure, which an operator must see among the info lines.
+      const auto level = status_ >= 500 ? spdlog::level::err : spdlog::level::info;
+      spdlog::log(level, "{} {} {} {} {:.1f}ms", method, path(), status_, bytes, seconds * 1000.0);
       context_.service.metrics().record_request(endpoint_, status_, seconds);
     }
     response_.reset();
