@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 using namespace topomatch::testing;
 
 namespace {
@@ -94,4 +96,25 @@ TEST_CASE("JSON output of models and search survives names that are not UTF-8", 
   INFO(by_files.err);
   REQUIRE(by_files.exit_code == 0);
   CHECK(has_name(nlohmann::json::parse(by_files.out)["results"], "file"));
+}
+
+TEST_CASE("models escapes control characters in names and labels", "[server][models]") {
+  TempDir dir;
+  const auto files = generated_meshes(dir / "meshes", 1);
+  // A name that would clear the screen, return to the line start and overwrite it.
+  const std::string evil = "evil\x1b[2J\rok\\\x7f\xc2\x9b" ".off";
+  std::filesystem::rename(files[0], dir / "meshes" / evil);
+  const auto db = dir / "models.db";
+  auto ingest = run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes"));
+  INFO(ingest.err);
+  REQUIRE(ingest.exit_code == 0);
+  auto table = run_topomatch(dir, "models --db " + quoted(db));
+  REQUIRE(table.exit_code == 0);
+  CHECK(table.out.find('\x1b') == std::string::npos);
+  CHECK(table.out.find('\r') == std::string::npos);
+  CHECK(table.out.find('\x7f') == std::string::npos);
+  CHECK(table.out.find("\xc2\x9b") == std::string::npos);
+  CHECK(table.out.find("evil\\x1b[2J\\x0dok\\\\\\x7f\\u009b.off") != std::string::npos);
+  // Two lines: the header and the one model.
+  CHECK(std::count(table.out.begin(), table.out.end(), '\n') == 2);
 }
