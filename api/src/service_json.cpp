@@ -16,12 +16,25 @@ json position_json(const std::array<double, 3>& p) { return json::array({p[0], p
 
 json report_json(const MeshReport& report) { return json(report); }
 
+/// What ingest recorded, as a client may see it. Older builds recorded a
+/// command-line ingest's absolute path as "source": a client learns nothing
+/// from it but the server's directory layout, so only the file name is shown.
+json public_metadata(json metadata) {
+  if (!metadata.is_object() || !metadata.contains("source") || !metadata["source"].is_string()) return metadata;
+  const std::string source = metadata["source"];
+  if (source == "http" || source == "cli") return metadata;
+  const auto slash = source.find_last_of('/');
+  metadata["source"] = "cli";
+  if (!metadata.contains("path")) metadata["path"] = slash == std::string::npos ? source : source.substr(slash + 1);
+  return metadata;
+}
+
 }  // namespace
 
 json model_json(const storage::ModelRecord& record, const Descriptor& descriptor, const SpectralDescriptor* spectral) {
   json body = summary_json(record);
   json metadata = json::parse(record.metadata, nullptr, false);
-  body["metadata"] = metadata.is_discarded() ? json(record.metadata) : metadata;
+  body["metadata"] = metadata.is_discarded() ? json(record.metadata) : public_metadata(std::move(metadata));
   body["mesh"] = report_json(record.report);
   body["maxima"] = descriptor.count(PointKind::maximum);
   body["saddles"] = descriptor.count(PointKind::saddle);

@@ -461,6 +461,23 @@ TEST_CASE("HEAD is routed as GET; Allow lists it", "[api][service]") {
   CHECK(classify("HEAD", "/api/v1/models/1/similar").endpoint == "similar");
 }
 
+TEST_CASE("metadata never shows a server path", "[api][service]") {
+  Fixture f;
+  // As an older build recorded a command-line ingest: the absolute path.
+  const std::string& torus = mesh_off(ShapeKind::torus);
+  auto analysis = analyze(std::as_bytes(std::span(torus.data(), torus.size())), MeshFormat::off);
+  REQUIRE(analysis);
+  auto stored = f.index.put(storage::new_model("torus.off", torus, *analysis, std::nullopt,
+                                               R"({"source":"/srv/secret/models/torus.off"})"));
+  REQUIRE(stored);
+  const auto reply = f.call("GET", "/api/v1/models/" + std::to_string(stored->record.id));
+  REQUIRE(reply.status == 200);
+  CHECK(reply.body.find("/srv/secret") == std::string::npos);
+  const auto metadata = json::parse(reply.body)["metadata"];
+  CHECK(metadata["source"] == "cli");
+  CHECK(metadata["path"] == "torus.off");
+}
+
 TEST_CASE("search and describe uploads have their own vertex limit and CPU-time budget", "[api][service]") {
   ServiceOptions options = Fixture::with_token();
   options.max_query_vertices = 500;

@@ -5,6 +5,7 @@
 #include "topomatch/storage/store.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -84,8 +85,12 @@ TEST_CASE("ingest stores files, reports bad ones and skips what is stored", "[se
       auto record = store.get(**id);
       REQUIRE(record);
       CHECK(record->has_mesh);
-      CHECK(record->metadata.find("\"source\"") != std::string::npos);
       const std::string name = record->name;
+      // Relative to the folder named on the command line: no server path a client could read.
+      const auto metadata = nlohmann::json::parse(record->metadata);
+      CHECK(metadata["source"] == "cli");
+      CHECK(metadata["path"] == name);
+      CHECK(record->metadata.find(dir.path().string()) == std::string::npos);
       if (name == "shape_0.off") CHECK(record->label == std::optional<std::string>("egg"));
       else if (name == "shape_1.off") CHECK(record->label == std::optional<std::string>("ball"));
       else CHECK_FALSE(record->label.has_value());

@@ -25,11 +25,19 @@ namespace st = topomatch::storage;
 
 bool has_mesh_extension(const fs::path& p) { return mesh_format_from_name(p.extension().string()).has_value(); }
 
+/// A file to ingest and how it is recorded: its path relative to the folder
+/// the admin named, or its name when the file itself was named. Never the
+/// absolute path, which would show every client the server's directory layout.
+struct InputFile {
+  fs::path path;
+  fs::path recorded;
+};
+
 /// Files named directly (whatever their extension: a wrong one is reported as
 /// that file's failure) and mesh files found under folders, recursively; sorted
 /// per argument, without repeats.
-Expected<std::vector<fs::path>> input_files(const std::vector<fs::path>& inputs) {
-  std::vector<fs::path> files;
+Expected<std::vector<InputFile>> input_files(const std::vector<fs::path>& inputs) {
+  std::vector<InputFile> files;
   for (const fs::path& input : inputs) {
     std::error_code ec;
     if (fs::is_directory(input, ec)) {
@@ -40,19 +48,19 @@ Expected<std::vector<fs::path>> input_files(const std::vector<fs::path>& inputs)
       }
       if (ec) return make_error(ErrorCode::io_error, "cannot list " + input.string() + ": " + ec.message());
       std::sort(found.begin(), found.end());
-      files.insert(files.end(), found.begin(), found.end());
+      for (const auto& f : found) files.push_back({f, f.lexically_relative(input)});
     } else if (fs::exists(input, ec)) {
-      files.push_back(input);
+      files.push_back({input, input.filename()});
     } else {
       return make_error(ErrorCode::io_error, "no such file or folder: " + input.string());
     }
   }
-  std::vector<fs::path> unique;
+  std::vector<InputFile> unique;
   std::vector<fs::path> seen;
   for (const auto& f : files) {
     std::error_code ec;
-    fs::path key = fs::weakly_canonical(f, ec);
-    if (ec) key = f.lexically_normal();
+    fs::path key = fs::weakly_canonical(f.path, ec);
+    if (ec) key = f.path.lexically_normal();
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
     unique.push_back(f);
@@ -102,7 +110,8 @@ struct Existing {
 };
 using Outcome = std::variant<Error, Existing, st::NewModel>;
 
-Outcome ingest_one(const fs::path& file, st::Store& store, const LabelIndex& labels, const AnalyzeOptions& options) {
+Outcome ingest_one(const InputFile& input, st::Store& store, const LabelIndex& labels, const AnalyzeOptions& options) {
+  const fs::path& file = input.path;
   auto bytes = read_file(file, options.read.max_bytes);
   if (!bytes) return bytes.error();
   const std::string sha = sha256_hex(std::as_bytes(std::span(bytes->data(), bytes->size())));
@@ -114,11 +123,8 @@ Outcome ingest_one(const fs::path& file, st::Store& store, const LabelIndex& lab
   auto analysis = analyze(std::as_bytes(std::span(bytes->data(), bytes->size())),
                           mesh_format_from_name(file.extension().string()), options, Execution{1});
   if (!analysis) return analysis.error();
-  std::error_code ec;
-  fs::path source = fs::absolute(file, ec);
-  if (ec) source = file;
   // File names are bytes, not necessarily UTF-8: the strict dump would throw.
-  const nlohmann::json metadata = {{"source", source.lexically_normal().string()}};
+  const nlohmann::json metadata = {{"source", "cli"}, {"path", input.recorded.lexically_normal().string()}};
   return st::new_model(file.filename().string(), std::move(*bytes), *analysis, labels.label(file),
                        metadata.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
@@ -157,7 +163,7 @@ int run_ingest(const IngestArgs& args) {
           return result_or_internal_error<Outcome>([&] { return ingest_one((*files)[i], *store, labels, options); });
         },
         [&](std::size_t i, Outcome&& outcome) {
-          const fs::path& file = (*files)[i];
+          const fs::path& file = (*files)[i].path;
           if (auto* model = std::get_if<st::NewModel>(&outcome)) {
             auto put = store->put(*model);
             if (!put) {
