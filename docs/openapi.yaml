@@ -5,7 +5,12 @@ info:
   description: >
     Deformable 3D model retrieval by topological and geometric similarity
     (Tam, Lau & Ngo, CGI 2004). Every error is
-    {"error": {"code", "message"}} with a code from docs/api.md.
+    {"error": {"code", "message"}} with a code from docs/api.md. Every GET
+    path also answers HEAD: the same status and headers, no body. A query
+    parameter given twice is a 400. A request whose framing two HTTP parsers
+    could read differently (a Transfer-Encoding other than exactly chunked,
+    Transfer-Encoding with Content-Length, obsolete line folding) is a 400
+    and the connection is closed.
 servers:
   - url: http://127.0.0.1:8080
 paths:
@@ -32,9 +37,9 @@ paths:
                 $ref: '#/components/schemas/SearchResult'
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
-        '413': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/QueryTooLarge'}
         '415': {$ref: '#/components/responses/Error'}
-        '422': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/UnusableQuery'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
   /api/v1/models/{id}/similar:
@@ -75,9 +80,9 @@ paths:
             application/json:
               schema: {type: object}
         '400': {$ref: '#/components/responses/Error'}
-        '413': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/QueryTooLarge'}
         '415': {$ref: '#/components/responses/Error'}
-        '422': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/UnusableQuery'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
   /api/v1/models:
@@ -146,6 +151,7 @@ paths:
         '422': {$ref: '#/components/responses/Error'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
+        '507': {$ref: '#/components/responses/DiskFull'}
   /api/v1/admin/models/{id}:
     delete:
       summary: Remove a model with its descriptors and mesh bytes (admin)
@@ -163,6 +169,7 @@ paths:
         '403': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
+        '507': {$ref: '#/components/responses/DiskFull'}
   /api/v1/healthz:
     get:
       summary: Liveness and the number of stored models
@@ -230,6 +237,26 @@ components:
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}
+    QueryTooLarge:
+      description: >
+        The body is over --max-body-bytes (body_too_large), or the mesh has more vertices or faces than
+        a search or describe upload may have, --max-query-vertices / --max-query-faces (mesh_too_large;
+        the message names the limit)
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+    UnusableQuery:
+      description: >
+        The mesh is unreadable or unusable (the reader's code and reason), or its extraction used up the
+        CPU-time budget of --query-cpu-ms (budget_exceeded; the message names the budget)
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+    DiskFull:
+      description: The disk holding the database has no room for the write (code disk_full); DELETE still works
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
     Busy:
       description: The worker queue is full (code busy) or another process holds the database lock (code database_busy); retry after Retry-After seconds
       headers:
@@ -263,7 +290,7 @@ components:
         - $ref: '#/components/schemas/ModelSummary'
         - type: object
           properties:
-            metadata: {type: object, description: 'what ingest recorded, e.g. {"source": "http", "filename"}'}
+            metadata: {type: object, description: 'what ingest recorded: {"source": "http", "filename"} or {"source": "cli", "path"} (relative to the folder named to ingest)'}
             mesh: {type: object, description: the mesh report}
             maxima: {type: integer}
             saddles: {type: integer}
