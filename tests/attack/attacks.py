@@ -18,6 +18,7 @@ CASE is one of:
 
 Exit 0 on success, 1 with a message on failure, 77 when the case cannot run here.
 """
+import atexit
 import http.client
 import json
 import math
@@ -34,6 +35,16 @@ import time
 
 SKIP = 77
 CLK_TCK = os.sysconf("SC_CLK_TCK")
+# Every server started, so that a failing case (sys.exit from fail) leaves none running.
+STARTED = []
+
+
+@atexit.register
+def kill_servers():
+    for process in STARTED:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
 
 
 def fail(message):
@@ -56,6 +67,7 @@ class Server:
         with open(log, "wb") as out:
             self.process = subprocess.Popen([binary, "serve", "--db", db, "--port", "0", *args], stdout=out,
                                             stderr=subprocess.STDOUT, preexec_fn=limit)
+        STARTED.append(self.process)
         deadline = time.time() + 30
         while time.time() < deadline:
             found = re.search(r"listening on http://127\.0\.0\.1:(\d+)", self.text())
