@@ -189,6 +189,8 @@ Expected<std::optional<ModelId>> Index::find_by_sha256(std::string_view sha256_h
 }
 Expected<ModelPage> Index::list(const ModelQuery& query) const { return reader().list(query); }
 Expected<std::uint64_t> Index::count() const { return reader().count(); }
+Expected<std::vector<LabelCount>> Index::labels() const { return reader().labels(); }
+Expected<std::optional<std::string>> Index::mesh_bytes(ModelId id) const { return reader().mesh_bytes(id); }
 Expected<Descriptor> Index::descriptor(ModelId id) const { return reader().descriptor(id); }
 Expected<SpectralDescriptor> Index::spectral(ModelId id) const { return reader().spectral(id); }
 

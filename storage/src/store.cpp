@@ -118,8 +118,8 @@ struct Store::Impl {
   std::filesystem::path reserve;  ///< the reserve file; empty: none (":memory:", read-only, reserve_bytes 0)
 
   Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
-      count_all, count_label, delete_model, select_mesh, model_exists, select_descriptor, descriptor_infos,
-      delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change;
+      count_all, count_label, count_named, select_labels, delete_model, select_mesh, model_exists, select_descriptor,
+      descriptor_infos, delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change;
 
   ~Impl() { sqlite3_close_v2(db); }
 
@@ -141,13 +141,17 @@ struct Store::Impl {
          "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id), metadata, report FROM models WHERE id = ?1"},
         {&list_all,
          "SELECT id, name, label, format, sha256, vertices, faces, created, "
-         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE id > ?4 ORDER BY id LIMIT ?1 OFFSET ?2"},
+         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models "
+         "WHERE id > ?4 AND (?5 IS NULL OR instr(lower(name), lower(?5)) > 0) ORDER BY id LIMIT ?1 OFFSET ?2"},
         {&list_label,
          "SELECT id, name, label, format, sha256, vertices, faces, created, "
          "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE label = ?3 AND id > ?4 "
-         "ORDER BY id LIMIT ?1 OFFSET ?2"},
+         "AND (?5 IS NULL OR instr(lower(name), lower(?5)) > 0) ORDER BY id LIMIT ?1 OFFSET ?2"},
         {&count_all, "SELECT count(*) FROM models"},
-        {&count_label, "SELECT count(*) FROM models WHERE label = ?1"},
+        {&count_label,
+         "SELECT count(*) FROM models WHERE label = ?1 AND (?2 IS NULL OR instr(lower(name), lower(?2)) > 0)"},
+        {&count_named, "SELECT count(*) FROM models WHERE instr(lower(name), lower(?1)) > 0"},
+        {&select_labels, "SELECT label, count(*) FROM models GROUP BY label ORDER BY label IS NULL, label"},
         {&delete_model, "DELETE FROM models WHERE id = ?1"},
         {&select_mesh, "SELECT bytes, codec FROM meshes WHERE model_id = ?1"},
         {&model_exists, "SELECT 1 FROM models WHERE id = ?1"},
@@ -539,18 +543,39 @@ Expected<ModelPage> Store::list(const ModelQuery& query) {
     use.bind(2, static_cast<std::int64_t>(query.offset));
     if (query.label) use.bind(3, std::string_view(*query.label));
     use.bind(4, query.after);
+    use.bind(5, query.name);
     int rc;
     while ((rc = use.step()) == SQLITE_ROW) page.models.push_back(summary_from(use));
     if (rc != SQLITE_DONE) return sqlite_error(s.db, "list models");
   }
   {
-    StatementUse use(query.label ? s.count_label : s.count_all);
-    if (query.label) use.bind(1, std::string_view(*query.label));
+    StatementUse use(query.label ? s.count_label : query.name ? s.count_named : s.count_all);
+    if (query.label) {
+      use.bind(1, std::string_view(*query.label));
+      use.bind(2, query.name);
+    } else if (query.name) {
+      use.bind(1, std::string_view(*query.name));
+    }
     if (use.step() != SQLITE_ROW) return sqlite_error(s.db, "count models");
     page.total = static_cast<std::uint64_t>(use.int64(0));
   }
   if (auto ok = tx->commit(); !ok) return std::unexpected(ok.error());
   return page;
+}
+
+Expected<std::vector<LabelCount>> Store::labels() {
+  std::lock_guard lock(impl_->mutex);
+  StatementUse use(impl_->select_labels);
+  std::vector<LabelCount> labels;
+  int rc;
+  while ((rc = use.step()) == SQLITE_ROW) {
+    LabelCount row;
+    if (!use.is_null(0)) row.label = std::string(use.text(0));
+    row.models = static_cast<std::uint64_t>(use.int64(1));
+    labels.push_back(std::move(row));
+  }
+  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "list labels");
+  return labels;
 }
 
 Expected<void> Store::remove(ModelId id) {

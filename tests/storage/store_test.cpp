@@ -157,6 +157,58 @@ TEST_CASE("list pages in id order and filters by label", "[storage][store]") {
   CHECK(!store.list({.label = std::nullopt, .offset = 0, .limit = ModelQuery::max_page_size + 1}));
 }
 
+TEST_CASE("list filters by a part of the name, case-insensitive, alone and with a label", "[storage][store]") {
+  Store store = open_or_fail(":memory:");
+  // Names model_0.off .. model_24.off; every third is a cat.
+  for (std::uint32_t i = 0; i < 25; ++i) {
+    REQUIRE(store.put(synthetic_model(i, i % 3 == 0 ? std::optional<std::string>("cat") : std::nullopt)));
+  }
+  auto ones = store.list({.label = std::nullopt, .name = "L_1", .offset = 0, .limit = 100});
+  REQUIRE(ones);
+  std::vector<std::string> names;
+  for (const auto& m : ones->models) names.push_back(m.name);
+  // model_1, model_10..model_19
+  CHECK(ones->total == 11);
+  CHECK(names.front() == "model_1.off");
+  CHECK(names.back() == "model_19.off");
+  auto paged = store.list({.label = std::nullopt, .name = "l_1", .offset = 10, .limit = 5});
+  REQUIRE(paged);
+  CHECK(paged->total == 11);
+  REQUIRE(paged->models.size() == 1);
+  CHECK(paged->models[0].name == "model_19.off");
+
+  auto cat_ones = store.list({.label = "cat", .name = "_1", .offset = 0, .limit = 100});
+  REQUIRE(cat_ones);
+  names.clear();
+  for (const auto& m : cat_ones->models) names.push_back(m.name);
+  CHECK(names == std::vector<std::string>{"model_12.off", "model_15.off", "model_18.off"});
+  CHECK(cat_ones->total == 3);
+  // '%' and '_' are plain characters, not LIKE patterns.
+  auto percent = store.list({.label = std::nullopt, .name = "%", .offset = 0, .limit = 100});
+  REQUIRE(percent);
+  CHECK(percent->total == 0);
+}
+
+TEST_CASE("labels counts the models of each label, the unlabelled last", "[storage][store]") {
+  Store store = open_or_fail(":memory:");
+  CHECK(store.labels().value().empty());
+  for (std::uint32_t i = 0; i < 10; ++i) {
+    std::optional<std::string> label;
+    if (i % 3 == 1) label = "zebra";
+    if (i % 3 == 2) label = "cat";
+    REQUIRE(store.put(synthetic_model(i, label)));
+  }
+  auto labels = store.labels();
+  REQUIRE(labels);
+  REQUIRE(labels->size() == 3);
+  CHECK((*labels)[0].label == "cat");
+  CHECK((*labels)[0].models == 3);
+  CHECK((*labels)[1].label == "zebra");
+  CHECK((*labels)[1].models == 3);
+  CHECK_FALSE((*labels)[2].label.has_value());
+  CHECK((*labels)[2].models == 4);
+}
+
 TEST_CASE("remove deletes the model and cascades to descriptors and mesh", "[storage][store]") {
   topomatch::testing::TempDir dir;
   const auto path = dir / "models.db";

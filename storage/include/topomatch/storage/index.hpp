@@ -83,6 +83,8 @@ public:
   Expected<std::optional<ModelId>> find_by_sha256(std::string_view sha256_hex) const;
   Expected<ModelPage> list(const ModelQuery& query = {}) const;
   Expected<std::uint64_t> count() const;
+  Expected<std::vector<LabelCount>> labels() const;
+  Expected<std::optional<std::string>> mesh_bytes(ModelId id) const;
   Expected<Descriptor> descriptor(ModelId id) const;
   Expected<SpectralDescriptor> spectral(ModelId id) const;
 

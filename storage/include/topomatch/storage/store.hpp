@@ -109,6 +109,7 @@ struct PutResult {
 /// A page of the model list, ordered by ascending id.
 struct ModelQuery {
   std::optional<std::string> label;  ///< only models with exactly this label
+  std::optional<std::string> name;   ///< only models whose name contains this (ASCII case-insensitive)
   std::uint64_t offset = 0;          ///< rows skipped (after `after`): O(offset) for SQLite
   /// Only ids above this one: the page after the one that ended at `after`,
   /// found through the primary key (or the label index) however deep.
@@ -120,6 +121,12 @@ struct ModelQuery {
 struct ModelPage {
   std::vector<ModelSummary> models;
   std::uint64_t total = 0;  ///< rows matching the filter, all pages together
+};
+
+/// A label of the collection and how many models carry it.
+struct LabelCount {
+  std::optional<std::string> label;  ///< nullopt: the models without a label
+  std::uint64_t models = 0;
 };
 
 /// One stored descriptor row, as stored (not decoded).
@@ -216,6 +223,9 @@ public:
   Expected<std::optional<ModelId>> find_by_sha256(std::string_view sha256_hex);
   /// Errors: bad_parameter (limit outside 1..max_page_size).
   Expected<ModelPage> list(const ModelQuery& query = {});
+  /// Every label with its model count, by label (bytewise), the unlabelled
+  /// models last. Errors: database_error.
+  Expected<std::vector<LabelCount>> labels();
   /// Deletes the model with its descriptors and mesh bytes; on a full disk
   /// too, using the reserve (StoreOptions::reserve_bytes). Errors: not_found,
   /// disk_full (no reserve left and no room), database_error.
