@@ -85,6 +85,30 @@ paths:
         '422': {$ref: '#/components/responses/UnusableQuery'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Busy'}
+  /api/v1/mesh:
+    post:
+      summary: A compact copy of an uploaded mesh for display, stored nowhere
+      description: >
+        The mesh read and repaired as a search reads it, simplified to at most about
+        max_vertices vertices (the kept vertices are not moved), in the binary form of
+        docs/api.md (application/vnd.topomatch.mesh). Cache-Control no-store.
+      parameters:
+        - $ref: '#/components/parameters/max_vertices'
+        - $ref: '#/components/parameters/format'
+      requestBody:
+        $ref: '#/components/requestBodies/Mesh'
+      responses:
+        '200':
+          description: The display mesh
+          content:
+            application/vnd.topomatch.mesh:
+              schema: {type: string, format: binary}
+        '400': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '415': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
+        '503': {$ref: '#/components/responses/Busy'}
   /api/v1/models:
     get:
       summary: A page of the stored models, ascending id
@@ -93,6 +117,7 @@ paths:
         - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 1000, default: 50}}
         - {name: label, in: query, schema: {type: string}, description: only models with exactly this label}
         - {name: after, in: query, schema: {type: integer, minimum: 0, default: 0}, description: 'only ids above this one: the previous page''s next_after'}
+        - {name: name, in: query, schema: {type: string}, description: 'only models whose name contains this, ASCII case-insensitive (no wildcards); empty: no filter'}
       responses:
         '200':
           description: The page and the total matching the filter
@@ -106,6 +131,26 @@ paths:
                   offset: {type: integer}
                   limit: {type: integer}
                   next_after: {type: [integer, 'null'], description: the last id of a full page (the next page's after); null after the last page}
+        '400': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
+  /api/v1/labels:
+    get:
+      summary: Every label of the collection with its model count
+      responses:
+        '200':
+          description: 'By label (bytewise), the unlabelled models last with label null'
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  labels:
+                    type: array
+                    items:
+                      type: object
+                      properties:
+                        label: {type: string, nullable: true}
+                        models: {type: integer}
         '400': {$ref: '#/components/responses/Error'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
   /api/v1/models/{id}:
@@ -122,6 +167,31 @@ paths:
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
+  /api/v1/models/{id}/mesh:
+    get:
+      summary: A compact copy of a stored model's mesh for display
+      description: >
+        As POST /api/v1/mesh, from the stored mesh bytes. ETag (the bytes' hash and the
+        size asked for) with Cache-Control no-cache: If-None-Match answers 304.
+      parameters:
+        - $ref: '#/components/parameters/id'
+        - $ref: '#/components/parameters/max_vertices'
+        - {name: If-None-Match, in: header, schema: {type: string}}
+      responses:
+        '200':
+          description: The display mesh
+          headers:
+            ETag: {schema: {type: string}}
+          content:
+            application/vnd.topomatch.mesh:
+              schema: {type: string, format: binary}
+        '304':
+          description: The copy the client holds is current
+        '400': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+        '431': {$ref: '#/components/responses/HeadersTooLarge'}
+        '503': {$ref: '#/components/responses/Busy'}
   /api/v1/admin/models:
     post:
       summary: Ingest an uploaded mesh (admin)
@@ -203,7 +273,8 @@ components:
     method: {name: method, in: query, description: 'spectral (the default), paper (topo is its former name), shapedna or d2', schema: {type: string, enum: [spectral, paper, topo, shapedna, d2], default: spectral}}
     exact: {name: exact, in: query, description: 'rank every stored model rather than re-rank the prefilter''s candidates (1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
     candidates: {name: candidates, in: query, description: 'candidates the spectral prefilter gives this search to re-rank exactly (default the server''s --candidates)', schema: {type: integer, minimum: 10, maximum: 10000}}
-    explain: {name: explain, in: query, description: 'add each result''s point pairs and the query''s points (methods spectral and paper; 1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
+    explain: {name: explain, in: query, description: 'add each result''s point pairs (methods spectral and paper; 1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
+    max_vertices: {name: max_vertices, in: query, description: 'vertices of the display copy at most (about: simplification keeps the topology); from 4 up to --max-vertices', schema: {type: integer, minimum: 4, default: 20000}}
     format: {name: format, in: query, description: 'mesh format; default: Content-Type, file name, then sniffed', schema: {type: string, enum: [off, obj, ply, stl]}}
   requestBodies:
     Mesh:
@@ -318,7 +389,7 @@ components:
     SearchResult:
       type: object
       properties:
-        query: {type: object}
+        query: {type: object, description: 'POST /search: the mesh report, maxima, saddles, read_ms, extraction_ms and points (the query''s topological points, always); /similar: id, name, label'}
         method: {type: string}
         prefiltered: {type: boolean, description: 'the results are the exact ranking of the prefilter''s candidates (spectral method, large collections, exact not set)'}
         results: {type: array, items: {$ref: '#/components/schemas/Hit'}}

@@ -21,6 +21,52 @@ bool iequals(std::string_view a, std::string_view b) noexcept {
   return true;
 }
 
+namespace {
+std::string_view trimmed(std::string_view s) noexcept {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+/// Calls `item` with each trimmed element of a comma-separated header value
+/// until it returns true; whether one did.
+template <class F>
+bool any_item(std::string_view list, F item) {
+  while (!list.empty()) {
+    const auto comma = list.find(',');
+    if (item(trimmed(list.substr(0, comma)))) return true;
+    if (comma == std::string_view::npos) break;
+    list.remove_prefix(comma + 1);
+  }
+  return false;
+}
+
+std::string_view opaque_tag(std::string_view tag) noexcept {
+  if (tag.starts_with("W/")) tag.remove_prefix(2);
+  return tag;
+}
+}  // namespace
+
+bool etag_matches(std::string_view if_none_match, std::string_view etag) noexcept {
+  return any_item(if_none_match, [&](std::string_view tag) {
+    return tag == "*" || (!tag.empty() && opaque_tag(tag) == opaque_tag(etag));
+  });
+}
+
+bool accepts_gzip(std::string_view accept_encoding) noexcept {
+  return any_item(accept_encoding, [](std::string_view item) {
+    const auto semicolon = item.find(';');
+    const std::string_view coding = trimmed(item.substr(0, semicolon));
+    if (!iequals(coding, "gzip") && coding != "*") return false;
+    if (semicolon == std::string_view::npos) return true;
+    std::string_view param = trimmed(item.substr(semicolon + 1));
+    if (!(param.starts_with("q=") || param.starts_with("Q="))) return true;
+    param.remove_prefix(2);
+    // q=0, q=0.0, q=0.00, q=0.000 refuse; anything else accepts.
+    return param.find_first_not_of("0.") != std::string_view::npos;
+  });
+}
+
 std::optional<std::string_view> Request::header(std::string_view name) const noexcept {
   return find_header(headers, name);
 }

@@ -3,6 +3,7 @@
 #include "topomatch/api/service.hpp"
 
 #include "topomatch/api/auth.hpp"
+#include "topomatch/api/encoded_display_mesh.hpp"
 #include "topomatch/api/http_error.hpp"
 #include "topomatch/api/media_type.hpp"
 #include "topomatch/api/multipart.hpp"
@@ -12,6 +13,7 @@
 #include "topomatch/base/ms_since.hpp"
 #include "topomatch/base/sha256.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
+#include "topomatch/mesh/display_mesh.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -157,12 +159,27 @@ Expected<SearchParams> search_params(const Target& target, const ServiceOptions&
   return params;
 }
 
+/// max_vertices of a display mesh: 4 up to the reader's vertex limit.
+Expected<std::size_t> display_vertices(const Target& target, const ServiceOptions& options) {
+  auto n = int_param(target, "max_vertices", static_cast<std::int64_t>(options.default_display_vertices), 4,
+                     static_cast<std::int64_t>(options.analyze.read.max_vertices));
+  if (!n) return std::unexpected(n.error());
+  return static_cast<std::size_t>(*n);
+}
+
+Response display_mesh_response(const DisplayMesh& mesh) {
+  Response response;
+  response.content_type = std::string(display_mesh_media_type);
+  response.body = encoded_display_mesh(mesh);
+  return response;
+}
 
 }  // namespace
 
 RequestClass classify(std::string_view method, std::string_view target) {
   auto parsed = parse_target(target);
   if (!parsed) return {};
+  if (!parsed->path.starts_with("/api/")) return {"static", false};
   auto match = match_route(method, parsed->path);
   if (!match) return {};
   return {match->route->name, match->route->heavy};
@@ -197,8 +214,11 @@ public:
       case RouteId::search: return search(request, target);
       case RouteId::similar: return similar(target, match);
       case RouteId::describe: return describe(request, target);
+      case RouteId::mesh: return mesh(request, target);
       case RouteId::list_models: return list_models(target);
+      case RouteId::labels: return labels(target);
       case RouteId::get_model: return get_model(target, match);
+      case RouteId::model_mesh: return model_mesh(request, target, match);
       case RouteId::admin_ingest: return admin_ingest(request, target);
       case RouteId::admin_remove: return admin_remove(request, target, match);
       case RouteId::healthz: return healthz(target);
@@ -292,7 +312,7 @@ private:
     if (!results) return std::unexpected(results.error());
     json body{{"query", query_summary_json(*analysis)}, {"method", std::string(to_string(params->search.method))},
               {"prefiltered", index_.prefiltered(params->search)}, {"results", std::move(*results)}};
-    if (params->explain) body["query"]["points"] = points_json(analysis->topo, analysis->spectral ? &*analysis->spectral : nullptr);
+    body["query"]["points"] = points_json(analysis->topo, analysis->spectral ? &*analysis->spectral : nullptr);
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
   }
@@ -359,8 +379,68 @@ private:
     return json_response(200, body);
   }
 
+  Expected<Response> mesh(const Request& request, const Target& target) {
+    if (auto ok = only_params(target, {"max_vertices", "format"}); !ok) return std::unexpected(ok.error());
+    auto max_vertices = display_vertices(target, options_);
+    if (!max_vertices) return std::unexpected(max_vertices.error());
+    auto upload = upload_of(request, target);
+    if (!upload) return std::unexpected(upload.error());
+    auto shown = display_mesh(std::as_bytes(std::span(upload->bytes.data(), upload->bytes.size())), upload->format,
+                              options_.analyze.read, *max_vertices);
+    if (!shown) return std::unexpected(shown.error());
+    Response response = display_mesh_response(*shown);
+    response.headers.push_back({"Cache-Control", "no-store"});
+    return response;
+  }
+
+  /// The stored bytes never change under an id, so the ETag is their hash
+  /// and the size asked for; no-cache rather than a max-age, because a
+  /// rebuilt database hands the same ids to other models.
+  Expected<Response> model_mesh(const Request& request, const Target& target, const RouteMatch& match) {
+    if (auto ok = only_params(target, {"max_vertices"}); !ok) return std::unexpected(ok.error());
+    auto id = model_id(match);
+    if (!id) return std::unexpected(id.error());
+    auto max_vertices = display_vertices(target, options_);
+    if (!max_vertices) return std::unexpected(max_vertices.error());
+    auto record = index_.get(*id);
+    if (!record) return std::unexpected(record.error());
+    const std::string etag = "\"" + record->sha256.substr(0, 32) + "-" + std::to_string(*max_vertices) + "-" +
+                             std::string(display_mesh_magic) + "\"";
+    std::vector<Header> headers{{"ETag", etag}, {"Cache-Control", "no-cache"}};
+    if (auto tags = request.header("If-None-Match"); tags && etag_matches(*tags, etag)) {
+      Response response;
+      response.status = 304;
+      response.content_type.clear();
+      response.headers = std::move(headers);
+      return response;
+    }
+    auto bytes = index_.mesh_bytes(*id);
+    if (!bytes) return std::unexpected(bytes.error());
+    if (!*bytes) {
+      return make_error(ErrorCode::not_found,
+                        "model " + std::to_string(*id) + " has no stored mesh (it was ingested without its bytes)");
+    }
+    auto shown = display_mesh(std::as_bytes(std::span((*bytes)->data(), (*bytes)->size())), record->format,
+                              options_.analyze.read, *max_vertices);
+    if (!shown) return std::unexpected(shown.error());
+    Response response = display_mesh_response(*shown);
+    response.headers = std::move(headers);
+    return response;
+  }
+
+  Expected<Response> labels(const Target& target) {
+    if (auto ok = only_params(target, {}); !ok) return std::unexpected(ok.error());
+    auto labels = index_.labels();
+    if (!labels) return std::unexpected(labels.error());
+    json rows = json::array();
+    for (const auto& row : *labels) {
+      rows.push_back(json{{"label", row.label ? json(*row.label) : json(nullptr)}, {"models", row.models}});
+    }
+    return json_response(200, json{{"labels", std::move(rows)}});
+  }
+
   Expected<Response> list_models(const Target& target) {
-    if (auto ok = only_params(target, {"offset", "limit", "label", "after"}); !ok) return std::unexpected(ok.error());
+    if (auto ok = only_params(target, {"offset", "limit", "label", "after", "name"}); !ok) return std::unexpected(ok.error());
     storage::ModelQuery query;
     auto offset = int_param(target, "offset", 0, 0, std::numeric_limits<std::int64_t>::max());
     if (!offset) return std::unexpected(offset.error());
@@ -373,6 +453,7 @@ private:
     query.offset = static_cast<std::uint64_t>(*offset);
     query.limit = static_cast<std::uint64_t>(*limit);
     if (auto label = target.param("label")) query.label = std::string(*label);
+    if (auto name = target.param("name"); name && !name->empty()) query.name = std::string(*name);
     auto page = index_.list(query);
     if (!page) return std::unexpected(page.error());
     json models = json::array();
@@ -482,6 +563,15 @@ Response Service::dispatch(const Request& request) {
   }
   auto target = parse_target(request.target);
   if (!target) return error_response(target.error());
+  if (!target->path.starts_with("/api/")) {
+    if (const StaticAsset* asset = find_asset(options_.assets, target->path)) {
+      if (request.method == "GET") return static_asset_response(*asset, request);
+      Response response = error_response(
+          Error{ErrorCode::method_not_allowed, request.method + " is not allowed here; allowed: GET"});
+      response.headers.push_back({"Allow", "GET"});
+      return response;
+    }
+  }
   auto match = match_route(request.method, target->path);
   if (!match) {
     Response response = error_response(match.error());

@@ -24,3 +24,29 @@ TEST_CASE("iequals compares lengths and ASCII letters only", "[api][http_message
   CHECK(iequals("", ""));
   CHECK_FALSE(iequals("\xc3\xa9", "\xc3\x89"));  // no Unicode folding
 }
+
+TEST_CASE("etag_matches: any listed tag, weak or strong, or a star", "[api][http_message]") {
+  CHECK(etag_matches("\"abc\"", "\"abc\""));
+  CHECK(etag_matches("W/\"abc\"", "\"abc\""));
+  CHECK(etag_matches("\"x\", \"abc\"", "\"abc\""));
+  CHECK(etag_matches(" \"x\" ,W/\"abc\" ", "\"abc\""));
+  CHECK(etag_matches("*", "\"abc\""));
+  CHECK_FALSE(etag_matches("\"abcd\"", "\"abc\""));
+  CHECK_FALSE(etag_matches("abc", "\"abc\""));
+  CHECK_FALSE(etag_matches("", "\"abc\""));
+  CHECK_FALSE(etag_matches(",,", "\"abc\""));
+}
+
+TEST_CASE("accepts_gzip: gzip or star with a q above zero", "[api][http_message]") {
+  CHECK(accepts_gzip("gzip"));
+  CHECK(accepts_gzip("gzip, deflate, br, zstd"));
+  CHECK(accepts_gzip("br;q=1.0, GZIP;q=0.5"));
+  CHECK(accepts_gzip("*"));
+  CHECK(accepts_gzip("gzip;q=0.001"));
+  CHECK_FALSE(accepts_gzip("gzip;q=0"));
+  CHECK_FALSE(accepts_gzip("gzip;q=0.000"));
+  CHECK_FALSE(accepts_gzip("deflate, br"));
+  CHECK_FALSE(accepts_gzip("identity"));
+  CHECK_FALSE(accepts_gzip("xgzip"));
+  CHECK_FALSE(accepts_gzip(""));
+}

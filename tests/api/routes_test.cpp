@@ -25,6 +25,12 @@ TEST_CASE("match_route finds each route and its id segment", "[api][routes]") {
   CHECK(get->route->id == RouteId::get_model);
   CHECK(get->id == "abc");
   CHECK(match_route("DELETE", "/api/v1/admin/models/7")->route->id == RouteId::admin_remove);
+  auto mesh = match_route("GET", "/api/v1/models/7/mesh");
+  REQUIRE(mesh);
+  CHECK(mesh->route->id == RouteId::model_mesh);
+  CHECK(mesh->id == "7");
+  CHECK(match_route("POST", "/api/v1/mesh")->route->id == RouteId::mesh);
+  CHECK(match_route("GET", "/api/v1/labels")->route->id == RouteId::labels);
 }
 
 TEST_CASE("match_route: 404 for unknown paths, 405 with the allowed methods", "[api][routes]") {
@@ -50,7 +56,7 @@ TEST_CASE("every route has a unique method and pattern", "[api][routes]") {
     CHECK(seen.emplace(std::string(route.method), std::string(route.pattern)).second);
     CHECK(names.insert(std::string(route.name)).second);
   }
-  CHECK(seen.size() == 9);
+  CHECK(seen.size() == 12);
 }
 
 TEST_CASE("docs/openapi.yaml documents exactly the routes the server has", "[api][routes]") {

@@ -186,6 +186,62 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     CHECK(f.call("GET", "/api/v1/models?after=-3").status == 400);
   }
 
+  SECTION("list filters by a part of the name; labels counts each label") {
+    auto named = json::parse(f.call("GET", "/api/v1/models?name=FOUR").body);
+    CHECK(named["total"] == 2);
+    auto both = json::parse(f.call("GET", "/api/v1/models?name=our-1&label=four").body);
+    REQUIRE(both["models"].size() == 1);
+    CHECK(both["models"][0]["id"] == a1);
+    CHECK(json::parse(f.call("GET", "/api/v1/models?name=").body)["total"] == 3);
+    auto labels = json::parse(f.call("GET", "/api/v1/labels").body);
+    CHECK(labels == json::parse(R"({"labels":[{"label":"four","models":2},{"label":"torus","models":1}]})"));
+    CHECK(f.call("GET", "/api/v1/labels?x=1").status == 400);
+  }
+
+  SECTION("a stored model's display mesh: compact, bounded, cached by ETag") {
+    const std::string path = "/api/v1/models/" + std::to_string(a0) + "/mesh";
+    auto whole = f.call("GET", path);
+    REQUIRE(whole.status == 200);
+    CHECK(whole.content_type == "application/vnd.topomatch.mesh");
+    CHECK(whole.body.substr(0, 4) == "TMM1");
+    auto u32 = [](const std::string& b, std::size_t at) {
+      std::uint32_t v = 0;
+      for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(b.at(at + i));
+      return v;
+    };
+    auto model = json::parse(f.call("GET", "/api/v1/models/" + std::to_string(a0)).body);
+    CHECK(u32(whole.body, 12) == model["vertices"].get<std::uint32_t>());  // the source mesh's counts
+    CHECK(u32(whole.body, 4) == model["vertices"].get<std::uint32_t>());   // under the default limit: whole
+    auto small = f.call("GET", path + "?max_vertices=300");
+    REQUIRE(small.status == 200);
+    CHECK(u32(small.body, 4) <= 330);
+    CHECK(small.body.size() < whole.body.size() / 2);
+    const auto etag = std::string(small.header("ETag").value_or(""));
+    CHECK(etag.starts_with("\""));
+    CHECK(etag != whole.header("ETag").value_or(""));  // the size asked for is part of it
+    CHECK(small.header("Cache-Control") == "no-cache");
+    auto again = f.call("GET", path + "?max_vertices=300", {}, {{"If-None-Match", etag}});
+    CHECK(again.status == 304);
+    CHECK(again.body.empty());
+    CHECK(f.call("GET", path + "?max_vertices=3").status == 400);
+    CHECK(f.call("GET", path + "?max_vertices=many").status == 400);
+    CHECK(f.call("GET", path + "?size=3").status == 400);
+    CHECK(f.call("GET", "/api/v1/models/999/mesh").status == 404);
+  }
+
+  SECTION("an upload's display mesh, refused as a search refuses it") {
+    auto shown = f.call("POST", "/api/v1/mesh?max_vertices=200", multipart("mesh", "t.off", mesh_off(ShapeKind::torus)),
+                        {multipart_type});
+    REQUIRE(shown.status == 200);
+    CHECK(shown.content_type == "application/vnd.topomatch.mesh");
+    CHECK(shown.header("Cache-Control") == "no-store");
+    CHECK(shown.body.substr(0, 4) == "TMM1");
+    auto bad = f.call("POST", "/api/v1/mesh", "OFF\n4 2 0\n0 0 0\n1 0\n");
+    CHECK(bad.status == 422);
+    CHECK(error_code(bad) == "parse_error");
+    CHECK(f.call("POST", "/api/v1/mesh?k=2", mesh_off(ShapeKind::torus)).status == 400);
+  }
+
   SECTION("get shows metadata, mesh report and points") {
     auto response = f.call("GET", "/api/v1/models/" + std::to_string(a0));
     REQUIRE(response.status == 200);
@@ -262,6 +318,8 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     REQUIRE(body["results"].size() == 1);
     CHECK(body["results"][0]["id"] == t);
     CHECK_FALSE(body["results"][0].contains("pairs"));
+    // The query's own points come without explain: the page marks them on its preview.
+    CHECK(body["query"]["points"].size() == body["query"]["maxima"].get<std::size_t>() + body["query"]["saddles"].get<std::size_t>());
   }
 
   SECTION("remove takes the model out of lists and rankings") {
@@ -428,7 +486,13 @@ TEST_CASE("classify tells the server which requests are heavy", "[api][service]"
   CHECK(classify("POST", "/api/v1/search?k=3").endpoint == "search");
   CHECK(classify("GET", "/api/v1/models/3/similar").heavy);
   CHECK_FALSE(classify("GET", "/api/v1/healthz").heavy);
-  CHECK(classify("GET", "/nope").endpoint == "unmatched");
+  CHECK(classify("GET", "/api/v1/nope").endpoint == "unmatched");
+  // Outside /api/ is the page's files, counted together whether found or not.
+  CHECK(classify("GET", "/nope").endpoint == "static");
+  CHECK_FALSE(classify("GET", "/").heavy);
+  CHECK(classify("GET", "/api/v1/models/3/mesh").heavy);
+  CHECK(classify("POST", "/api/v1/mesh").heavy);
+  CHECK_FALSE(classify("GET", "/api/v1/labels").heavy);
   CHECK(classify("GET", "bad target").endpoint == "unmatched");
 }
 
@@ -502,4 +566,30 @@ TEST_CASE("search and describe uploads have their own vertex limit and CPU-time 
   CHECK(error_code(costly) == "budget_exceeded");
   CHECK(json::parse(costly.body)["error"]["message"].get<std::string>().find("1 ms") != std::string::npos);
   CHECK(tight.admin("POST", "/api/v1/admin/models?name=t", big).status == 201);
+}
+
+TEST_CASE("the page's files are answered outside /api/, the API's errors inside it", "[api][service]") {
+  static const std::array<StaticAsset, 2> assets{{
+      {"/", "text/html; charset=utf-8", "<!doctype html>", "", "\"p1\""},
+      {"/js/app.js", "text/javascript; charset=utf-8", "export {};", "", "\"a1\""},
+  }};
+  ServiceOptions options;
+  options.assets = assets;
+  Fixture f(options);
+  auto page = f.call("GET", "/");
+  CHECK(page.status == 200);
+  CHECK(page.content_type == "text/html; charset=utf-8");
+  CHECK(page.body == "<!doctype html>");
+  CHECK(page.header("Content-Security-Policy"));
+  CHECK(f.call("GET", "/js/app.js?v=2").body == "export {};");  // a query string does not matter
+  auto post = f.call("POST", "/js/app.js", "x");
+  CHECK(post.status == 405);
+  CHECK(post.header("Allow") == "GET");
+  auto missing = f.call("GET", "/js/none.js");
+  CHECK(missing.status == 404);
+  CHECK(error_code(missing) == "not_found");
+  CHECK(f.call("GET", "/api/v1/healthz").status == 200);
+
+  Fixture without;  // no assets: no page
+  CHECK(without.call("GET", "/").status == 404);
 }

@@ -38,4 +38,13 @@ struct Response {
 /// ASCII case-insensitive equality, for header names and tokens.
 bool iequals(std::string_view a, std::string_view b) noexcept;
 
+/// Whether an If-None-Match header value (a comma-separated list of entity
+/// tags, weak or strong, or "*") names `etag` (quoted, as sent in ETag), by
+/// the weak comparison RFC 9110 asks for: the answer is then 304.
+bool etag_matches(std::string_view if_none_match, std::string_view etag) noexcept;
+
+/// Whether an Accept-Encoding header value accepts gzip (listed, or "*",
+/// with a q above 0).
+bool accepts_gzip(std::string_view accept_encoding) noexcept;
+
 }  // namespace topomatch::api

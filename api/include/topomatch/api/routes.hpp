@@ -12,7 +12,20 @@
 
 namespace topomatch::api {
 
-enum class RouteId { search, similar, describe, list_models, get_model, admin_ingest, admin_remove, healthz, metrics };
+enum class RouteId {
+  search,
+  similar,
+  describe,
+  mesh,
+  list_models,
+  labels,
+  get_model,
+  model_mesh,
+  admin_ingest,
+  admin_remove,
+  healthz,
+  metrics
+};
 
 struct Route {
   RouteId id;

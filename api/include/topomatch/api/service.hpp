@@ -7,6 +7,7 @@
 #include "topomatch/api/http_message.hpp"
 #include "topomatch/api/metrics.hpp"
 #include "topomatch/api/routes.hpp"
+#include "topomatch/api/static_assets.hpp"
 #include "topomatch/base/execution.hpp"
 #include "topomatch/storage/index.hpp"
 
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace topomatch::api {
@@ -42,12 +44,18 @@ struct ServiceOptions {
   std::uint64_t default_k = 10;   ///< results when the request has no k
   std::uint64_t max_k = 1000;     ///< largest k accepted (400 above)
   unsigned rank_threads = 1;      ///< threads per ranking; 1 because the worker pool already runs requests in parallel
+  /// Vertices of a display mesh (GET /models/{id}/mesh, POST /mesh) when the
+  /// request gives no max_vertices.
+  std::uint64_t default_display_vertices = 20'000;
+  /// The web page's files, answered to GET at their paths; the caller owns
+  /// the bytes, which must outlive the Service. Empty: no page (404).
+  std::span<const StaticAsset> assets;
 };
 
 /// Which route a request targets, for the server's dispatch and metrics,
 /// computed without running the handler.
 struct RequestClass {
-  std::string_view endpoint = "unmatched";  ///< Route::name, or "unmatched"
+  std::string_view endpoint = "unmatched";  ///< Route::name; "static" outside /api/; or "unmatched"
   bool heavy = false;                       ///< run it on the worker pool
 };
 RequestClass classify(std::string_view method, std::string_view target);
