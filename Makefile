@@ -7,6 +7,7 @@ FUZZ_SECONDS ?= 600
 FUZZ_TARGETS ?= fuzz_read_mesh fuzz_multipart fuzz_query_string fuzz_blob fuzz_request
 DEMO_DB    ?= demo.db
 PORT       ?= 8080
+WEB_NPM_ARGS ?=
 
 SCALE_MODELS ?= 100000
 SHARED_DATA ?= ../shared/data
@@ -15,6 +16,7 @@ SHARED_DATA ?= ../shared/data
 
 setup:
 	@./.ci/install-packages docker/packages-build.txt
+	@./.ci/install-web web $(WEB_NPM_ARGS)
 
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS)
@@ -45,6 +47,7 @@ demo: build
 # AddressSanitizer + UBSan build and test run in its own build folder.
 asan:
 	@./.ci/install-packages docker/packages-build.txt
+	@./.ci/install-web web
 	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON
 	cmake --build build-asan -j $(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS) --timeout 1200

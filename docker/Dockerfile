@@ -4,11 +4,13 @@
 # from the same package list, so there is one source of truth for dependencies.
 
 FROM debian:bookworm AS build
-RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends make ca-certificates \
+# npm installs three.js, which the build embeds in the binary with the page
+# (web/); Debian's nodejs and npm are enough for that, and exist only here.
+RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends make ca-certificates nodejs npm \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN make setup && rm -rf /var/lib/apt/lists/*
+RUN rm -rf web/node_modules && make setup WEB_NPM_ARGS=--omit=dev && rm -rf /var/lib/apt/lists/*
 RUN make build BUILD=/build CMAKE_ARGS="-DTOPOMATCH_BUILD_TESTS=OFF"
 
 FROM debian:bookworm-slim AS runtime

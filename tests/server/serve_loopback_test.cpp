@@ -105,6 +105,43 @@ TEST_CASE("serve: raw and multipart uploads, admin auth, listing and logs", "[se
   CHECK(log.find("ms\n") != std::string::npos);
 }
 
+TEST_CASE("serve: the web page and its files, with their types, caching and policy", "[server][serve]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  const int port = server.port();
+  Connection connection(port);
+  auto get = [&](const std::string& target, std::vector<std::pair<std::string, std::string>> headers = {}) {
+    REQUIRE(connection.send_all(http_request_bytes("GET", target, "", headers, true)));
+    return connection.read_reply();
+  };
+  auto page = get("/");
+  REQUIRE(page.status == 200);
+  CHECK(page.headers["content-type"] == "text/html; charset=utf-8");
+  CHECK(page.body.find("<script type=\"module\" src=\"/js/app.js\"></script>") != std::string::npos);
+  const std::string csp = page.headers["content-security-policy"];
+  CHECK(csp.find("script-src 'self'") != std::string::npos);
+  CHECK(csp.find("unsafe-inline") == std::string::npos);
+  CHECK(page.headers["x-content-type-options"] == "nosniff");
+  CHECK(page.headers["cache-control"] == "no-cache");
+
+  auto three = get("/vendor/three.core.js", {{"Accept-Encoding", "gzip"}});
+  REQUIRE(three.status == 200);
+  CHECK(three.headers["content-type"] == "text/javascript; charset=utf-8");
+  CHECK(three.headers["content-encoding"] == "gzip");
+  CHECK(three.body.substr(0, 2) == "\x1f\x8b");
+  const std::string etag = three.headers["etag"];
+  REQUIRE(!etag.empty());
+  // A 304 carries no body and says none: the next answer on the connection still parses.
+  auto unchanged = get("/vendor/three.core.js", {{"If-None-Match", etag}});
+  CHECK(unchanged.status == 304);
+  CHECK(unchanged.body.empty());
+  CHECK(get("/style.css").headers["content-type"] == "text/css; charset=utf-8");
+  auto missing = get("/nothing-here.js");
+  CHECK(missing.status == 404);
+  CHECK(error_code(missing) == "not_found");
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("serve: admin disabled without a token file, and says so at start", "[server][serve]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log");

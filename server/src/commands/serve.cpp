@@ -1,5 +1,6 @@
 #include "serve.hpp"
 
+#include "app/web_assets.hpp"
 #include "http/http_server.hpp"
 #include "http/worker_pool.hpp"
 #include "topomatch/base/read_file.hpp"
@@ -91,6 +92,7 @@ int run_serve(ServeArgs args) {
     args.config.max_connections = http::default_max_connections(known ? limit.rlim_cur : 1u << 20);
   }
   api::ServiceOptions& options = args.service;
+  options.assets = web_assets();
   if (!args.admin_token_file.empty()) {
     auto token = token_from_file(args.admin_token_file);
     if (!token) {

@@ -312,16 +312,18 @@ private:
     phase_ = Phase::writing;
     response_.emplace(static_cast<bhttp::status>(answer.status), 11);
     response_->set(bhttp::field::server, "topomatch");
-    response_->set(bhttp::field::content_type, answer.content_type);
+    if (!answer.content_type.empty()) response_->set(bhttp::field::content_type, answer.content_type);
     for (auto& header : answer.headers) response_->set(header.name, header.value);
     response_->body() = std::move(answer.body);
     keep_alive_ = keep_alive_ && !close_after && !stopping_ && !context_.stopping;
     response_->keep_alive(keep_alive_);
-    if (method_ == "HEAD") {
+    // A 304 has no body and must not announce one (Content-Length would be
+    // the 200's, which we do not compute).
+    if (answer.status != 304 && method_ == "HEAD") {
       // The headers a GET would get, Content-Length included, and no body.
       response_->content_length(response_->body().size());
       response_->body().clear();
-    } else {
+    } else if (answer.status != 304) {
       response_->prepare_payload();
     }
     status_ = answer.status;

@@ -1,0 +1,195 @@
+// Search: drop or pick a mesh file (or follow "more like this" from any
+// model), choose k and the method, and see the ranked results as turnable
+// previews with their scores. The last search is kept for the explain view.
+import * as api from "./api.js";
+import { h, fill, fixed, count } from "./dom.js";
+import { preview, previewVertices, detailVertices, storedMesh, errorText, notice } from "./previews.js";
+import { colours } from "./viewer.js";
+import { decodeMesh } from "./mesh_codec.js";
+
+export const methods = [
+  ["spectral", "spectral (default)", "the Laplace spectrum and heat kernel signatures; points matched on them"],
+  ["paper", "paper (Tam et al. 2004)", "topological points matched on geodesic sums and curvature"],
+  ["shapedna", "shapedna (baseline)", "eigenvalues only: no point pairs to explain"],
+  ["d2", "d2 (baseline)", "a histogram of point distances: no point pairs to explain"],
+];
+
+/// The last search: {query: {kind: "upload", file} | {kind: "stored", id, name},
+/// params: {k, method}, answer (the API's JSON), queryMesh (Promise of the
+/// decoded display mesh), queryPoints (Promise of the query's points)}.
+export let last = null;
+
+let form = { k: 10, method: "spectral" };
+
+function controls(onFile, onRun) {
+  const input = h("input", { type: "file", id: "mesh-file", accept: ".off,.obj,.ply,.stl", class: "visually-hidden" });
+  input.addEventListener("change", () => input.files[0] && onFile(input.files[0]));
+  const zone = h(
+    "label",
+    { class: "drop", for: "mesh-file" },
+    h("strong", {}, "Drop a mesh here"),
+    h("span", {}, " or choose a file (OFF, OBJ, PLY, STL)"),
+  );
+  for (const type of ["dragenter", "dragover"]) {
+    zone.addEventListener(type, (e) => {
+      e.preventDefault();
+      zone.classList.add("over");
+    });
+  }
+  zone.addEventListener("dragleave", () => zone.classList.remove("over"));
+  zone.addEventListener("drop", (e) => {
+    e.preventDefault();
+    zone.classList.remove("over");
+    const file = e.dataTransfer?.files?.[0];
+    if (file) onFile(file);
+  });
+  const k = h("input", { type: "number", id: "k", min: 1, max: 1000, value: form.k, inputmode: "numeric" });
+  const method = h("select", { id: "method", "aria-describedby": "method-hint" },
+    methods.map(([value, text]) => h("option", { value, selected: value === form.method }, text)));
+  const hint = h("p", { class: "hint method-hint", id: "method-hint" });
+  const explainMethod = () => fill(hint, methods.find(([v]) => v === method.value)?.[2] ?? "");
+  method.addEventListener("change", explainMethod);
+  explainMethod();
+  const read = () => {
+    form = { k: Number(k.value) || 10, method: method.value };
+    return form;
+  };
+  const run = h("button", { type: "submit", disabled: !last }, "Search again");
+  const element = h(
+    "form",
+    { class: "query-form", onsubmit: (e) => { e.preventDefault(); onRun(read()); } },
+    input,
+    zone,
+    h("div", { class: "knobs" },
+      h("label", { for: "k" }, "Results (k)"), k,
+      h("label", { for: "method" }, "Method"), method,
+      hint, run),
+  );
+  return { element, read };
+}
+
+function termsOf(result) {
+  const terms = { ...(result.terms ?? {}) };
+  return Object.entries(terms).filter(([, v]) => typeof v === "number");
+}
+
+function bar(name, value) {
+  return h("div", { class: "term" },
+    h("span", { class: "term-name" }, name),
+    h("span", { class: "term-bar", "aria-hidden": "true" }, h("span", { style: null, class: "term-fill", dataset: { v: fixed(value, 2) } })),
+    h("span", { class: "term-value" }, fixed(value, 3)));
+}
+
+/// A result or a browsed model as a card with a preview. `actions` are extra
+/// elements (buttons, links) for the card's foot.
+export function card(model, { rank = null, score = null, terms = [], actions = [] } = {}) {
+  const { box } = preview(storedMesh(model.id, previewVertices), { label: "Preview of " + model.name });
+  const fills = [];
+  const element = h("article", { class: "card", dataset: { id: model.id } },
+    box,
+    h("div", { class: "card-body" },
+      h("h3", { class: "name", title: model.name }, rank !== null ? h("span", { class: "rank" }, rank + ". ") : null,
+        h("a", { href: "#/model/" + model.id }, model.name)),
+      h("p", { class: "label" }, model.label ?? "no label"),
+      score !== null ? h("p", { class: "score" }, h("span", { class: "visually-hidden" }, "score "), fixed(score, 3)) : null,
+      terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v))) : null),
+    h("div", { class: "actions" }, actions));
+  // Bar widths through the CSSOM: the policy forbids inline style attributes.
+  for (const f of element.querySelectorAll(".term-fill")) fills.push(f);
+  for (const f of fills) f.style.width = Math.max(0, Math.min(1, Number(f.dataset.v))) * 100 + "%";
+  return element;
+}
+
+function queryPanel(search) {
+  const q = search.query;
+  const title = q.kind === "upload" ? q.file.name : q.name ?? "model " + q.id;
+  const { box } = preview(search.queryMesh, { colour: colours.query, points: search.queryPoints, label: "Preview of the query " + title + " with its topological points" });
+  const facts = h("dl", { class: "facts" });
+  const summary = search.answer?.query;
+  if (summary?.mesh) {
+    facts.append(h("dt", {}, "vertices"), h("dd", {}, count(summary.mesh.vertices)),
+      h("dt", {}, "faces"), h("dd", {}, count(summary.mesh.faces)));
+  }
+  if (summary && "maxima" in summary) {
+    facts.append(h("dt", {}, "points"), h("dd", {}, summary.maxima + " maxima, " + summary.saddles + " saddles"));
+  }
+  if (typeof search.answer?.took_ms === "number") facts.append(h("dt", {}, "took"), h("dd", {}, fixed(search.answer.took_ms, 0) + " ms"));
+  return h("aside", { class: "query-card", "aria-label": "The query" },
+    h("h2", {}, "Query"), box, h("p", { class: "name" }, title),
+    q.kind === "stored" ? h("p", { class: "label" }, q.label ?? "no label") : null, facts);
+}
+
+function results(section, search) {
+  const list = h("ol", { class: "grid results", "aria-label": "Results, best first" });
+  search.answer.results.forEach((r, i) => {
+    const explain = h("button", { type: "button", class: "primary", onclick: () => (location.hash = "#/explain/" + i) }, "Explain");
+    list.append(h("li", {}, card(r, {
+      rank: i + 1,
+      score: r.score,
+      terms: termsOf(r),
+      actions: [explain, h("a", { href: "#/similar/" + r.id }, "More like this")],
+    })));
+  });
+  const heading = h("h2", { class: "results-heading" }, search.answer.results.length + " results by " + search.answer.method);
+  return [heading, search.answer.results.length ? list : h("p", {}, "The collection is empty: ingest models in Admin.")];
+}
+
+function render(main, search, busy, error) {
+  const c = controls(
+    (file) => upload(main, file, c.read()),
+    (params) => (last?.query.kind === "stored" ? stored(main, last.query.id, params) : last ? upload(main, last.query.file, params) : null),
+  );
+  const errorBox = h("p", { class: "error", role: "alert", hidden: true });
+  const section = h("section", { class: "search", "aria-labelledby": "search-title" },
+    h("h1", { id: "search-title" }, "Find models like yours"), c.element, errorBox);
+  if (error) notice(errorBox, error);
+  if (busy) section.append(h("p", { class: "busy", role: "status" }, busy));
+  if (search?.answer) section.append(h("div", { class: "layout" }, queryPanel(search), h("div", { class: "result-column" }, results(section, search))));
+  else if (!busy) section.append(h("p", { class: "hint" }, "A model's rank does not depend on its pose, orientation, scale or tessellation. Open a result to see which of its points matched yours."));
+  fill(main, section);
+  return section;
+}
+
+async function upload(main, file, params) {
+  render(main, null, "Searching with " + file.name + "…");
+  const search = { query: { kind: "upload", file }, params };
+  search.queryMesh = api.uploadedMesh(file, detailVertices).then(decodeMesh);
+  search.queryMesh.catch(() => {});
+  try {
+    search.answer = await api.search(file, params);
+    search.queryPoints = Promise.resolve(search.answer.query.points ?? []);
+    last = search;
+    render(main, search);
+  } catch (e) {
+    render(main, last, null, e);
+  }
+}
+
+async function stored(main, id, params) {
+  render(main, null, "Searching with model " + id + "…");
+  const search = { query: { kind: "stored", id }, params };
+  try {
+    search.answer = await api.similar(id, params);
+    search.query.name = search.answer.query.name;
+    search.query.label = search.answer.query.label;
+    search.queryMesh = storedMesh(id, detailVertices);
+    search.queryMesh.catch(() => {});
+    search.queryPoints = api.model(id).then((m) => m.points ?? []);
+    search.queryPoints.catch(() => {});
+    last = search;
+    render(main, search);
+  } catch (e) {
+    render(main, null, null, e);
+  }
+}
+
+export function showSearch(main) {
+  render(main, last);
+}
+
+export function showSimilar(main, id, params) {
+  if (last?.query.kind === "stored" && last.query.id === id) return render(main, last);
+  stored(main, id, { ...form, ...(params.get("k") ? { k: Number(params.get("k")) } : {}), ...(params.get("method") ? { method: params.get("method") } : {}) });
+}
+
+export { errorText };
