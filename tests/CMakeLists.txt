@@ -88,6 +88,20 @@ add_test(NAME "layering: no include crosses a forbidden arrow"
 add_test(NAME "layering: the check catches each kind of violation"
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py --self-test)
 
+# The web page in headless Chromium against a real `topomatch serve`
+# (tests/web/page_test.mjs); it skips (77) without Chromium or puppeteer-core,
+# and writes its screenshots to build/screenshots/.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  add_test(NAME "web: the page in headless Chromium"
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/page_test.mjs $<TARGET_FILE:topomatch>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/screenshots)
+else()
+  add_test(NAME "web: the page in headless Chromium"
+           COMMAND sh -c "echo 'SKIP: node is not installed (make setup needs Node.js 20 with npm)'; exit 77")
+endif()
+set_tests_properties("web: the page in headless Chromium" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+
 # Benchmarks are built by `make bench`, not by the default target.
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS bench/*.cpp)
