@@ -56,6 +56,9 @@ cat <<EOT
 topomatch demo: $("$bin" models --db "$db" --json | jq .total) models in $db
 admin token: $token   (in $token_file)
 
+Open the web page: http://127.0.0.1:$port/
+  (drop a file from $data/ on it; Admin takes the token above)
+
 Try, in another terminal:
   # search by upload
   curl -s --data-binary @$data/creature-k4-s1-p3.off "$base/search?k=5" | jq '.results[] | {name, score}'
