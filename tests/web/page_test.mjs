@@ -58,6 +58,11 @@ const query = join(work, "creature-k4-s1-p4.off");
 run("generate", "--shape", "creature", "--limbs", 4, "--species", 1, "--pose", 4, "--vertices", 5000, "-o", query);
 const extra = join(work, "extra-torus.off");
 run("generate", "--shape", "torus", "--seed", 3, "--vertices", 1200, "-o", extra);
+const several = [["sphere", 4], ["ellipsoid", 1]].map(([shape, seed]) => {
+  const file = join(work, `extra-${shape}.off`);
+  run("generate", "--shape", shape, "--seed", seed, "--vertices", 900, "-o", file);
+  return file;
+});
 const malformed = join(work, "broken.off");
 writeFileSync(malformed, "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1\n");
 const token = "web-test-token-0123456789";
@@ -209,6 +214,17 @@ try {
     await page.evaluate(() => document.activeElement.blur());
     await page.hover(".pairs li:nth-child(2) .pair");
     await page.screenshot({ path: join(outputDir, "explain.png") });
+
+    // Another species: points without a partner are drawn and counted.
+    const rank = apiTop.results.findIndex((r) => r.label !== "creature-k4-s1");
+    const other = apiTop.results[rank];
+    const otherPoints = (await (await fetch(`${base}/api/v1/models/${other.id}`)).json()).points.length;
+    const lone = apiTop.query.points.length + otherPoints - 2 * other.pairs.length;
+    await page.goto(base + "/#/explain/" + rank);
+    await page.waitForSelector('.stage[data-ready="1"]');
+    const shown = Number(await page.$eval(".explain-canvas", (c) => c.dataset.unmatched));
+    check(lone > 0 && shown === lone, `unmatched shown ${shown}, from the API ${lone}`);
+    await page.screenshot({ path: join(outputDir, "explain-other.png") });
     check(consoleErrors.length === 0, "console errors: " + consoleErrors.join(" | "));
   });
 
@@ -227,8 +243,12 @@ try {
   await step("a malformed file shows the API's own error", async () => {
     const api = await apiSearch(malformed, { k: 10, method: "spectral", explain: 1 });
     check(api.status === 422, "API status " + api.status);
-    const input = await page.$("#mesh-file");
-    await input.uploadFile(malformed);
+    // Dropped on the page, as a person would.
+    await page.evaluate((text) => {
+      const files = new DataTransfer();
+      files.items.add(new File([text], "broken.off"));
+      document.querySelector(".drop").dispatchEvent(new DragEvent("drop", { dataTransfer: files, bubbles: true, cancelable: true }));
+    }, readFileSync(malformed, "utf8"));
     await page.waitForSelector(".search .error:not([hidden])", { timeout: 10000 });
     const text = await page.$eval(".search .error", (e) => e.textContent);
     check(text === `HTTP ${api.status} ${api.body.error.code}: ${api.body.error.message}`, "shown: " + text);
@@ -249,6 +269,13 @@ try {
     await page.click(".token button[type=submit]");
     check(await page.evaluate(() => !location.href.includes("web-test-token")), "the token is in the URL");
     check(await page.evaluate(() => localStorage.length === 0), "the token went to localStorage");
+    await (await page.$("#ingest-files")).uploadFile(...several);
+    await page.click(".ingest button[type=submit]");
+    await page.waitForFunction(() => document.querySelectorAll(".uploads li.ok").length === 2, { timeout: 20000 });
+    const progress = await page.$$eval(".uploads li progress", (bars) => bars.map((b) => b.value));
+    check(progress.length === 2 && progress.every((v) => v === 1), "progress " + progress);
+    const health = await (await fetch(`${base}/api/v1/healthz`)).json();
+    check(health.models === 13, "models after ingesting two: " + health.models);
     await (await page.$("#ingest-files")).uploadFile(extra);
     await page.type("#ingest-name", xss);
     await page.type("#ingest-label", "torus");

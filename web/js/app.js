@@ -31,17 +31,27 @@ function route() {
     if (current) a.setAttribute("aria-current", "page");
     else a.removeAttribute("aria-current");
   }
+  const hadFocus = main.contains(document.activeElement);
   fill(main);
   for (const [pattern, show] of routes) {
     const m = path.match(pattern);
     if (m) {
       show(m, params);
       sweep();
+      // The focused link or button went with the old view: start the new one
+      // from its top rather than from the end of the page.
+      if (hadFocus || document.activeElement === document.body) main.focus({ preventScroll: true });
       return;
     }
   }
   location.hash = "#/search";
 }
+
+// The skip link must not become a route.
+document.querySelector(".skip").addEventListener("click", (e) => {
+  e.preventDefault();
+  main.focus();
+});
 
 /// The collection's size in the bar, refreshed after every route change (an
 /// ingest or a delete changes it).

@@ -41,8 +41,13 @@ export async function showExplain(main, rank) {
   const section = h("section", { class: "explain", "aria-labelledby": "explain-title" },
     h("nav", { class: "crumbs" }, h("a", { href: search.query.kind === "stored" ? "#/similar/" + search.query.id : "#/search" }, "← results")),
     h("h1", { id: "explain-title" }, "Why ", h("q", {}, result.name), " matched ", h("q", {}, queryName)),
-    h("p", { class: "summary" }, "rank " + (rank + 1) + " by " + search.answer.method + ", score " + fixed(result.score, 3),
-      " · ", h("a", { href: "#/similar/" + result.id }, "more like this"), " · ", h("a", { href: "#/model/" + result.id }, "model page")),
+    h("p", { class: "summary" }, "rank " + (rank + 1) + " of " + search.answer.results.length + " by " + search.answer.method +
+      ", score " + fixed(result.score, 3),
+      Object.entries(result.terms ?? {}).map(([name, value]) => " · " + name + " " + fixed(value, 3))),
+    h("nav", { class: "steps", "aria-label": "Other results" },
+      rank > 0 ? h("a", { href: "#/explain/" + (rank - 1) }, "← result " + rank) : null,
+      rank + 1 < search.answer.results.length ? h("a", { href: "#/explain/" + (rank + 1) }, "result " + (rank + 2) + " →") : null,
+      h("a", { href: "#/similar/" + result.id }, "more like this"), h("a", { href: "#/model/" + result.id }, "model page")),
     errorBox, h("div", { class: "explain-layout" }, stage, side));
   fill(main, section);
 
@@ -68,6 +73,7 @@ export async function showExplain(main, rank) {
   view.add(b);
   const links = new Links(view.scene, pairs.length);
   let highlighted = null;
+  let tipAnchor = null; // the pointer's place when it chose the pair
   let ends = []; // screen positions of each pair's two ends, after the last draw
 
   view.layout = (aspect) => {
@@ -108,11 +114,19 @@ export async function showExplain(main, rank) {
       rows[i]?.classList.add("on");
       fill(tip, p.kind + ": query point " + p.a + " ↔ result point " + p.b + ", similarity " + fixed(p.similarity, 3));
       tip.hidden = false;
-      const at = anchor ?? (ends[i] ? { x: (ends[i][0].x + ends[i][1].x) / 2, y: (ends[i][0].y + ends[i][1].y) / 2 } : { x: 0, y: 0 });
-      tip.style.left = Math.round(Math.min(at.x + 12, canvas.clientWidth - 220)) + "px";
-      tip.style.top = Math.round(Math.max(at.y - 36, 4)) + "px";
     }
+    tipAnchor = anchor ?? null;
+    placeTip();
     view.redraw();
+  }
+
+  /// The tooltip beside the pointer, or, for a pair chosen in the list, in
+  /// the view's top left corner, where it hides neither model.
+  function placeTip() {
+    if (highlighted === null) return;
+    const at = tipAnchor ?? { x: 0, y: 48 };
+    tip.style.left = Math.round(Math.max(4, Math.min(at.x + 12, canvas.clientWidth - 224))) + "px";
+    tip.style.top = Math.round(Math.max(at.y - 44, 4)) + "px";
   }
 
   function nearest(x, y) {

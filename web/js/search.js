@@ -39,6 +39,7 @@ function controls(onFile, onRun) {
   zone.addEventListener("dragleave", () => zone.classList.remove("over"));
   zone.addEventListener("drop", (e) => {
     e.preventDefault();
+    e.stopPropagation();
     zone.classList.remove("over");
     const file = e.dataTransfer?.files?.[0];
     if (file) onFile(file);
@@ -142,6 +143,13 @@ function render(main, search, busy, error) {
   const errorBox = h("p", { class: "error", role: "alert", hidden: true });
   const section = h("section", { class: "search", "aria-labelledby": "search-title" },
     h("h1", { id: "search-title" }, "Find models like yours"), c.element, errorBox);
+  // A file dropped anywhere on the view is a query, not a page to open.
+  section.addEventListener("dragover", (e) => e.preventDefault());
+  section.addEventListener("drop", (e) => {
+    e.preventDefault();
+    const file = e.dataTransfer?.files?.[0];
+    if (file) upload(main, file, c.read());
+  });
   if (error) notice(errorBox, error);
   if (busy) section.append(h("p", { class: "busy", role: "status" }, busy));
   if (search?.answer) section.append(h("div", { class: "layout" }, queryPanel(search), h("div", { class: "result-column" }, results(section, search))));

@@ -108,10 +108,17 @@ export function marker(placed, point, { matched = true, size = 0.045 } = {}) {
   const colour = colours[point.kind] ?? colours.highlight;
   const material = matched
     ? new THREE.MeshStandardMaterial({ color: colour, roughness: 0.4, emissive: colour, emissiveIntensity: 0.25 })
-    : new THREE.MeshBasicMaterial({ color: colour, wireframe: true });
+    : new THREE.MeshBasicMaterial({ color: colour.clone().multiplyScalar(0.8), wireframe: true });
   const m = new THREE.Mesh(matched ? sphere : octahedron, material);
   m.position.set(point.position[0], point.position[1], point.position[2]);
-  m.scale.setScalar((matched ? size : size * 1.35) * placed.radius);
+  // Hollow and larger, so that a point without a partner stands out around the surface.
+  m.scale.setScalar((matched ? size : size * 1.9) * placed.radius);
+  // A faint copy drawn through the surface, so that a point behind the
+  // model (a saddle inside a junction, a tip on the far side) is still seen.
+  const ghost = new THREE.Mesh(m.geometry, new THREE.MeshBasicMaterial({
+    color: colour, wireframe: !matched, transparent: true, opacity: matched ? 0.3 : 0.55, depthTest: false, depthWrite: false }));
+  ghost.renderOrder = 1;
+  m.add(ghost);
   placed.frame.add(m);
   return m;
 }
@@ -149,6 +156,7 @@ export class View {
   }
 
   add(placed, offset = [0, 0, 0]) {
+    if (!live.has(this)) return placed; // swept: its page went before its mesh came
     placed.turn.position.set(...offset);
     placed.turn.quaternion.copy(this.orientation);
     this.scene.add(placed.turn);
