@@ -237,12 +237,20 @@ try {
     await page.waitForSelector(".results .card");
     check(await page.evaluate(() => document.documentElement.scrollWidth <= innerWidth), "search view scrolls sideways");
     await page.screenshot({ path: join(outputDir, "phone-search.png") });
+    for (const view of ["#/browse", "#/admin", "#/model/1"]) {
+      await page.goto(base + "/" + view);
+      await page.waitForSelector("main h1");
+      await page.waitForNetworkIdle({ idleTime: 100 });
+      check(await page.evaluate(() => document.documentElement.scrollWidth <= innerWidth), view + " scrolls sideways");
+    }
     await page.setViewport({ width: 1280, height: 800 });
   });
 
   await step("a malformed file shows the API's own error", async () => {
     const api = await apiSearch(malformed, { k: 10, method: "spectral", explain: 1 });
     check(api.status === 422, "API status " + api.status);
+    await page.goto(base + "/#/search");
+    await page.waitForSelector(".drop");
     // Dropped on the page, as a person would.
     await page.evaluate((text) => {
       const files = new DataTransfer();

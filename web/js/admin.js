@@ -8,7 +8,7 @@ import { errorText } from "./previews.js";
 
 const tokenKey = "topomatch.admin-token";
 
-export const token = () => sessionStorage.getItem(tokenKey) ?? "";
+const token = () => sessionStorage.getItem(tokenKey) ?? "";
 
 function tokenForm(onChange) {
   const input = h("input", { type: "password", id: "admin-token", autocomplete: "off", spellcheck: "false", value: token() });

@@ -4,7 +4,7 @@
 // the points left unmatched drawn hollow.
 import * as api from "./api.js";
 import { h, fill, fixed } from "./dom.js";
-import { detailVertices, storedMesh, errorText, notice } from "./previews.js";
+import { detailVertices, storedMesh, notice } from "./previews.js";
 import { last } from "./search.js";
 import { Links, Placed, View, colours, marker, similarityColour } from "./viewer.js";
 
@@ -179,4 +179,3 @@ export async function showExplain(main, rank) {
   view.redraw();
 }
 
-export { errorText };

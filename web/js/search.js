@@ -3,7 +3,7 @@
 // previews with their scores. The last search is kept for the explain view.
 import * as api from "./api.js";
 import { h, fill, fixed, count } from "./dom.js";
-import { preview, previewVertices, detailVertices, storedMesh, errorText, notice } from "./previews.js";
+import { preview, previewVertices, detailVertices, storedMesh, notice } from "./previews.js";
 import { colours } from "./viewer.js";
 import { decodeMesh } from "./mesh_codec.js";
 
@@ -70,14 +70,13 @@ function controls(onFile, onRun) {
 }
 
 function termsOf(result) {
-  const terms = { ...(result.terms ?? {}) };
-  return Object.entries(terms).filter(([, v]) => typeof v === "number");
+  return Object.entries(result.terms ?? {}).filter(([, v]) => typeof v === "number");
 }
 
 function bar(name, value) {
   return h("div", { class: "term" },
     h("span", { class: "term-name" }, name),
-    h("span", { class: "term-bar", "aria-hidden": "true" }, h("span", { style: null, class: "term-fill", dataset: { v: fixed(value, 2) } })),
+    h("span", { class: "term-bar", "aria-hidden": "true" }, h("span", { class: "term-fill", dataset: { v: fixed(value, 2) } })),
     h("span", { class: "term-value" }, fixed(value, 3)));
 }
 
@@ -85,7 +84,6 @@ function bar(name, value) {
 /// elements (buttons, links) for the card's foot.
 export function card(model, { rank = null, score = null, terms = [], actions = [] } = {}) {
   const { box } = preview(storedMesh(model.id, previewVertices), { label: "Preview of " + model.name });
-  const fills = [];
   const element = h("article", { class: "card", dataset: { id: model.id } },
     box,
     h("div", { class: "card-body" },
@@ -96,8 +94,7 @@ export function card(model, { rank = null, score = null, terms = [], actions = [
       terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v))) : null),
     h("div", { class: "actions" }, actions));
   // Bar widths through the CSSOM: the policy forbids inline style attributes.
-  for (const f of element.querySelectorAll(".term-fill")) fills.push(f);
-  for (const f of fills) f.style.width = Math.max(0, Math.min(1, Number(f.dataset.v))) * 100 + "%";
+  for (const f of element.querySelectorAll(".term-fill")) f.style.width = Math.max(0, Math.min(1, Number(f.dataset.v))) * 100 + "%";
   return element;
 }
 
@@ -120,7 +117,7 @@ function queryPanel(search) {
     q.kind === "stored" ? h("p", { class: "label" }, q.label ?? "no label") : null, facts);
 }
 
-function results(section, search) {
+function results(search) {
   const list = h("ol", { class: "grid results", "aria-label": "Results, best first" });
   search.answer.results.forEach((r, i) => {
     const explain = h("button", { type: "button", class: "primary", onclick: () => (location.hash = "#/explain/" + i) }, "Explain");
@@ -152,13 +149,23 @@ function render(main, search, busy, error) {
   });
   if (error) notice(errorBox, error);
   if (busy) section.append(h("p", { class: "busy", role: "status" }, busy));
-  if (search?.answer) section.append(h("div", { class: "layout" }, queryPanel(search), h("div", { class: "result-column" }, results(section, search))));
+  if (search?.answer) section.append(h("div", { class: "layout" }, queryPanel(search), h("div", { class: "result-column" }, results(search))));
   else if (!busy) section.append(h("p", { class: "hint" }, "A model's rank does not depend on its pose, orientation, scale or tessellation. Open a result to see which of its points matched yours."));
   fill(main, section);
   return section;
 }
 
+// Searches may overlap (a second file dropped before the first answer) and
+// the reader may have left for another view: only the latest answer is kept,
+// and it is drawn only where the search view still is.
+let generation = 0;
+const stillHere = (mine) => mine === generation && /^(#?\/?(search)?|#\/similar\/\d+)$/.test(location.hash.split("?")[0]);
+
 async function upload(main, file, params) {
+  const mine = ++generation;
+  // An upload from "more like this" is a new search, not that model's: say
+  // so in the address without a hashchange that would redraw the old one.
+  if (location.hash.startsWith("#/similar/")) history.replaceState(null, "", "#/search");
   render(main, null, "Searching with " + file.name + "…");
   const search = { query: { kind: "upload", file }, params };
   search.queryMesh = api.uploadedMesh(file, detailVertices).then(decodeMesh);
@@ -166,14 +173,16 @@ async function upload(main, file, params) {
   try {
     search.answer = await api.search(file, params);
     search.queryPoints = Promise.resolve(search.answer.query.points ?? []);
+    if (mine !== generation) return;
     last = search;
-    render(main, search);
+    if (stillHere(mine)) render(main, search);
   } catch (e) {
-    render(main, last, null, e);
+    if (stillHere(mine)) render(main, last, null, e);
   }
 }
 
 async function stored(main, id, params) {
+  const mine = ++generation;
   render(main, null, "Searching with model " + id + "…");
   const search = { query: { kind: "stored", id }, params };
   try {
@@ -184,10 +193,11 @@ async function stored(main, id, params) {
     search.queryMesh.catch(() => {});
     search.queryPoints = api.model(id).then((m) => m.points ?? []);
     search.queryPoints.catch(() => {});
+    if (mine !== generation) return;
     last = search;
-    render(main, search);
+    if (stillHere(mine)) render(main, search);
   } catch (e) {
-    render(main, null, null, e);
+    if (stillHere(mine)) render(main, null, null, e);
   }
 }
 
@@ -200,4 +210,3 @@ export function showSimilar(main, id, params) {
   stored(main, id, { ...form, ...(params.get("k") ? { k: Number(params.get("k")) } : {}), ...(params.get("method") ? { method: params.get("method") } : {}) });
 }
 
-export { errorText };

@@ -64,7 +64,7 @@ const resizes = new ResizeObserver((entries) => {
 });
 
 /// A BufferGeometry of a decoded display mesh, with smooth normals.
-export function geometryOf(mesh) {
+function geometryOf(mesh) {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute("position", new THREE.BufferAttribute(mesh.positions, 3));
   geometry.setIndex(new THREE.BufferAttribute(mesh.indices, 1));
@@ -234,12 +234,10 @@ export class View {
     c.addEventListener("pointerdown", (e) => {
       last = { x: e.clientX, y: e.clientY };
       c.setPointerCapture(e.pointerId);
-      this.dragging = false;
     });
     c.addEventListener("pointermove", (e) => {
       if (!last) return;
       const dx = e.clientX - last.x, dy = e.clientY - last.y;
-      if (Math.abs(dx) + Math.abs(dy) > 1) this.dragging = true;
       last = { x: e.clientX, y: e.clientY };
       this.turn(dx * 0.01, dy * 0.01);
     });
@@ -311,4 +309,3 @@ export function similarityColour(s) {
   return new THREE.Color().setHSL((t * 120) / 360, 0.75, 0.45);
 }
 
-export { THREE };
