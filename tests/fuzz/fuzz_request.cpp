@@ -1,6 +1,7 @@
 // libFuzzer target for a whole request through api::Service::handle_request,
 // the code between Beast and core: route matching, the query string, headers,
-// raw and multipart bodies, the format hint, auth, and the JSON answers built
+// raw and multipart bodies, the format hint, auth, the page's files (ETag and
+// Accept-Encoding matching), and the JSON answers built
 // from client bytes (names, labels, filenames may be any bytes). The input is
 // "METHOD\nTARGET\n" then "Name: value\n" header lines, an empty line and the
 // body. The head is first rendered as the server receives it (CRLF lines; a
@@ -9,7 +10,8 @@
 // head must be a 400, and is not handled further. Reads go to one service over an in-memory store holding one model;
 // admin writes go to a fresh empty service each time, so that no input
 // changes what later inputs see. Checks: the status is the one the error
-// table gives the code, every JSON answer parses, and no answer is
+// table gives the code, every JSON answer parses, the answers that are not
+// JSON are the few kinds that may be, and no answer is
 // internal_error (an exception that reached the catch-all, or a broken invariant).
 #include "topomatch/api/http_error.hpp"
 #include "topomatch/api/request_head.hpp"
@@ -17,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -35,6 +38,11 @@ void check(bool ok) {
 
 constexpr std::string_view admin_token = "t";
 
+const std::array<api::StaticAsset, 2> page_assets{{
+    {"/", "text/html; charset=utf-8", "<!doctype html>", "", "\"p1\""},
+    {"/app.js", "text/javascript; charset=utf-8", "export {};", "GZ", "\"a1\""},
+}};
+
 api::ServiceOptions service_options() {
   api::ServiceOptions options;
   options.admin_token = std::string(admin_token);
@@ -43,6 +51,7 @@ api::ServiceOptions service_options() {
   options.analyze.read.max_vertices = 3000;
   options.analyze.read.max_faces = 6000;
   options.max_k = 50;
+  options.assets = page_assets;
   return options;
 }
 
@@ -149,7 +158,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const api::Response response = instance.service.handle_request(request);
 
   if (response.content_type != "application/json") {
-    check(response.status == 200 && kind.endpoint == "metrics");
+    // Not JSON: the metrics, a display mesh, a file of the page, or a 304
+    // (no body) when If-None-Match names the current ETag.
+    const std::string_view e = kind.endpoint;
+    const bool mesh = e == "mesh" || e == "model_mesh";
+    check((response.status == 200 && (e == "metrics" || e == "static")) ||
+          (response.status == 200 && mesh && response.body.starts_with("TMM1")) ||
+          (response.status == 304 && response.body.empty() && (e == "static" || e == "model_mesh")));
     return 0;
   }
   const auto body = nlohmann::json::parse(response.body, nullptr, false);
