@@ -67,7 +67,7 @@ function ingestForm(onDone) {
         r.bar.value = 1;
         r.row.classList.add("ok");
         r.row.dataset.id = body.id;
-        r.result.textContent = status === 201 ? "stored as model " + body.id : "already stored as model " + body.id;
+        fill(r.result, status === 201 ? "stored as " : "already stored as ", h("a", { href: "#/model/" + body.id }, "model " + body.id));
       } catch (err) {
         r.row.classList.add("failed");
         r.result.textContent = errorText(err);

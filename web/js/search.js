@@ -16,7 +16,8 @@ export const methods = [
 
 /// The last search: {query: {kind: "upload", file} | {kind: "stored", id, name},
 /// params: {k, method}, answer (the API's JSON), queryMesh (Promise of the
-/// decoded display mesh), queryPoints (Promise of the query's points)}.
+/// decoded display mesh), queryPoints (Promise of the query's points) and,
+/// for a stored query, queryModel (Promise of GET /models/{id})}.
 export let last = null;
 
 let form = { k: 10, method: "spectral" };
@@ -103,14 +104,14 @@ function queryPanel(search) {
   const title = q.kind === "upload" ? q.file.name : q.name ?? "model " + q.id;
   const { box } = preview(search.queryMesh, { colour: colours.query, points: search.queryPoints, label: "Preview of the query " + title + " with its topological points" });
   const facts = h("dl", { class: "facts" });
+  const describe = (summary) => {
+    facts.prepend(h("dt", {}, "vertices"), h("dd", {}, count(summary.vertices)), h("dt", {}, "faces"), h("dd", {}, count(summary.faces)),
+      h("dt", {}, "points"), h("dd", {}, summary.maxima + " maxima, " + summary.saddles + " saddles"));
+  };
+  // An upload's answer describes it; a stored query is described by its model.
   const summary = search.answer?.query;
-  if (summary?.mesh) {
-    facts.append(h("dt", {}, "vertices"), h("dd", {}, count(summary.mesh.vertices)),
-      h("dt", {}, "faces"), h("dd", {}, count(summary.mesh.faces)));
-  }
-  if (summary && "maxima" in summary) {
-    facts.append(h("dt", {}, "points"), h("dd", {}, summary.maxima + " maxima, " + summary.saddles + " saddles"));
-  }
+  if (summary?.mesh) describe({ ...summary, vertices: summary.mesh.vertices, faces: summary.mesh.faces });
+  else search.queryModel?.then(describe, () => {});
   if (typeof search.answer?.took_ms === "number") facts.append(h("dt", {}, "took"), h("dd", {}, fixed(search.answer.took_ms, 0) + " ms"));
   return h("aside", { class: "query-card", "aria-label": "The query" },
     h("h2", {}, "Query"), box, h("p", { class: "name" }, title),
@@ -191,7 +192,8 @@ async function stored(main, id, params) {
     search.query.label = search.answer.query.label;
     search.queryMesh = storedMesh(id, detailVertices);
     search.queryMesh.catch(() => {});
-    search.queryPoints = api.model(id).then((m) => m.points ?? []);
+    search.queryModel = api.model(id);
+    search.queryPoints = search.queryModel.then((m) => m.points ?? []);
     search.queryPoints.catch(() => {});
     if (mine !== generation) return;
     last = search;

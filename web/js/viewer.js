@@ -16,6 +16,7 @@ export const colours = {
 };
 
 let shared = null;
+let unavailable = null; // why there is no WebGL, once creating the renderer failed
 
 function renderer(width, height) {
   if (!shared) {
@@ -23,6 +24,10 @@ function renderer(width, height) {
     shared.setPixelRatio(1);
     shared.setScissorTest(true);
     shared.setSize(256, 256, false);
+    // A lost context (a GPU reset, too many pages) comes back by itself;
+    // every view is then drawn again.
+    shared.domElement.addEventListener("webglcontextlost", (e) => e.preventDefault());
+    shared.domElement.addEventListener("webglcontextrestored", () => live.forEach((v) => v.redraw()));
   }
   const size = shared.getSize(new THREE.Vector2());
   if (size.x < width || size.y < height) shared.setSize(Math.max(size.x, width), Math.max(size.y, height), false);
@@ -202,12 +207,19 @@ export class View {
 
   drawNow() {
     if (!this.placed.length) return; // nothing to show yet: the box's own background stands in
+    if (unavailable) return this.#refuse();
     const dpr = Math.min(window.devicePixelRatio || 1, 2);
     const w = Math.max(1, Math.round(this.canvas.clientWidth * dpr));
     const hgt = Math.max(1, Math.round(this.canvas.clientHeight * dpr));
     if (this.canvas.width !== w) this.canvas.width = w;
     if (this.canvas.height !== hgt) this.canvas.height = hgt;
-    const r = renderer(w, hgt);
+    let r;
+    try {
+      r = renderer(w, hgt);
+    } catch (e) {
+      unavailable = e.message || String(e);
+      return this.#refuse();
+    }
     const full = r.getSize(new THREE.Vector2());
     const aspect = w / hgt;
     this.layout?.(aspect);
@@ -226,6 +238,16 @@ export class View {
     context.drawImage(r.domElement, 0, full.y - hgt, w, hgt, 0, 0, w, hgt);
     this.canvas.dataset.drawn = String(Number(this.canvas.dataset.drawn ?? 0) + 1);
     this.afterDraw?.();
+  }
+
+  /// The view's place says why there is no picture, once.
+  #refuse() {
+    if (this.canvas.dataset.failed) return;
+    this.canvas.dataset.failed = "1";
+    const note = document.createElement("p");
+    note.className = "error small";
+    note.textContent = "No 3D view: this browser gave no WebGL (" + unavailable + ")";
+    this.canvas.after(note);
   }
 
   #controls() {
