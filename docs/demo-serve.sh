@@ -69,6 +69,6 @@ Try, in another terminal:
   # the whole walkthrough
   docs/demo.sh http://127.0.0.1:$port $token_file $data/creature-k6-s0-p2.off
 
-Serving on 127.0.0.1:$port (Ctrl-C to stop)
+Serving http://127.0.0.1:$port/ (Ctrl-C to stop)
 EOT
 exec "$bin" serve --db "$db" --host 127.0.0.1 --port "$port" --admin-token-file "$token_file"
