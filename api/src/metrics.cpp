@@ -79,6 +79,11 @@ void Metrics::set_connections(std::uint64_t open, std::uint64_t limit) {
   connections_limit_ = limit;
 }
 
+void Metrics::record_display_mesh(bool cached) {
+  std::lock_guard lock(mutex_);
+  ++display_meshes_[cached ? 1 : 0];
+}
+
 std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const {
   std::lock_guard lock(mutex_);
   std::string out;
@@ -116,6 +121,10 @@ std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t 
   out += "topomatch_connections_open " + std::to_string(connections_open_) + "\n";
   append_header(out, "topomatch_connections_max", "gauge", "The connection limit (--max-connections).");
   out += "topomatch_connections_max " + std::to_string(connections_limit_) + "\n";
+  append_header(out, "topomatch_display_meshes_total", "counter",
+                "Display meshes of stored models answered, from the cache (hit) or read from the stored file (miss).");
+  out += "topomatch_display_meshes_total{cache=\"hit\"} " + std::to_string(display_meshes_[1]) + "\n";
+  out += "topomatch_display_meshes_total{cache=\"miss\"} " + std::to_string(display_meshes_[0]) + "\n";
   append_header(out, "topomatch_worker_queue_depth", "gauge", "Heavy requests queued or running on a worker.");
   out += "topomatch_worker_queue_depth " + std::to_string(queue_depth) + "\n";
   append_header(out, "topomatch_models_stored", "gauge", "Models in the index.");

@@ -185,7 +185,8 @@ RequestClass classify(std::string_view method, std::string_view target) {
   return {match->route->name, match->route->heavy};
 }
 
-Service::Service(storage::Index& index, ServiceOptions options) : index_(index), options_(std::move(options)) {
+Service::Service(storage::Index& index, ServiceOptions options)
+    : index_(index), options_(std::move(options)), display_cache_(options_.display_cache_bytes) {
   options_.analyze.read.max_bytes = std::min(options_.analyze.read.max_bytes, options_.max_body_bytes);
   if (options_.admin_token && options_.admin_token->empty()) options_.admin_token.reset();
 }
@@ -205,9 +206,9 @@ namespace {
 /// The handlers proper: each returns the response or the Error that becomes one.
 class Handlers {
 public:
-  Handlers(storage::Index& index, const ServiceOptions& options, Metrics& metrics,
+  Handlers(storage::Index& index, const ServiceOptions& options, Metrics& metrics, DisplayMeshCache& display_cache,
            const std::function<std::uint64_t()>& queue_depth)
-      : index_(index), options_(options), metrics_(metrics), queue_depth_(queue_depth) {}
+      : index_(index), options_(options), metrics_(metrics), display_cache_(display_cache), queue_depth_(queue_depth) {}
 
   Expected<Response> run(RouteId id, const Request& request, const Target& target, const RouteMatch& match) {
     switch (id) {
@@ -394,8 +395,8 @@ private:
   }
 
   /// The stored bytes never change under an id, so the ETag is their hash
-  /// and the size asked for; no-cache rather than a max-age, because a
-  /// rebuilt database hands the same ids to other models.
+  /// and the size asked for, and it keys the cache too; no-cache rather than
+  /// a max-age, because a rebuilt database hands the same ids to other models.
   Expected<Response> model_mesh(const Request& request, const Target& target, const RouteMatch& match) {
     if (auto ok = only_params(target, {"max_vertices"}); !ok) return std::unexpected(ok.error());
     auto id = model_id(match);
@@ -414,6 +415,14 @@ private:
       response.headers = std::move(headers);
       return response;
     }
+    if (auto cached = display_cache_.get(etag)) {
+      metrics_.record_display_mesh(true);
+      Response response;
+      response.content_type = std::string(display_mesh_media_type);
+      response.body = *cached;
+      response.headers = std::move(headers);
+      return response;
+    }
     auto bytes = index_.mesh_bytes(*id);
     if (!bytes) return std::unexpected(bytes.error());
     if (!*bytes) {
@@ -424,6 +433,8 @@ private:
                               options_.analyze.read, *max_vertices);
     if (!shown) return std::unexpected(shown.error());
     Response response = display_mesh_response(*shown);
+    display_cache_.put(etag, std::make_shared<const std::string>(response.body));
+    metrics_.record_display_mesh(false);
     response.headers = std::move(headers);
     return response;
   }
@@ -551,6 +562,7 @@ private:
   storage::Index& index_;
   const ServiceOptions& options_;
   Metrics& metrics_;
+  DisplayMeshCache& display_cache_;
   const std::function<std::uint64_t()>& queue_depth_;
 };
 
@@ -580,7 +592,7 @@ Response Service::dispatch(const Request& request) {
     }
     return response;
   }
-  Handlers handlers(index_, options_, metrics_, queue_depth_);
+  Handlers handlers(index_, options_, metrics_, display_cache_, queue_depth_);
   auto response = handlers.run(match->route->id, request, *target, *match);
   if (!response) return error_response(response.error());
   return std::move(*response);

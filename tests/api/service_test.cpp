@@ -223,6 +223,13 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     auto again = f.call("GET", path + "?max_vertices=300", {}, {{"If-None-Match", etag}});
     CHECK(again.status == 304);
     CHECK(again.body.empty());
+    // Asked again without the tag: the same bytes, from the cache this time.
+    auto cached = f.call("GET", path + "?max_vertices=300");
+    CHECK(cached.body == small.body);
+    CHECK(cached.header("ETag") == etag);
+    const std::string metrics = f.call("GET", "/api/v1/metrics").body;
+    CHECK(metrics.find("topomatch_display_meshes_total{cache=\"hit\"} 1\n") != std::string::npos);
+    CHECK(metrics.find("topomatch_display_meshes_total{cache=\"miss\"} 2\n") != std::string::npos);
     CHECK(f.call("GET", path + "?max_vertices=3").status == 400);
     CHECK(f.call("GET", path + "?max_vertices=many").status == 400);
     CHECK(f.call("GET", path + "?size=3").status == 400);

@@ -316,6 +316,10 @@ void add_serve(CLI::App& app) {
                   "client connections open at once (0 = the descriptor limit less a quarter, at least 32)")
       ->envname("TOPOMATCH_MAX_CONNECTIONS")
       ->capture_default_str();
+  cmd->add_option("--display-cache-bytes", service.display_cache_bytes,
+                  "display meshes of stored models kept in memory (GET /models/{id}/mesh); 0 = none")
+      ->envname("TOPOMATCH_DISPLAY_CACHE_BYTES")
+      ->capture_default_str();
   cmd->add_option("--extract-threads", service.extraction.threads,
                   "threads inside one extraction (0 = one below 20k vertices, else up to 8)")
       ->envname("TOPOMATCH_EXTRACT_THREADS")

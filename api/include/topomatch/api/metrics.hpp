@@ -36,6 +36,8 @@ public:
   void record_connection_limit_reached();
   /// The connections open now and the most allowed (gauges).
   void set_connections(std::uint64_t open, std::uint64_t limit);
+  /// One display mesh of a stored model answered, from the cache or read anew.
+  void record_display_mesh(bool cached);
 
   /// The exposition text; `models_stored` and `queue_depth` become gauges.
   std::string prometheus_text(std::uint64_t models_stored, std::uint64_t queue_depth) const;
@@ -57,6 +59,7 @@ private:
   std::uint64_t limit_reached_ = 0;
   std::uint64_t connections_open_ = 0;
   std::uint64_t connections_limit_ = 0;
+  std::array<std::uint64_t, 2> display_meshes_{};  ///< read anew, from the cache
 };
 
 }  // namespace topomatch::api

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "topomatch/descriptor/analyze.hpp"
+#include "topomatch/api/display_mesh_cache.hpp"
 #include "topomatch/api/http_message.hpp"
 #include "topomatch/api/metrics.hpp"
 #include "topomatch/api/routes.hpp"
@@ -47,6 +48,8 @@ struct ServiceOptions {
   /// Vertices of a display mesh (GET /models/{id}/mesh, POST /mesh) when the
   /// request gives no max_vertices.
   std::uint64_t default_display_vertices = 20'000;
+  /// Encoded display meshes of stored models kept in memory, bytes; 0: none.
+  std::uint64_t display_cache_bytes = 64ull << 20;
   /// The web page's files, answered to GET at their paths; the caller owns
   /// the bytes, which must outlive the Service. Empty: no page (404).
   std::span<const StaticAsset> assets;
@@ -81,6 +84,7 @@ private:
   storage::Index& index_;
   ServiceOptions options_;
   Metrics metrics_;
+  DisplayMeshCache display_cache_;
   std::function<std::uint64_t()> queue_depth_;
 };
 
