@@ -10,7 +10,7 @@ RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends make ca
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN rm -rf web/node_modules && make setup WEB_NPM_ARGS=--omit=dev && rm -rf /var/lib/apt/lists/*
+RUN make setup WEB_NPM_ARGS=--omit=dev && rm -rf /var/lib/apt/lists/*
 RUN make build BUILD=/build CMAKE_ARGS="-DTOPOMATCH_BUILD_TESTS=OFF"
 
 FROM debian:bookworm-slim AS runtime
