@@ -296,8 +296,11 @@ try {
   });
 
   await step("a model named like HTML is shown as text", async () => {
-    await page.goto(base + "/#/browse?name=onerror");
-    await page.waitForSelector(".models .card .name");
+    await page.goto(base + "/#/browse");
+    await page.waitForSelector(".models .card");
+    await page.type("#name-filter", "onErr");  // filters as one types, case-insensitive
+    await page.waitForFunction(() => document.querySelectorAll(".models .card").length === 1, { timeout: 5000 });
+    check(await page.evaluate(() => document.activeElement?.id === "name-filter"), "typing lost the focus");
     const names = await page.$$eval(".models .card .name", (n) => n.map((e) => e.textContent));
     check(names.length === 1 && names[0] === xss, "names " + JSON.stringify(names));
     check((await page.$$("main img")).length === 0, "an img element was created");

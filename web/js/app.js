@@ -12,6 +12,7 @@ import { showAdmin } from "./admin.js";
 import { sweep } from "./viewer.js";
 
 const main = document.getElementById("main");
+const titles = { search: "Search", similar: "More like this", explain: "Explain a match", browse: "Collection", model: "Model", admin: "Admin" };
 
 const routes = [
   [/^#?\/?(search)?$/, () => showSearch(main)],
@@ -26,21 +27,21 @@ function route() {
   const [path, queryText = ""] = location.hash.split("?");
   const params = new URLSearchParams(queryText);
   const section = path.split("/")[1] || "search";
+  document.title = (titles[section] ?? "Search") + " · topomatch";
   for (const a of document.querySelectorAll("nav a")) {
     const current = a.dataset.section === section || (a.dataset.section === "search" && ["similar", "explain"].includes(section));
     if (current) a.setAttribute("aria-current", "page");
     else a.removeAttribute("aria-current");
   }
-  const hadFocus = main.contains(document.activeElement);
   fill(main);
   for (const [pattern, show] of routes) {
     const m = path.match(pattern);
     if (m) {
       show(m, params);
       sweep();
-      // The focused link or button went with the old view: start the new one
-      // from its top rather than from the end of the page.
-      if (hadFocus || document.activeElement === document.body) main.focus({ preventScroll: true });
+      // The focused link or button went with the old view (unless the new
+      // one took the focus itself): start from its top, not from the page's end.
+      if (document.activeElement === document.body) main.focus({ preventScroll: true });
       return;
     }
   }

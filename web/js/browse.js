@@ -8,6 +8,10 @@ import { card } from "./search.js";
 
 export const pageSize = 24;
 
+// Whether the name field had the focus when it changed the address, so that
+// the redrawn view gives it back (typing goes on).
+let typing = false;
+
 function hashFor(params) {
   return "#/browse" + api.query(params);
 }
@@ -19,10 +23,19 @@ export async function showBrowse(main, params) {
   const labelSelect = h("select", { id: "label-filter" }, h("option", { value: "" }, "any label"));
   const nameInput = h("input", { type: "search", id: "name-filter", value: name, placeholder: "part of a name", autocomplete: "off" });
   const go = (changes) => {
-    const next = { label: labelSelect.value, name: nameInput.value.trim(), offset: 0, ...changes };
+    const next = { label: labelSelect.value, name: nameInput.value, offset: 0, ...changes };
     location.hash = hashFor({ label: next.label, name: next.name, offset: next.offset || undefined });
   };
   labelSelect.addEventListener("change", () => go({}));
+  // Typing filters too, once the typist pauses.
+  let pause = null;
+  nameInput.addEventListener("input", () => {
+    clearTimeout(pause);
+    pause = setTimeout(() => {
+      typing = document.activeElement === nameInput;
+      go({});
+    }, 400);
+  });
   const filters = h("form", { class: "filters", role: "search", onsubmit: (e) => { e.preventDefault(); go({}); } },
     h("label", { for: "label-filter" }, "Label"), labelSelect,
     h("label", { for: "name-filter" }, "Name"), nameInput,
@@ -32,6 +45,11 @@ export async function showBrowse(main, params) {
   const pager = h("nav", { class: "pager", "aria-label": "Pages" });
   fill(main, h("section", { class: "browse", "aria-labelledby": "browse-title" },
     h("h1", { id: "browse-title" }, "The collection"), filters, errorBox, pager, grid));
+  if (typing) {
+    typing = false;
+    nameInput.focus();
+    nameInput.setSelectionRange(nameInput.value.length, nameInput.value.length);
+  }
 
   api.labels().then(({ labels }) => {
     for (const row of labels) {
@@ -42,7 +60,7 @@ export async function showBrowse(main, params) {
 
   let page;
   try {
-    page = await api.models({ offset, limit: pageSize, label: label || undefined, name: name || undefined });
+    page = await api.models({ offset, limit: pageSize, label: label || undefined, name: name.trim() || undefined });
   } catch (e) {
     notice(errorBox, e);
     return;
