@@ -577,10 +577,11 @@ Response Service::dispatch(const Request& request) {
   if (!target) return error_response(target.error());
   if (!target->path.starts_with("/api/")) {
     if (const StaticAsset* asset = find_asset(options_.assets, target->path)) {
-      if (request.method == "GET") return static_asset_response(*asset, request);
+      // HEAD is answered as GET; the server sends its headers only.
+      if (request.method == "GET" || request.method == "HEAD") return static_asset_response(*asset, request);
       Response response = error_response(
-          Error{ErrorCode::method_not_allowed, request.method + " is not allowed here; allowed: GET"});
-      response.headers.push_back({"Allow", "GET"});
+          Error{ErrorCode::method_not_allowed, request.method + " is not allowed here; allowed: GET, HEAD"});
+      response.headers.push_back({"Allow", "GET, HEAD"});
       return response;
     }
   }

@@ -591,7 +591,10 @@ TEST_CASE("the page's files are answered outside /api/, the API's errors inside 
   CHECK(f.call("GET", "/js/app.js?v=2").body == "export {};");  // a query string does not matter
   auto post = f.call("POST", "/js/app.js", "x");
   CHECK(post.status == 405);
-  CHECK(post.header("Allow") == "GET");
+  CHECK(post.header("Allow") == "GET, HEAD");
+  // HEAD is answered as GET here; the server leaves the body out.
+  CHECK(f.call("HEAD", "/js/app.js").body == "export {};");
+  CHECK(f.call("HEAD", "/api/v1/healthz").status == 405);
   auto missing = f.call("GET", "/js/none.js");
   CHECK(missing.status == 404);
   CHECK(error_code(missing) == "not_found");

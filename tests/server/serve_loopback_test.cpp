@@ -139,6 +139,15 @@ TEST_CASE("serve: the web page and its files, with their types, caching and poli
   auto missing = get("/nothing-here.js");
   CHECK(missing.status == 404);
   CHECK(error_code(missing) == "not_found");
+  // HEAD: the GET's headers and length, no body, and the connection still in step.
+  REQUIRE(connection.send_all(http_request_bytes("HEAD", "/style.css", "", {}, true) +
+                              http_request_bytes("GET", "/style.css", "", {}, true)));
+  auto head = connection.read_reply(true);
+  CHECK(head.status == 200);
+  CHECK(head.body.empty());
+  auto style = connection.read_reply();
+  REQUIRE(style.status == 200);
+  CHECK(head.headers["content-length"] == std::to_string(style.body.size()));
   CHECK(server.stop() == 0);
 }
 
