@@ -190,6 +190,12 @@ try {
       check(v > 20, `preview ${i} looks blank (variance ${v.toFixed(1)})`);
     }
     check(await variance(".query-card canvas") > 20, "the query preview looks blank");
+    // The wheel over a preview scrolls the page rather than zooming the preview.
+    await page.hover(".results li:nth-child(1) canvas.thumb");
+    await page.mouse.wheel({ deltaY: 400 });
+    await page.waitForFunction(() => scrollY > 0, { timeout: 3000 });
+    await page.evaluate(() => scrollTo(0, 0));
+    await page.mouse.move(0, 0);
     check(consoleErrors.length === 0, "console errors: " + consoleErrors.join(" | "));
     await page.screenshot({ path: join(outputDir, "search.png") });
   });
@@ -211,6 +217,12 @@ try {
     await page.focus(".explain-canvas");
     await page.keyboard.press("ArrowRight");
     await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, before);
+    // The wheel over the explain view zooms it and leaves the page where it is.
+    const drawn = Number(await page.$eval(".explain-canvas", (c) => c.dataset.drawn));
+    await page.hover(".explain-canvas");
+    await page.mouse.wheel({ deltaY: -200 });
+    await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, drawn);
+    check(await page.evaluate(() => scrollY === 0), "the wheel scrolled the page over the explain view");
     await page.evaluate(() => document.activeElement.blur());
     await page.hover(".pairs li:nth-child(2) .pair");
     await page.screenshot({ path: join(outputDir, "explain.png") });

@@ -174,7 +174,7 @@ export async function showExplain(main, rank) {
     pairs.length ? list : h("p", {}, "No pairs to show."),
     h("h2", {}, "Unmatched points"),
     lone("in the query", loneA), lone("in the result", loneB),
-    h("p", { class: "hint" }, "Drag to turn both models, scroll or + and − to zoom, 0 to reset; hover a line or focus a pair for its similarity."));
+    h("p", { class: "hint" }, "Drag to turn both models; the wheel, a pinch or + and − zoom; 0 resets. Hover a rod, or hover or focus a pair, for its similarity."));
   canvas.dataset.unmatched = String(loneA.length + loneB.length);
   view.redraw();
 }

@@ -42,7 +42,7 @@ export function notice(element, e) {
 export function preview(meshPromise, { colour = colours.plain, points = null, label = "3D preview", className = "thumb" } = {}) {
   const canvas = h("canvas", { class: className });
   const box = h("div", { class: className + "-box" }, canvas);
-  const view = new View(canvas, { label, distance: 3.6 });
+  const view = new View(canvas, { label, distance: 3.6, wheelZooms: className !== "thumb" });
   Promise.all([meshPromise, points ?? []]).then(
     ([mesh, shown]) => {
       const placed = new Placed(mesh, colour);

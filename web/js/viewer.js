@@ -132,7 +132,8 @@ export function marker(placed, point, { matched = true, size = 0.045 } = {}) {
 /// dragging on it (or the arrow keys, + and -, 0 to reset, when it has the
 /// focus) turns every placed model the same way and zooms.
 export class View {
-  constructor(canvas, { background = "#f4f5f7", distance = 3.6, label = "3D view" } = {}) {
+  constructor(canvas, { background = "#f4f5f7", distance = 3.6, label = "3D view", wheelZooms = true } = {}) {
+    this.wheelZooms = wheelZooms;
     this.canvas = canvas;
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(background);
@@ -153,7 +154,8 @@ export class View {
     this.afterDraw = null;
     canvas.tabIndex = 0;
     canvas.setAttribute("role", "img");
-    canvas.setAttribute("aria-label", label + " (drag or arrow keys to turn, + and − to zoom, 0 to reset)");
+    canvas.setAttribute("aria-label", label + " (drag or arrow keys to turn; + and −, a pinch" +
+      (wheelZooms ? " or the wheel" : "") + " to zoom; 0 to reset)");
     canvas.topomatchView = this;
     this.#controls();
     resizes.observe(canvas);
@@ -252,30 +254,46 @@ export class View {
 
   #controls() {
     const c = this.canvas;
-    let last = null;
+    // One pointer turns, two (a pinch) zoom by the change of their distance.
+    const down = new Map();
+    const spread = () => {
+      const [p, q] = [...down.values()];
+      return Math.hypot(p.x - q.x, p.y - q.y) || 1;
+    };
+    let pinch = 0;
     c.addEventListener("pointerdown", (e) => {
-      last = { x: e.clientX, y: e.clientY };
+      down.set(e.pointerId, { x: e.clientX, y: e.clientY });
       c.setPointerCapture(e.pointerId);
+      if (down.size === 2) pinch = spread();
     });
     c.addEventListener("pointermove", (e) => {
+      const last = down.get(e.pointerId);
       if (!last) return;
       const dx = e.clientX - last.x, dy = e.clientY - last.y;
-      last = { x: e.clientX, y: e.clientY };
-      this.turn(dx * 0.01, dy * 0.01);
+      down.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      if (down.size === 1) {
+        this.turn(dx * 0.01, dy * 0.01);
+      } else if (down.size === 2) {
+        const now = spread();
+        this.zoom(pinch / now);
+        pinch = now;
+      }
     });
-    const end = () => {
-      last = null;
-    };
+    const end = (e) => down.delete(e.pointerId);
     c.addEventListener("pointerup", end);
     c.addEventListener("pointercancel", end);
-    c.addEventListener(
-      "wheel",
-      (e) => {
-        e.preventDefault();
-        this.zoom(Math.exp(e.deltaY * 0.001));
-      },
-      { passive: false },
-    );
+    // A grid of previews must still scroll under the wheel: only the large
+    // views take it for zooming.
+    if (this.wheelZooms) {
+      c.addEventListener(
+        "wheel",
+        (e) => {
+          e.preventDefault();
+          this.zoom(Math.exp(e.deltaY * 0.001));
+        },
+        { passive: false },
+      );
+    }
     c.addEventListener("keydown", (e) => {
       const step = Math.PI / 12;
       const keys = {
