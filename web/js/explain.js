@@ -10,13 +10,13 @@ import { Links, Placed, View, colours, marker, similarityColour } from "./viewer
 
 const gap = 1.02; // half the distance between the two models' centres
 
-function legend() {
+function legend(pairing) {
   const swatch = (cls, text) => h("li", {}, h("span", { class: "swatch " + cls, "aria-hidden": "true" }), text);
   return h("ul", { class: "legend", "aria-label": "Legend" },
     swatch("maximum", "maximum (tip of a protrusion)"),
     swatch("saddle", "saddle (where branches meet)"),
-    swatch("hollow", "hollow: no partner"),
-    swatch("ramp", "rod: similarity of the pair, red ≤ 0.5 to green 1"));
+    pairing ? swatch("hollow", "hollow: no partner") : null,
+    pairing ? swatch("ramp", "rod: similarity of the pair, red ≤ 0.5 to green 1") : null);
 }
 
 function unmatched(points, used) {
@@ -37,7 +37,7 @@ export async function showExplain(main, rank) {
   const tip = h("div", { class: "tip", role: "status", hidden: true });
   const stage = h("div", { class: "stage" }, canvas, tip,
     h("p", { class: "caption" }, h("span", { class: "caption-query" }, "query: ", queryName), h("span", { class: "caption-model" }, "result: ", result.name)));
-  const side = h("aside", { class: "pairs-panel" }, legend(), h("p", { class: "busy" }, "Loading both models…"));
+  const side = h("aside", { class: "pairs-panel" }, legend(api.explains(search.answer.method)), h("p", { class: "busy" }, "Loading both models…"));
   const section = h("section", { class: "explain", "aria-labelledby": "explain-title" },
     h("nav", { class: "crumbs" }, h("a", { href: search.query.kind === "stored" ? "#/similar/" + search.query.id : "#/search" }, "← results")),
     h("h1", { id: "explain-title" }, "Why ", h("q", {}, result.name), " matched ", h("q", {}, queryName)),
@@ -67,8 +67,10 @@ export async function showExplain(main, rank) {
   const modelPoints = model.points ?? [];
   const pairs = (result.pairs ?? []).filter((p) => p.a < queryPoints.length && p.b < modelPoints.length);
   const usedA = new Set(pairs.map((p) => p.a)), usedB = new Set(pairs.map((p) => p.b));
-  const markersA = queryPoints.map((p, i) => marker(a, p, { matched: usedA.has(i) }));
-  const markersB = modelPoints.map((p, i) => marker(b, p, { matched: usedB.has(i) }));
+  // A method without pairs leaves no point "unmatched": it never paired any.
+  const pairing = api.explains(search.answer.method);
+  const markersA = queryPoints.map((p, i) => marker(a, p, { matched: !pairing || usedA.has(i) }));
+  const markersB = modelPoints.map((p, i) => marker(b, p, { matched: !pairing || usedB.has(i) }));
   view.add(a);
   view.add(b);
   const links = new Links(view.scene, pairs.length);
@@ -149,8 +151,16 @@ export async function showExplain(main, rank) {
   canvas.addEventListener("pointerleave", () => highlighted !== null && highlight(null));
 
   side.querySelector(".busy")?.remove();
-  if (!api.explains(search.answer.method)) {
-    side.append(h("p", {}, "Method " + search.answer.method + " compares whole shapes and has no point pairs; the points are shown for reference."));
+  const hint = h("p", { class: "hint" }, "Drag to turn both models; the wheel, a pinch or + and − zoom; 0 resets." +
+    (pairing ? " Hover a rod, or hover or focus a pair, for its similarity." : ""));
+  if (!pairing) {
+    side.append(
+      h("p", {}, "Method " + search.answer.method + " compares whole shapes and pairs no points; their points are shown for reference (" +
+        queryPoints.length + " in the query, " + modelPoints.length + " in the result). Search with spectral or paper to see pairs."),
+      hint);
+    canvas.dataset.unmatched = "0";
+    view.redraw();
+    return;
   }
   const list = h("ol", { class: "pairs", "aria-label": "Matched pairs" });
   pairs.forEach((p, i) => {
@@ -174,7 +184,7 @@ export async function showExplain(main, rank) {
     pairs.length ? list : h("p", {}, "No pairs to show."),
     h("h2", {}, "Unmatched points"),
     lone("in the query", loneA), lone("in the result", loneB),
-    h("p", { class: "hint" }, "Drag to turn both models; the wheel, a pinch or + and − zoom; 0 resets. Hover a rod, or hover or focus a pair, for its similarity."));
+    hint);
   canvas.dataset.unmatched = String(loneA.length + loneB.length);
   view.redraw();
 }
