@@ -55,8 +55,9 @@ function form(file) {
 /// Whether a method has point pairs to explain (docs/api.md, POST /search).
 export const explains = (method) => method === "spectral" || method === "paper";
 
-export const search = (file, { k, method }) =>
-  json("/search" + query({ k, method, explain: explains(method) ? 1 : undefined }), { method: "POST", body: form(file) });
+/// POST /search with the file; `onProgress(fraction)` while it uploads.
+export const search = (file, { k, method }, onProgress = () => {}) =>
+  upload("/search" + query({ k, method, explain: explains(method) ? 1 : undefined }), file, {}, onProgress).then((r) => r.body);
 
 export const similar = (id, { k, method }) =>
   json(`/models/${id}/similar` + query({ k, method, explain: explains(method) ? 1 : undefined }));
@@ -82,13 +83,13 @@ function bearer(token) {
   return token ? { Authorization: "Bearer " + token } : {};
 }
 
-/// POST /admin/models with upload progress (fetch reports none): resolves
-/// with {status, body}, rejects with an ApiError.
-export function ingest(file, { token, label, name }, onProgress) {
+/// POST of `file` as multipart with upload progress (fetch reports none):
+/// resolves with {status, body (the JSON answer)}, rejects with an ApiError.
+function upload(path, file, headers, onProgress) {
   return new Promise((resolve, reject) => {
     const xhr = new XMLHttpRequest();
-    xhr.open("POST", base + "/admin/models" + query({ name: name || file.name, label }));
-    for (const [name, value] of Object.entries(bearer(token))) xhr.setRequestHeader(name, value);
+    xhr.open("POST", base + path);
+    for (const [name, value] of Object.entries(headers)) xhr.setRequestHeader(name, value);
     xhr.upload.onprogress = (e) => e.lengthComputable && onProgress(e.loaded / e.total);
     xhr.onerror = () => reject(new ApiError(0, "network_error", "the server did not answer"));
     xhr.onload = () => {
@@ -105,5 +106,9 @@ export function ingest(file, { token, label, name }, onProgress) {
     xhr.send(form(file));
   });
 }
+
+/// POST /admin/models: resolves with {status (201 new, 200 already stored), body}.
+export const ingest = (file, { token, label, name }, onProgress) =>
+  upload("/admin/models" + query({ name: name || file.name, label }), file, bearer(token), onProgress);
 
 export const remove = (id, token) => json(`/admin/models/${id}`, { method: "DELETE", headers: bearer(token) });

@@ -167,12 +167,15 @@ async function upload(main, file, params) {
   // An upload from "more like this" is a new search, not that model's: say
   // so in the address without a hashchange that would redraw the old one.
   if (location.hash.startsWith("#/similar/")) history.replaceState(null, "", "#/search");
-  render(main, null, "Searching with " + file.name + "…");
+  const status = render(main, null, "Searching with " + file.name + "…").querySelector(".busy");
   const search = { query: { kind: "upload", file }, params };
   search.queryMesh = api.uploadedMesh(file, detailVertices).then(decodeMesh);
   search.queryMesh.catch(() => {});
   try {
-    search.answer = await api.search(file, params);
+    search.answer = await api.search(file, params, (f) => {
+      // Big files take a while to send; then the server reads, describes and ranks.
+      status.textContent = f < 1 ? "Uploading " + file.name + ": " + Math.round(100 * f) + " %" : "Describing " + file.name + " and ranking the collection…";
+    });
     search.queryPoints = Promise.resolve(search.answer.query.points ?? []);
     if (mine !== generation) return;
     last = search;
