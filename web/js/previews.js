@@ -10,17 +10,25 @@ import { Placed, View, colours, marker } from "./viewer.js";
 export const previewVertices = 1500;
 export const detailVertices = 8000;
 
+// Decoded meshes by "id:size", least recently used first (a Map keeps
+// insertion order); a few hundred previews' worth, so that browsing a large
+// collection does not keep every mesh it ever showed.
 const cache = new Map();
+const cacheEntries = 400;
 
 /// The decoded display mesh of stored model `id`, fetched once per size.
 export function storedMesh(id, maxVertices) {
   const key = id + ":" + maxVertices;
-  if (!cache.has(key)) {
-    const pending = api.storedMesh(id, maxVertices).then(decodeMesh);
+  let pending = cache.get(key);
+  if (pending) {
+    cache.delete(key);
+  } else {
+    pending = api.storedMesh(id, maxVertices).then(decodeMesh);
     pending.catch(() => cache.delete(key));
-    cache.set(key, pending);
   }
-  return cache.get(key);
+  cache.set(key, pending);
+  while (cache.size > cacheEntries) cache.delete(cache.keys().next().value);
+  return pending;
 }
 
 /// An API error (or any error) as the page shows it: the API's code and its
