@@ -223,6 +223,9 @@ try {
     await page.mouse.wheel({ deltaY: -200 });
     await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, drawn);
     check(await page.evaluate(() => scrollY === 0), "the wheel scrolled the page over the explain view");
+    const zoomed = Number(await page.$eval(".explain-canvas", (c) => c.dataset.drawn));
+    await page.click('.stage .view-tools button[aria-label="Zoom in"]');
+    await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, zoomed);
     await page.evaluate(() => document.activeElement.blur());
     await page.hover(".pairs li:nth-child(2) .pair");
     await page.screenshot({ path: join(outputDir, "explain.png") });

@@ -4,7 +4,7 @@
 // the points left unmatched drawn hollow.
 import * as api from "./api.js";
 import { h, fill, fixed } from "./dom.js";
-import { detailVertices, storedMesh, notice } from "./previews.js";
+import { detailVertices, storedMesh, notice, viewTools } from "./previews.js";
 import { last } from "./search.js";
 import { Links, Placed, View, colours, marker, similarityColour } from "./viewer.js";
 
@@ -52,6 +52,7 @@ export async function showExplain(main, rank) {
   fill(main, section);
 
   const view = new View(canvas, { label: "The query (first) and the result (second), turned together", distance: 3.6, background: "#f7f7f5" });
+  stage.append(viewTools(view));
   let queryMesh, modelMesh, queryPoints, model;
   try {
     [queryMesh, modelMesh, queryPoints, model] = await Promise.all([

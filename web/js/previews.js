@@ -44,6 +44,15 @@ export function notice(element, e) {
   return element;
 }
 
+/// Zoom and reset buttons for a large view, for those who use neither the
+/// wheel nor the keys.
+export function viewTools(view) {
+  const tool = (text, label, act) => h("button", { type: "button", "aria-label": label, title: label, onclick: act }, text);
+  return h("div", { class: "view-tools" },
+    tool("−", "Zoom out", () => view.zoom(1.15)), tool("+", "Zoom in", () => view.zoom(1 / 1.15)),
+    tool("Reset", "Reset the view", () => view.reset()));
+}
+
 /// A canvas showing `meshPromise` (turnable), with `points` (an array or a
 /// promise of one) marked when given.
 /// The view is returned at once; a failure replaces the picture by its message.
@@ -51,6 +60,7 @@ export function preview(meshPromise, { colour = colours.plain, points = null, la
   const canvas = h("canvas", { class: className });
   const box = h("div", { class: className + "-box" }, canvas);
   const view = new View(canvas, { label, distance: 3.6, wheelZooms: className !== "thumb" });
+  if (className !== "thumb") box.append(viewTools(view));
   Promise.all([meshPromise, points ?? []]).then(
     ([mesh, shown]) => {
       const placed = new Placed(mesh, colour);
