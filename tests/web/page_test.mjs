@@ -217,15 +217,21 @@ try {
     await page.focus(".explain-canvas");
     await page.keyboard.press("ArrowRight");
     await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, before);
+    const redrawn = async (act) => {
+      const n = Number(await page.$eval(".explain-canvas", (c) => c.dataset.drawn));
+      await act();
+      await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, n);
+    };
+    await redrawn(() => page.click('.stage .view-tools button[aria-label="Zoom in"]'));
+    await redrawn(() => page.click('.stage .view-tools button[aria-label="Reset the view"]'));
     // The wheel over the explain view zooms it and leaves the page where it is.
-    const drawn = Number(await page.$eval(".explain-canvas", (c) => c.dataset.drawn));
     await page.hover(".explain-canvas");
-    await page.mouse.wheel({ deltaY: -200 });
-    await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, drawn);
+    await redrawn(() => page.mouse.wheel({ deltaY: -200 }));
     check(await page.evaluate(() => scrollY === 0), "the wheel scrolled the page over the explain view");
-    const zoomed = Number(await page.$eval(".explain-canvas", (c) => c.dataset.drawn));
-    await page.click('.stage .view-tools button[aria-label="Zoom in"]');
-    await page.waitForFunction((n) => Number(document.querySelector(".explain-canvas").dataset.drawn) > n, {}, zoomed);
+    // Back home and a quarter turn, for the screenshot.
+    await redrawn(() => page.click('.stage .view-tools button[aria-label="Reset the view"]'));
+    await page.focus(".explain-canvas");
+    await redrawn(() => page.keyboard.press("ArrowRight"));
     await page.evaluate(() => document.activeElement.blur());
     await page.hover(".pairs li:nth-child(2) .pair");
     await page.screenshot({ path: join(outputDir, "explain.png") });
