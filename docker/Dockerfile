@@ -11,7 +11,7 @@ RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends make ca
 WORKDIR /src
 COPY . .
 RUN make setup WEB_NPM_ARGS=--omit=dev && rm -rf /var/lib/apt/lists/*
-RUN make build BUILD=/build CMAKE_ARGS="-DTOPOMATCH_BUILD_TESTS=OFF"
+RUN make build BUILD=/build CMAKE_ARGS="-DTOPOMATCH_BUILD_TESTS=OFF -DTOPOMATCH_REQUIRE_WEB=ON"
 
 FROM debian:bookworm-slim AS runtime
 COPY docker/packages-runtime.txt /tmp/packages-runtime.txt

@@ -78,6 +78,7 @@ TEST_CASE("the Dockerfile builds with the Makefile's commands and package list",
   CHECK(dockerfile.find("USER topomatch") != std::string::npos);
   // The page is embedded in the binary at build time, from web/ and the three.js npm installs.
   CHECK(dockerfile.find(" npm") != std::string::npos);
+  CHECK(dockerfile.find("-DTOPOMATCH_REQUIRE_WEB=ON") != std::string::npos);  // never an image without its page
   const std::string makefile = read_file(source_dir() / "Makefile");
   CHECK(makefile.find("docker/packages-build.txt") != std::string::npos);
 }

@@ -117,6 +117,11 @@ TEST_CASE("serve: the web page and its files, with their types, caching and poli
   auto page = get("/");
   REQUIRE(page.status == 200);
   CHECK(page.headers["content-type"] == "text/html; charset=utf-8");
+  if (page.body.find("built without its web page") != std::string::npos) {
+    CHECK(get("/vendor/three.core.js").status == 404);
+    WARN("SKIPPED: this build has no web page (web/node_modules missing: make setup runs npm ci)");
+    return;
+  }
   CHECK(page.body.find("<script type=\"module\" src=\"/js/app.js\"></script>") != std::string::npos);
   const std::string csp = page.headers["content-security-policy"];
   CHECK(csp.find("script-src 'self'") != std::string::npos);
