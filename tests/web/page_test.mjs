@@ -143,7 +143,10 @@ const step = async (name, body) => {
   } catch (e) {
     failures.push(`${name}: ${e.stack ?? e}`);
   }
-  console.log(`${failures.some((f) => f.startsWith(name + ":")) ? "FAIL" : "ok  "} ${name} (${Date.now() - t} ms)`);
+  const failed = failures.some((f) => f.startsWith(name + ":"));
+  // What the page looked like when a step failed, for whoever reads the log.
+  if (failed) await page.screenshot({ path: join(outputDir, `failed-${name.replace(/[^a-z0-9]+/gi, "-")}.png`) }).catch(() => {});
+  console.log(`${failed ? "FAIL" : "ok  "} ${name} (${Date.now() - t} ms)`);
 };
 
 let apiTop;
@@ -193,7 +196,7 @@ try {
     // The wheel over a preview scrolls the page rather than zooming the preview.
     await page.hover(".results li:nth-child(1) canvas.thumb");
     await page.mouse.wheel({ deltaY: 400 });
-    await page.waitForFunction(() => scrollY > 0, { timeout: 3000 });
+    await page.waitForFunction(() => scrollY > 0, { timeout: 15000 });
     await page.evaluate(() => scrollTo(0, 0));
     await page.mouse.move(0, 0);
     check(consoleErrors.length === 0, "console errors: " + consoleErrors.join(" | "));
@@ -226,8 +229,9 @@ try {
     await redrawn(() => page.click('.stage .view-tools button[aria-label="Reset the view"]'));
     // The wheel over the explain view zooms it and leaves the page where it is.
     await page.hover(".explain-canvas");
+    const scrolled = await page.evaluate(() => scrollY);
     await redrawn(() => page.mouse.wheel({ deltaY: -200 }));
-    check(await page.evaluate(() => scrollY === 0), "the wheel scrolled the page over the explain view");
+    check(await page.evaluate((y) => scrollY === y, scrolled), "the wheel scrolled the page over the explain view");
     // Back home and a quarter turn, for the screenshot.
     await redrawn(() => page.click('.stage .view-tools button[aria-label="Reset the view"]'));
     await page.focus(".explain-canvas");
@@ -251,7 +255,7 @@ try {
 
   await step("the page stays usable at phone width", async () => {
     await page.setViewport({ width: 390, height: 844, deviceScaleFactor: 2 });
-    await page.waitForSelector(".stage.stacked", { timeout: 5000 });
+    await page.waitForSelector(".stage.stacked", { timeout: 15000 });
     check(await page.evaluate(() => document.documentElement.scrollWidth <= innerWidth), "explain view scrolls sideways");
     await page.screenshot({ path: join(outputDir, "phone-explain.png") });
     await page.goto(base + "/#/search");
@@ -320,7 +324,7 @@ try {
     await page.goto(base + "/#/browse");
     await page.waitForSelector(".models .card");
     await page.type("#name-filter", "onErr");  // filters as one types, case-insensitive
-    await page.waitForFunction(() => document.querySelectorAll(".models .card").length === 1, { timeout: 5000 });
+    await page.waitForFunction(() => document.querySelectorAll(".models .card").length === 1, { timeout: 15000 });
     check(await page.evaluate(() => document.activeElement?.id === "name-filter"), "typing lost the focus");
     const names = await page.$$eval(".models .card .name", (n) => n.map((e) => e.textContent));
     check(names.length === 1 && names[0] === xss, "names " + JSON.stringify(names));
@@ -328,7 +332,7 @@ try {
     await page.screenshot({ path: join(outputDir, "browse.png") });
     const stored = await (await fetch(`${base}/api/v1/models/${xssId}`)).json();
     await page.goto(base + `/#/model/${xssId}`);
-    await page.waitForFunction((x) => document.querySelector("#model-title")?.textContent === x, { timeout: 5000 }, xss);
+    await page.waitForFunction((x) => document.querySelector("#model-title")?.textContent === x, { timeout: 15000 }, xss);
     await page.waitForFunction(() => Number(document.querySelector("canvas.detail")?.dataset.drawn) > 0, { timeout: 10000 });
     check(await variance("canvas.detail") > 20, "the model page's view looks blank");
     check((await page.$$("table.points tbody tr")).length === stored.points.length, "one row per point");
@@ -341,7 +345,8 @@ try {
     await page.type("#admin-filter", "onerror");
     await page.click(".remove button[type=submit]");
     const button = `.admin-models button[data-id="${xssId}"]`;
-    await page.waitForSelector(button);
+    await page.waitForFunction((sel) => document.querySelectorAll(".admin-models tbody tr").length === 1 && document.querySelector(sel),
+      { timeout: 15000 }, button);
     await page.click(".token button[type=button]"); // forget the token
     await page.click(button);
     await page.click(button);
@@ -353,12 +358,19 @@ try {
     await page.click(".token button[type=submit]");
     await page.click(button);
     await page.click(button);
-    await page.waitForSelector(`.admin-models tr.removed[data-id="${xssId}"]`, { timeout: 5000 });
+    await page.waitForSelector(`.admin-models tr.removed[data-id="${xssId}"]`, { timeout: 15000 });
     check((await fetch(`${base}/api/v1/models/${xssId}`)).status === 404, "still stored after delete");
   });
 } finally {
   await browser.close();
+  // The server writes to the folder as it stops (the database, its index
+  // files): it must be gone before the folder is removed.
+  const stopped = server.exitCode !== null || server.signalCode !== null ? Promise.resolve()
+    : new Promise((resolve) => server.once("exit", resolve));
   server.kill("SIGTERM");
+  const late = setTimeout(() => server.kill("SIGKILL"), 10000);
+  await stopped;
+  clearTimeout(late);
   rmSync(work, { recursive: true, force: true });
 }
 

@@ -90,15 +90,19 @@ function deleteList() {
   const table = h("tbody");
   const range = h("span", { class: "range" });
   let offset = 0;
+  let loads = 0; // only the latest load fills the table: an older answer may come last
   async function load() {
+    const mine = ++loads;
     errorBox.hidden = true;
     try {
       const page = await api.models({ offset, limit: 20, name: filter.value.trim() || undefined });
+      if (mine !== loads) return;
       fill(table, page.models.map((m) => row(m)));
       fill(range, page.total ? count(offset + 1) + "–" + count(offset + page.models.length) + " of " + count(page.total) : "no models");
       prev.disabled = offset === 0;
       next.disabled = offset + page.models.length >= page.total;
     } catch (e) {
+      if (mine !== loads) return;
       fill(errorBox, errorText(e));
       errorBox.hidden = false;
     }
