@@ -183,6 +183,12 @@ TEST_CASE("list filters by a part of the name, case-insensitive, alone and with 
   for (const auto& m : cat_ones->models) names.push_back(m.name);
   CHECK(names == std::vector<std::string>{"model_12.off", "model_15.off", "model_18.off"});
   CHECK(cat_ones->total == 3);
+  // With a cursor: the ids after model_12's (13), the total still of the whole filter.
+  auto later = store.list({.label = std::nullopt, .name = "l_1", .offset = 0, .after = 13, .limit = 100});
+  REQUIRE(later);
+  CHECK(later->models.size() == 7);
+  CHECK(later->models.front().name == "model_13.off");
+  CHECK(later->total == 11);
   // '%' and '_' are plain characters, not LIKE patterns.
   auto percent = store.list({.label = std::nullopt, .name = "%", .offset = 0, .limit = 100});
   REQUIRE(percent);
