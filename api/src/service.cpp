@@ -386,9 +386,21 @@ private:
     if (!max_vertices) return std::unexpected(max_vertices.error());
     auto upload = upload_of(request, target);
     if (!upload) return std::unexpected(upload.error());
+    // Open to anyone and sent the same file as a search: the query limits.
+    ReadOptions read = options_.analyze.read;
+    read.max_vertices = std::min(read.max_vertices, options_.max_query_vertices);
+    read.max_faces = std::min(read.max_faces, options_.max_query_faces);
     auto shown = display_mesh(std::as_bytes(std::span(upload->bytes.data(), upload->bytes.size())), upload->format,
-                              options_.analyze.read, *max_vertices);
-    if (!shown) return std::unexpected(shown.error());
+                              read, *max_vertices);
+    if (!shown) {
+      Error error = shown.error();
+      if (error.code == ErrorCode::mesh_too_large) {
+        error.message += " (the limit for meshes sent to search, describe or mesh: max_query_vertices " +
+                         std::to_string(options_.max_query_vertices) + ", max_query_faces " +
+                         std::to_string(options_.max_query_faces) + ")";
+      }
+      return std::unexpected(std::move(error));
+    }
     Response response = display_mesh_response(*shown);
     response.headers.push_back({"Cache-Control", "no-store"});
     return response;

@@ -554,7 +554,7 @@ TEST_CASE("search and describe uploads have their own vertex limit and CPU-time 
   options.max_query_vertices = 500;
   Fixture small(options);
   const std::string& big = mesh_off(ShapeKind::torus);  // 800 vertices
-  for (const char* target : {"/api/v1/search", "/api/v1/describe"}) {
+  for (const char* target : {"/api/v1/search", "/api/v1/describe", "/api/v1/mesh"}) {
     INFO(target);
     const auto refused = small.call("POST", target, big);
     CHECK(refused.status == 413);
@@ -594,7 +594,7 @@ TEST_CASE("the page's files are answered outside /api/, the API's errors inside 
   CHECK(post.header("Allow") == "GET, HEAD");
   // HEAD is answered as GET here; the server leaves the body out.
   CHECK(f.call("HEAD", "/js/app.js").body == "export {};");
-  CHECK(f.call("HEAD", "/api/v1/healthz").status == 405);
+  CHECK(f.call("HEAD", "/api/v1/healthz").status == 200);  // as every GET route
   auto missing = f.call("GET", "/js/none.js");
   CHECK(missing.status == 404);
   CHECK(error_code(missing) == "not_found");
