@@ -2,7 +2,7 @@
 
 #include "topomatch/mesh/read_mesh.hpp"
 
-#include <meshoptimizer.h>
+#include "simplified_triangles.hpp"
 
 #include <algorithm>
 #include <exception>
@@ -27,36 +27,13 @@ Expected<DisplayMesh> display_mesh(const Mesh& mesh, std::size_t max_vertices) {
         indices.push_back(static_cast<unsigned int>(v.idx()));
       }
     }
-    const std::size_t faces = indices.size() / 3;
-    if (n > max_vertices) {
-      // On a closed surface each collapse removes one vertex and two faces.
-      const std::size_t removed = n - max_vertices;
-      const std::size_t target_faces = faces > 2 * removed + 4 ? faces - 2 * removed : 4;
-      std::vector<unsigned int> simplified(indices.size());
-      // An error bound of 1 (the whole extent) lets the face target decide alone.
-      const std::size_t count = meshopt_simplify(simplified.data(), indices.data(), indices.size(), positions.data(),
-                                                 n, 3 * sizeof(float), 3 * target_faces, 1.0f, 0, nullptr);
-      simplified.resize(count);
-      indices = std::move(simplified);
-    }
-
     DisplayMesh out;
     out.source_vertices = n;
-    out.source_faces = faces;
-    std::vector<std::int64_t> index_of(n, -1);
-    out.triangles.reserve(indices.size() / 3);
-    for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
-      std::array<std::uint32_t, 3> t{};
-      for (int k = 0; k < 3; ++k) {
-        const unsigned int v = indices[i + k];
-        if (index_of[v] < 0) {
-          index_of[v] = static_cast<std::int64_t>(out.positions.size());
-          out.positions.push_back({positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]});
-        }
-        t[k] = static_cast<std::uint32_t>(index_of[v]);
-      }
-      out.triangles.push_back(t);
-    }
+    out.source_faces = indices.size() / 3;
+    SimplifiedTriangles kept = simplified_triangles(std::move(indices), positions, n, max_vertices);
+    out.triangles = std::move(kept.triangles);
+    out.positions.reserve(kept.source.size());
+    for (const std::uint32_t v : kept.source) out.positions.push_back({positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]});
     if (out.triangles.empty()) return make_error(ErrorCode::descriptor_failed, "the display mesh has no face");
     return out;
   } catch (const std::exception& e) {

@@ -2,8 +2,9 @@
 
 #include "topomatch/mesh/mesh.hpp"
 
+#include "simplified_triangles.hpp"
+
 #include <Eigen/Dense>
-#include <meshoptimizer.h>
 
 #include <cmath>
 #include <exception>
@@ -72,31 +73,11 @@ Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh, std::size_t max_vertice
     std::vector<unsigned int> indices;
     indices.reserve(3 * triangles.size());
     for (const auto& t : triangles) indices.insert(indices.end(), t.begin(), t.end());
-    if (n > max_vertices) {
-      // Each vertex removed takes two faces with it on a closed surface.
-      const std::size_t removed = n - max_vertices;
-      const std::size_t faces = triangles.size() > 2 * removed + 4 ? triangles.size() - 2 * removed : 4;
-      std::vector<unsigned int> simplified(indices.size());
-      const std::size_t count = meshopt_simplify(simplified.data(), indices.data(), indices.size(), canonical.data(), n,
-                                                 3 * sizeof(float), 3 * faces, 1.0f, 0, nullptr);
-      simplified.resize(count);
-      indices = std::move(simplified);
-    }
-
-    std::vector<std::int64_t> index_of(n, -1);
-    for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
-      std::array<std::uint32_t, 3> t{};
-      for (int k = 0; k < 3; ++k) {
-        const unsigned int v = indices[i + k];
-        if (index_of[v] < 0) {
-          index_of[v] = static_cast<std::int64_t>(out.positions.size());
-          out.positions.push_back({canonical[3 * v], canonical[3 * v + 1], canonical[3 * v + 2]});
-          out.source.push_back(v);
-        }
-        t[k] = static_cast<std::uint32_t>(index_of[v]);
-      }
-      out.triangles.push_back(t);
-    }
+    SimplifiedTriangles kept = simplified_triangles(std::move(indices), canonical, n, max_vertices);
+    out.triangles = std::move(kept.triangles);
+    out.positions.reserve(kept.source.size());
+    for (const std::uint32_t v : kept.source) out.positions.push_back({canonical[3 * v], canonical[3 * v + 1], canonical[3 * v + 2]});
+    out.source = std::move(kept.source);
     if (out.triangles.empty()) return make_error(ErrorCode::descriptor_failed, "simplification left no face");
     return out;
   } catch (const std::exception& e) {
