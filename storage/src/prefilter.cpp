@@ -8,16 +8,20 @@
 #include <hnswlib/hnswlib.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
 #include <shared_mutex>
 #include <thread>
-#include <unordered_set>
+#include <variant>
+
+#include <sys/mman.h>
 
 namespace topomatch::storage {
 namespace {
@@ -50,27 +54,52 @@ private:
   SpaceParams params_;
 };
 
-/// A 64-bit checksum of a file's bytes (not cryptographic: it detects a torn
-/// or damaged file, which is all the header needs). Words are mixed with a
-/// multiply and a rotation; the tail byte by byte.
+/// A 64-bit checksum of a byte stream (not cryptographic: it detects a torn
+/// or damaged file, which is all the header needs). Words (at offsets that
+/// are multiples of 8) are mixed with a multiply and a rotation; the tail
+/// byte by byte. add() takes the bytes in pieces of any size.
+class Checksum {
+public:
+  void add(const char* p, std::size_t n) noexcept {
+    while (n > 0 && pending_ > 0) {
+      word_[pending_++] = *p++;
+      --n;
+      if (pending_ == 8) {
+        mix(word_);
+        pending_ = 0;
+      }
+    }
+    for (; n >= 8; n -= 8, p += 8) mix(p);
+    for (; n > 0; --n) word_[pending_++] = *p++;
+  }
+  std::uint64_t value() const noexcept {
+    std::uint64_t h = h_;
+    for (std::size_t i = 0; i < pending_; ++i) h = (h ^ static_cast<unsigned char>(word_[i])) * 0x100000001b3ULL;
+    return h ^ (h >> 31);
+  }
+
+private:
+  void mix(const char* p) noexcept {
+    std::uint64_t w;
+    std::memcpy(&w, p, 8);
+    h_ = std::rotl((h_ ^ w) * 0xff51afd7ed558ccdULL, 29);
+  }
+  std::uint64_t h_ = 0x9e3779b97f4a7c15ULL;
+  char word_[8]{};
+  std::size_t pending_ = 0;
+};
+
 std::optional<std::uint64_t> file_checksum(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
-  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  Checksum sum;
   std::vector<char> buffer(1 << 20);
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const std::size_t got = static_cast<std::size_t>(in.gcount());
-    std::size_t i = 0;
-    for (; i + 8 <= got; i += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, buffer.data() + i, 8);
-      h = std::rotl((h ^ w) * 0xff51afd7ed558ccdULL, 29);
-    }
-    for (; i < got; ++i) h = (h ^ static_cast<unsigned char>(buffer[i])) * 0x100000001b3ULL;
+    sum.add(buffer.data(), static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) return std::nullopt;
-  return h ^ (h >> 31);
+  return sum.value();
 }
 
 struct Meta {
@@ -100,8 +129,9 @@ std::filesystem::path meta_file(const std::filesystem::path& graph) {
 }
 
 /// The header, if it is one of ours for this layout and matches the graph
-/// file; otherwise why not.
-std::optional<std::string> check_file(const std::filesystem::path& graph, const SpectralCalibration& c) {
+/// file's size; otherwise why not. The checksum is checked as the graph is
+/// read (read_graph).
+std::variant<Meta, std::string> check_header(const std::filesystem::path& graph, const SpectralCalibration& c) {
   std::error_code ec;
   if (!std::filesystem::exists(graph, ec)) return "missing";
   std::ifstream in(meta_file(graph), std::ios::binary);
@@ -112,27 +142,175 @@ std::optional<std::string> check_file(const std::filesystem::path& graph, const 
   if (m.layout != layout_of(c)) return "it was built with other constants";
   const auto size = std::filesystem::file_size(graph, ec);
   if (ec || size != m.graph_bytes) return "its size does not match its header";
-  const auto sum = file_checksum(graph);
-  if (!sum || *sum != m.graph_checksum) return "its checksum does not match its header";
-  return std::nullopt;
+  return m;
 }
 
 using Graph = hnswlib::HierarchicalNSW<float>;
 
+/// Asks for transparent huge pages on the whole 2 MiB pages inside a large
+/// block before it is first written: the graph's node array is hundreds of
+/// MB at a million models, and faulting it in 4 KiB pages is most of its
+/// load time on a virtual machine. A hint; nothing depends on it.
+void prefer_huge_pages(void* p, std::size_t bytes) noexcept {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t huge = 2u << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+  if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+/// Reads exactly the file's bytes, checksumming them as they pass.
+class GraphReader {
+public:
+  GraphReader(const std::filesystem::path& file, std::uint64_t bytes) : left_(bytes) {
+    in_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    in_.open(file, std::ios::binary);
+  }
+  bool open() const { return in_.is_open(); }
+  /// False when the file ends early or cannot be read.
+  bool read(void* p, std::size_t n) {
+    if (n > left_) return false;
+    if (!in_.read(static_cast<char*>(p), static_cast<std::streamsize>(n))) return false;
+    sum_.add(static_cast<const char*>(p), n);
+    left_ -= n;
+    return true;
+  }
+  template <class T>
+  bool pod(T& value) { return read(&value, sizeof value); }
+  std::uint64_t left() const noexcept { return left_; }
+  std::uint64_t checksum() const noexcept { return sum_.value(); }
+
+private:
+  std::vector<char> buffer_ = std::vector<char>(1 << 20);
+  std::ifstream in_;
+  std::uint64_t left_;
+  Checksum sum_;
+};
+
+/// hnswlib 0.6.2's loadIndex in one checked pass: the file is what
+/// HierarchicalNSW::saveIndex writes, read into the same fields loadIndex
+/// fills. Ours because loadIndex walks the file twice with two seek system
+/// calls per node, slow at a million nodes, where the header's checksum
+/// already guards the bytes; the fields must be kept in
+/// step with the Debian package's version (the round-trip tests fail if
+/// they drift). Returns the graph or why it does not load.
+std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesystem::path& file, const Meta& meta,
+                                                             hnswlib::SpaceInterface<float>& space) {
+  GraphReader in(file, meta.graph_bytes);
+  if (!in.open()) return std::string("it cannot be opened");
+  std::size_t offset_level0 = 0, max_elements = 0, count = 0, per_element = 0, label_offset = 0, offset_data = 0;
+  int max_level = 0;
+  hnswlib::tableint enter = 0;
+  std::size_t max_m = 0, max_m0 = 0, m = 0, ef_construction = 0;
+  double mult = 0.0;
+  const bool header = in.pod(offset_level0) && in.pod(max_elements) && in.pod(count) && in.pod(per_element) &&
+                      in.pod(label_offset) && in.pod(offset_data) && in.pod(max_level) && in.pod(enter) &&
+                      in.pod(max_m) && in.pod(max_m0) && in.pod(m) && in.pod(mult) && in.pod(ef_construction);
+  if (!header) return std::string("it is shorter than its header");
+  const std::size_t data_size = space.get_data_size();
+  const std::size_t links0 = max_m0 * sizeof(hnswlib::tableint) + sizeof(hnswlib::linklistsizeint);
+  const std::size_t links = max_m * sizeof(hnswlib::tableint) + sizeof(hnswlib::linklistsizeint);
+  const bool sane = m > 0 && m <= 4096 && max_m == m && max_m0 == 2 * m && offset_level0 == 0 && offset_data == links0 &&
+                    label_offset == links0 + data_size && per_element == label_offset + sizeof(hnswlib::labeltype) &&
+                    count <= max_elements && max_elements <= (std::size_t{1} << 32) && mult > 0.0 &&
+                    (count == 0 ? max_level == -1 : (max_level >= 0 && max_level < 64 && enter < count)) &&
+                    count * per_element <= in.left();
+  if (!sane) return std::string("its graph header is not one this build writes");
+
+  auto g = std::make_unique<Graph>(&space);  // the empty constructor initialises nothing: set every field
+  g->data_level0_memory_ = nullptr;
+  g->linkLists_ = nullptr;
+  g->visited_list_pool_ = nullptr;
+  g->cur_element_count = 0;  // the destructor frees the link lists of the nodes counted so far
+  g->num_deleted_ = 0;
+  g->metric_distance_computations = 0;
+  g->metric_hops = 0;
+  g->offsetLevel0_ = offset_level0;
+  g->max_elements_ = max_elements;
+  g->size_data_per_element_ = per_element;
+  g->label_offset_ = label_offset;
+  g->offsetData_ = offset_data;
+  g->maxlevel_ = max_level;
+  g->enterpoint_node_ = enter;
+  g->maxM_ = max_m;
+  g->maxM0_ = max_m0;
+  g->M_ = m;
+  g->mult_ = mult;
+  g->revSize_ = 1.0 / mult;
+  g->ef_construction_ = ef_construction;
+  g->ef_ = 10;
+  g->data_size_ = data_size;
+  g->fstdistfunc_ = space.get_dist_func();
+  g->dist_func_param_ = space.get_dist_func_param();
+  g->size_links_per_element_ = links;
+  g->size_links_level0_ = links0;
+
+  const std::size_t level0_bytes = std::max<std::size_t>(max_elements * per_element, 1);
+  g->data_level0_memory_ = static_cast<char*>(std::malloc(level0_bytes));
+  g->linkLists_ = static_cast<char**>(std::calloc(std::max<std::size_t>(max_elements, 1), sizeof(char*)));
+  if (!g->data_level0_memory_ || !g->linkLists_) throw std::bad_alloc();
+  prefer_huge_pages(g->data_level0_memory_, level0_bytes);
+  g->element_levels_.assign(max_elements, 0);
+  std::vector<std::mutex>(max_elements).swap(g->link_list_locks_);
+  std::vector<std::mutex>(Graph::max_update_element_locks).swap(g->link_list_update_locks_);
+  g->visited_list_pool_ = new hnswlib::VisitedListPool(1, static_cast<int>(max_elements));
+  if (!in.read(g->data_level0_memory_, count * per_element)) return std::string("it ends inside its nodes");
+
+  g->label_lookup_.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    hnswlib::linklistsizeint bytes = 0;
+    if (!in.pod(bytes)) return std::string("it ends inside its link lists");
+    if (bytes % links != 0 || bytes / links > static_cast<std::size_t>(max_level))
+      return std::string("a link list has an impossible size");
+    if (bytes != 0) {
+      g->linkLists_[i] = static_cast<char*>(std::malloc(bytes));
+      if (!g->linkLists_[i]) throw std::bad_alloc();
+      g->element_levels_[i] = static_cast<int>(bytes / links);
+      g->cur_element_count = i + 1;
+      if (!in.read(g->linkLists_[i], bytes)) return std::string("it ends inside its link lists");
+    }
+    g->cur_element_count = i + 1;
+    const auto label = g->getExternalLabel(static_cast<hnswlib::tableint>(i));
+    if (!g->label_lookup_.emplace(label, static_cast<hnswlib::tableint>(i)).second)
+      return std::string("it holds a model twice");
+    if (g->isMarkedDeleted(static_cast<hnswlib::tableint>(i))) ++g->num_deleted_;
+  }
+  if (in.left() != 0) return std::string("it has bytes past its link lists");
+  if (in.checksum() != meta.graph_checksum) return std::string("its checksum does not match its header");
+  return g;
+}
+
+
+
+}  // namespace
+
+namespace {
+
+/// prefilter_vector into `v`; false when the lengths differ.
+bool prefilter_vector_into(const SpectralSignature& s, const SpectralCalibration& c, std::span<float> v) noexcept {
+  if (s.log_spectrum.size() != spectrum_floats || s.eigenvalues.size() != shapedna_floats || s.hks.size() != hks_floats ||
+      v.size() != prefilter_dimensions)
+    return false;
+  // D = (mean|dlog| / c1 + L2((da_i)/i) / c2 + mean|dhks| / c3) / 3.
+  float* out = v.data();
+  const double a = 1.0 / (static_cast<double>(spectrum_floats) * c.spectrum);
+  for (const float x : s.log_spectrum) *out++ = static_cast<float>(x * a);
+  for (std::size_t i = 0; i < shapedna_floats; ++i)
+    *out++ = static_cast<float>(s.eigenvalues[i] / (static_cast<double>(i + 1) * c.shapedna));
+  const double h = 1.0 / (static_cast<double>(hks_floats) * c.hks);
+  for (const float x : s.hks) *out++ = static_cast<float>(x * h);
+  return true;
+}
+
 }  // namespace
 
 std::optional<std::vector<float>> prefilter_vector(const SpectralSignature& s, const SpectralCalibration& c) {
-  if (s.log_spectrum.size() != spectrum_floats || s.eigenvalues.size() != shapedna_floats || s.hks.size() != hks_floats)
-    return std::nullopt;
-  std::vector<float> v;
-  v.reserve(prefilter_dimensions);
-  // D = (mean|dlog| / c1 + L2((da_i)/i) / c2 + mean|dhks| / c3) / 3.
-  const double a = 1.0 / (static_cast<double>(spectrum_floats) * c.spectrum);
-  for (const float x : s.log_spectrum) v.push_back(static_cast<float>(x * a));
-  for (std::size_t i = 0; i < shapedna_floats; ++i)
-    v.push_back(static_cast<float>(s.eigenvalues[i] / (static_cast<double>(i + 1) * c.shapedna)));
-  const double h = 1.0 / (static_cast<double>(hks_floats) * c.hks);
-  for (const float x : s.hks) v.push_back(static_cast<float>(x * h));
+  std::vector<float> v(prefilter_dimensions);
+  if (!prefilter_vector_into(s, c, v)) return std::nullopt;
   return v;
 }
 
@@ -174,7 +352,7 @@ struct Prefilter::State {
   }
 
   /// Adds or replaces; false when the graph held this vector already.
-  bool put(ModelId id, const std::vector<float>& v) {
+  bool put(ModelId id, std::span<const float> v) {
     const auto label = static_cast<hnswlib::labeltype>(id);
     const auto it = graph->label_lookup_.find(label);
     if (it != graph->label_lookup_.end()) {
@@ -209,19 +387,19 @@ Prefilter Prefilter::preload(const std::filesystem::path& file, const PrefilterO
   state->options = options;
   state->report.why_built = file.empty() ? "in memory" : "";
   if (!file.empty()) {
-    if (auto why = check_file(file, state->constants)) {
+    auto header = check_header(file, state->constants);
+    if (auto* why = std::get_if<std::string>(&header)) {
       state->report.why_built = *why;
     } else {
       try {
-        state->graph = std::make_unique<Graph>(&state->space, file.string(), false, 0);
-        // hnswlib 0.6.2's loading constructor leaves the deleted count
-        // uninitialised before adding to it: count again.
-        state->graph->num_deleted_ = 0;
-        for (std::size_t i = 0; i < state->graph->cur_element_count; ++i)
-          if (state->graph->isMarkedDeleted(static_cast<hnswlib::tableint>(i))) ++state->graph->num_deleted_;
-        state->report.loaded = true;
+        auto graph = read_graph(file, std::get<Meta>(header), state->space);
+        if (auto* g = std::get_if<std::unique_ptr<Graph>>(&graph)) {
+          state->graph = std::move(*g);
+          state->report.loaded = true;
+        } else {
+          state->report.why_built = std::get<std::string>(graph);
+        }
       } catch (const std::exception& e) {
-        state->graph.reset();
         state->report.why_built = std::string("it does not load: ") + e.what();
       }
     }
@@ -238,28 +416,34 @@ Expected<void> Prefilter::reconcile(const SnapshotData& data, PrefilterReport* r
   const PrefilterOptions& options = state->options;
   // What the graph must hold: every stored model with a signature of this
   // build's lengths.
-  std::vector<std::pair<ModelId, std::vector<float>>> wanted;
-  wanted.reserve(data.with_spectral);
+  const auto wanted = [&](const SnapshotRef& ref) {
+    const SpectralSignature* s = ref.spectral();
+    return s && s->log_spectrum.size() == spectrum_floats && s->eigenvalues.size() == shapedna_floats &&
+           s->hks.size() == hks_floats;
+  };
+  std::vector<SnapshotRef> refs;
+  refs.reserve(data.with_spectral);
   data.for_each([&](const SnapshotRef& ref) {
-    if (const SpectralSignature* s = ref.spectral())
-      if (auto v = prefilter_vector(*s, state->constants)) wanted.emplace_back(ref.id(), std::move(*v));
+    if (wanted(ref)) refs.push_back(ref);
   });
 
   try {
     if (state->graph) {
       // Reconcile: the snapshot (SQLite) is the truth.
-      state->reserve(wanted.size() > state->graph->cur_element_count ? wanted.size() - state->graph->cur_element_count : 0);
-      std::unordered_set<hnswlib::labeltype> keep;
-      keep.reserve(wanted.size());
-      for (const auto& [id, v] : wanted) {
-        keep.insert(static_cast<hnswlib::labeltype>(id));
-        const auto it = state->graph->label_lookup_.find(static_cast<hnswlib::labeltype>(id));
+      state->reserve(refs.size() > state->graph->cur_element_count ? refs.size() - state->graph->cur_element_count : 0);
+      std::array<float, prefilter_dimensions> v;
+      for (const SnapshotRef& ref : refs) {
+        prefilter_vector_into(*ref.spectral(), state->constants, v);
+        const auto it = state->graph->label_lookup_.find(static_cast<hnswlib::labeltype>(ref.id()));
         const bool had = it != state->graph->label_lookup_.end() && !state->graph->isMarkedDeleted(it->second);
-        if (state->put(id, v)) ++(had ? r.replaced : r.added);
+        if (state->put(ref.id(), v)) ++(had ? r.replaced : r.added);
       }
       std::vector<hnswlib::labeltype> gone;
-      for (const auto& [label, internal] : state->graph->label_lookup_)
-        if (!keep.contains(label) && !state->graph->isMarkedDeleted(internal)) gone.push_back(label);
+      for (const auto& [label, internal] : state->graph->label_lookup_) {
+        if (state->graph->isMarkedDeleted(internal)) continue;
+        const auto ref = data.find(static_cast<ModelId>(label));
+        if (!ref || !wanted(*ref)) gone.push_back(label);
+      }
       for (const auto label : gone) state->erase(static_cast<ModelId>(label));
       r.removed = gone.size();
       // Deleted nodes keep their slots (hnswlib 0.6 cannot reuse them): past
@@ -272,17 +456,20 @@ Expected<void> Prefilter::reconcile(const SnapshotData& data, PrefilterReport* r
     }
     if (!state->graph) {
       r.built = true;
-      state->graph = std::make_unique<Graph>(&state->space, std::max<std::size_t>(wanted.size() + 1024, 1024),
-                                             options.m, options.ef_construction);
+      state->graph = std::make_unique<Graph>(&state->space, refs.size() + 1024, options.m, options.ef_construction);
       // hnswlib inserts concurrently; the first one alone sets the entry point.
       const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
       std::atomic<std::size_t> next{0};
-      const auto work = [&] {
-        for (std::size_t i; (i = next.fetch_add(1)) < wanted.size();)
-          state->graph->addPoint(wanted[i].second.data(), static_cast<hnswlib::labeltype>(wanted[i].first));
+      const auto insert = [&](const SnapshotRef& ref) {
+        std::array<float, prefilter_dimensions> v;
+        prefilter_vector_into(*ref.spectral(), state->constants, v);
+        state->graph->addPoint(v.data(), static_cast<hnswlib::labeltype>(ref.id()));
       };
-      if (!wanted.empty()) {
-        state->graph->addPoint(wanted[0].second.data(), static_cast<hnswlib::labeltype>(wanted[0].first));
+      const auto work = [&] {
+        for (std::size_t i; (i = next.fetch_add(1)) < refs.size();) insert(refs[i]);
+      };
+      if (!refs.empty()) {
+        insert(refs[0]);
         next = 1;
       }
       std::vector<std::thread> pool;
@@ -308,10 +495,10 @@ Expected<Prefilter> Prefilter::open(const std::filesystem::path& file, const Sna
 }
 
 void Prefilter::add(ModelId id, const SpectralSignature& signature) {
-  auto v = prefilter_vector(signature, state_->constants);
-  if (!v) return;
+  std::array<float, prefilter_dimensions> v;
+  if (!prefilter_vector_into(signature, state_->constants, v)) return;
   std::unique_lock lock(state_->mutex);
-  state_->put(id, *v);
+  state_->put(id, v);
 }
 
 void Prefilter::remove(ModelId id) {
