@@ -8,6 +8,10 @@
 #include "topomatch/storage/blob.hpp"
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <thread>
 
 namespace topomatch::storage {
 namespace {
@@ -126,6 +130,52 @@ void rank_matching(const SnapshotSegment& seg, std::span<const T> values, std::s
   }
   for (const RankedHit& h : rank_fn(query, std::span<const T>(same), options)) hits.push_back(hit_of(seg, same_rows[h.index], h));
 }
+
+/// Index rows copied out of SQLite, to be decoded on another thread: every
+/// field's bytes in one buffer.
+struct RawField {
+  std::size_t offset = 0, size = 0;
+  bool present = false;
+};
+struct RawRow {
+  ModelId id = 0;
+  RawField name, label, signature, d2, spectral, shapedna;
+};
+struct RawRows {
+  std::string bytes;
+  std::vector<RawRow> rows;
+
+  void add(const IndexRow& r) {
+    const auto keep = [this](std::optional<std::string_view> v) {
+      RawField f;
+      if (!v) return f;
+      f = {bytes.size(), v->size(), true};
+      bytes.append(*v);
+      return f;
+    };
+    if (rows.empty()) {
+      bytes.reserve(snapshot_segment_models * 2560);
+      rows.reserve(snapshot_segment_models);
+    }
+    rows.push_back({r.id, keep(r.name), keep(r.label), keep(r.signature_blob), keep(r.d2_blob), keep(r.spectral_blob),
+                    keep(r.shapedna_blob)});
+  }
+  IndexRow view(const RawRow& raw) const {
+    const auto field = [this](const RawField& f) -> std::optional<std::string_view> {
+      if (!f.present) return std::nullopt;
+      return std::string_view(bytes).substr(f.offset, f.size);
+    };
+    IndexRow r;
+    r.id = raw.id;
+    r.name = *field(raw.name);
+    r.label = field(raw.label);
+    r.signature_blob = *field(raw.signature);
+    r.d2_blob = field(raw.d2);
+    r.spectral_blob = field(raw.spectral);
+    r.shapedna_blob = field(raw.shapedna);
+    return r;
+  }
+};
 
 std::string need_reindex(Method method, std::size_t missing, std::size_t total) {
   return std::to_string(missing) + " of " + std::to_string(total) + " stored models have no " +
@@ -258,30 +308,108 @@ Snapshot& Snapshot::operator=(Snapshot&& other) noexcept {
 }
 
 Expected<Snapshot> Snapshot::load(Store& store) {
-  // Rows come in id order: fill one segment's worth of entries at a time and
-  // build its segment, so the whole collection never exists twice.
+  // Rows come in id order. The scan copies one segment's worth of rows at a
+  // time out of SQLite (a memcpy each) and hands the batch to decoder
+  // threads, which build its segment: decoding and its allocations are most
+  // of a load, and SQLite's part is a small one.
+  const unsigned decoders = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  struct Decoded {
+    std::shared_ptr<const SnapshotSegment> segment;
+    std::vector<ModelId> corrupt;
+    bool ordered = true;
+  };
+  std::mutex mutex;
+  std::condition_variable wake_decoder, wake_scan;
+  std::deque<std::pair<std::size_t, RawRows>> queue;  // batch number, rows
+  std::deque<Decoded> decoded;                       // by batch number; elements never move
+  bool scanned = false;
+  std::exception_ptr failure;
+  const auto decode = [&] {
+    for (;;) {
+      std::pair<std::size_t, RawRows> job;
+      {
+        std::unique_lock lock(mutex);
+        wake_decoder.wait(lock, [&] { return !queue.empty() || scanned; });
+        if (queue.empty()) return;
+        job = std::move(queue.front());
+        queue.pop_front();
+      }
+      wake_scan.notify_one();
+      Decoded out;
+      try {
+        std::vector<SnapshotEntry> entries;
+        entries.reserve(job.second.rows.size());
+        ModelId last = 0;
+        for (const RawRow& raw : job.second.rows) {
+          auto e = snapshot_entry_of(job.second.view(raw));
+          if (!e) {
+            out.corrupt.push_back(raw.id);
+            continue;
+          }
+          out.ordered = out.ordered && e->id > last;
+          last = e->id;
+          entries.push_back(std::move(*e));
+        }
+        if (!entries.empty()) out.segment = segment_of(entries, 0, entries.size());
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      decoded[job.first] = std::move(out);
+    }
+  };
+  const auto finish = [&] {
+    {
+      std::lock_guard lock(mutex);
+      scanned = true;
+    }
+    wake_decoder.notify_all();
+  };
+  std::vector<std::jthread> pool;
+  // Whatever leaves this function, the decoders stop and are joined first.
+  struct Joined {
+    decltype(finish)& f;
+    std::vector<std::jthread>& pool;
+    ~Joined() {
+      f();
+      pool.clear();
+    }
+  } joined{finish, pool};
+  for (unsigned t = 0; t < decoders; ++t) pool.emplace_back(decode);
+
+  std::size_t batches = 0;
+  RawRows pending;
+  const auto hand_over = [&] {
+    std::unique_lock lock(mutex);
+    wake_scan.wait(lock, [&] { return queue.size() < 2 * decoders; });  // bounds the rows in flight
+    decoded.emplace_back();
+    queue.emplace_back(batches++, std::move(pending));
+    lock.unlock();
+    wake_decoder.notify_one();
+    pending = RawRows{};
+  };
+  auto rows = store.scan_index([&](const IndexRow& r) {
+    pending.add(r);
+    if (pending.rows.size() == snapshot_segment_models) hand_over();
+  });
+  if (rows && !pending.rows.empty()) hand_over();
+  finish();
+  pool.clear();  // joins
+  if (failure) std::rethrow_exception(failure);
+  if (!rows) return std::unexpected(rows.error());
+
   std::vector<std::shared_ptr<const SnapshotSegment>> segments;
-  std::vector<SnapshotEntry> pending;
-  pending.reserve(snapshot_segment_models);
   std::vector<ModelId> corrupt;
   bool ordered = true;
-  ModelId last = 0;
-  auto rows = store.scan_index([&](const IndexRow& r) {
-    auto e = snapshot_entry_of(r);
-    if (!e) {
-      corrupt.push_back(r.id);
-      return;
+  for (Decoded& d : decoded) {
+    ordered = ordered && d.ordered;
+    if (d.segment) {
+      ordered = ordered && (segments.empty() || segments.back()->ids.back() < d.segment->ids.front());
+      segments.push_back(std::move(d.segment));
     }
-    ordered = ordered && e->id > last;
-    last = e->id;
-    pending.push_back(std::move(*e));
-    if (pending.size() == snapshot_segment_models) {
-      segments.push_back(segment_of(pending, 0, pending.size()));
-      pending.clear();
-    }
-  });
-  if (!rows) return std::unexpected(rows.error());
-  if (!pending.empty()) segments.push_back(segment_of(pending, 0, pending.size()));
+    corrupt.insert(corrupt.end(), d.corrupt.begin(), d.corrupt.end());
+  }
   Snapshot s;
   s.data_ = data_of(std::move(segments), std::move(corrupt));
   if (!ordered) {  // scan_index promises id order; never rank on a broken promise

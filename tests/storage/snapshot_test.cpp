@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <atomic>
 #include <thread>
 
@@ -241,6 +242,63 @@ TEST_CASE("load reads every stored model and skips corrupt ones", "[storage][sna
   REQUIRE(b);
   CHECK(ids_of(*a) == ids_of(*b));
   CHECK(data->memory_bytes() > 11 * sizeof(Signature));
+}
+
+TEST_CASE("load over several segments: every model once, in id order, corrupt rows listed", "[storage][snapshot]") {
+  // More than two segments' worth, so that the rows are decoded by several
+  // threads and put back together in order.
+  topomatch::testing::TempDir dir;
+  const auto path = dir / "many.db";
+  constexpr std::uint32_t n = 2 * static_cast<std::uint32_t>(snapshot_segment_models) + 300;
+  std::vector<ModelId> ids;
+  {
+    auto store = Store::open(path);
+    REQUIRE(store);
+    std::vector<NewModel> models;
+    for (std::uint32_t i = 0; i < n; ++i) models.push_back(synthetic_model(i, "c" + std::to_string(i % 7)));
+    auto put = store->put_all(models);
+    REQUIRE(put);
+    for (const auto& r : *put) ids.push_back(r.id);
+  }
+  const std::vector<ModelId> bad{ids[5], ids[snapshot_segment_models + 17], ids[n - 1]};
+  {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open(path.string().c_str(), &db) == SQLITE_OK);
+    for (const ModelId id : bad) {
+      const std::string sql = "UPDATE ranking SET signature = x'00ff' WHERE model_id = " + std::to_string(id);
+      REQUIRE(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
+    }
+    sqlite3_close(db);
+  }
+  auto store = Store::open(path);
+  REQUIRE(store);
+  auto snap = Snapshot::load(*store);
+  REQUIRE(snap);
+  const auto data = snap->data();
+  CHECK(data->corrupt == bad);
+  std::vector<ModelId> want;
+  for (const ModelId id : ids)
+    if (std::find(bad.begin(), bad.end(), id) == bad.end()) want.push_back(id);
+  CHECK(data->ids() == want);
+  CHECK(data->segments.size() == 3);
+  for (const auto& seg : data->segments) CHECK(seg->size() <= snapshot_segment_models);
+  CHECK(data->with_d2 == want.size());
+  const auto ref = data->find(ids[snapshot_segment_models + 18]);
+  REQUIRE(ref);
+  CHECK(ref->name() == "model_" + std::to_string(snapshot_segment_models + 18) + ".off");
+  CHECK(ref->label() == std::optional<std::string>("c" + std::to_string((snapshot_segment_models + 18) % 7)));
+  // Ranks like the same models inserted directly.
+  Snapshot direct;
+  std::vector<SnapshotEntry> entries;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (std::find(bad.begin(), bad.end(), ids[i]) == bad.end()) entries.push_back(entry(ids[i], i));
+  direct.insert(std::move(entries));
+  const Signature query = signature(synthetic_descriptor(11));
+  auto a = snap->search(query_of(query, std::nullopt), options(Method::paper, 50));
+  auto b = direct.search(query_of(query, std::nullopt), options(Method::paper, 50));
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(ids_of(*a) == ids_of(*b));
 }
 
 TEST_CASE("readers see whole models while a writer inserts and erases", "[storage][snapshot][concurrency]") {
