@@ -165,6 +165,42 @@ TEST_CASE("serve: admin disabled without a token file, and says so at start", "[
   CHECK(server.log_text().find("admin endpoints are disabled") != std::string::npos);
 }
 
+namespace {
+
+/// GLIBC_TUNABLES as the running process `pid` has it ("" when unset).
+std::string tunables_of(pid_t pid) {
+  const std::string env = read_file("/proc/" + std::to_string(pid) + "/environ");
+  const std::string key = "GLIBC_TUNABLES=";
+  for (std::size_t at = 0; at < env.size();) {
+    const std::size_t end = std::min(env.find('\0', at), env.size());
+    if (env.compare(at, key.size(), key) == 0) return env.substr(at + key.size(), end - at - key.size());
+    at = end + 1;
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("serve: runs with glibc's heaps on huge pages unless told otherwise", "[server][serve]") {
+  // The re-exec keeps the pid: the process the test started serves, with the
+  // allocator settings in its environment.
+  TempDir dir;
+  {
+    ServerProcess server(dir / "models.db", dir / "serve.log");
+    const std::string t = tunables_of(server.pid());
+    // (glibc rewrites the variable as it parses it: top_pad, which it
+    // applies, is not always left in the visible copy.)
+    CHECK(t.find("glibc.malloc.hugetlb=1") != std::string::npos);
+    CHECK(http_call(server.port(), "GET", "/api/v1/healthz").status == 200);
+  }
+  // A setting of the user's own is kept as it is.
+  REQUIRE(::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0", 1) == 0);
+  ServerProcess server(dir / "models.db", dir / "serve2.log");
+  ::unsetenv("GLIBC_TUNABLES");
+  CHECK(tunables_of(server.pid()) == "glibc.malloc.hugetlb=0");
+  CHECK(http_call(server.port(), "GET", "/api/v1/healthz").status == 200);
+}
+
 TEST_CASE("serve: limits on bodies, meshes and headers; malformed HTTP", "[server][serve]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log",

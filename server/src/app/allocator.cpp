@@ -1,0 +1,39 @@
+#include "allocator.hpp"
+
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#if defined(__linux__) && defined(__GLIBC__)
+#include <unistd.h>
+#endif
+
+namespace topomatch::cli {
+
+void prefer_huge_page_heaps(int argc, char** argv) {
+#if defined(__linux__) && defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  // The first argument that is not an option names the command.
+  std::string_view command;
+  for (int i = 1; i < argc && command.empty(); ++i)
+    if (argv[i][0] != '-') command = argv[i];
+  if (command != "serve" && command != "search") return;
+  const char* set = std::getenv("GLIBC_TUNABLES");
+  std::string tunables = set ? set : "";
+  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;  // decided already (and no loop)
+  const std::string before = tunables;
+  if (!tunables.empty()) tunables += ':';
+  tunables += "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=67108864";
+  if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Still here: the exec failed. Run on with glibc's defaults.
+  if (set)
+    setenv("GLIBC_TUNABLES", before.c_str(), 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+}  // namespace topomatch::cli
