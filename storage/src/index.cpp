@@ -19,6 +19,7 @@ struct Index::State {
   double snapshot_seconds = 0.0;
   std::int64_t followed_seq = 0;     ///< change log entries up to this one are in the snapshot
   std::int64_t data_version = -1;    ///< the writer's PRAGMA data_version when last followed
+  std::size_t reloads = 0;           ///< follow() fell behind the change log and read everything again
 
   ~State() {
     if (prefilter) (void)prefilter->save();
@@ -218,6 +219,16 @@ Expected<std::size_t> Index::follow() {
     auto changes = state_->writer.changes_since(state_->followed_seq, 10000);
     if (!changes) return std::unexpected(changes.error());
     if (changes->empty()) break;
+    if (changes->front().seq != state_->followed_seq + 1) {
+      // The entries in between were dropped by the log's bound (schema.hpp,
+      // v5): this index fell further behind than the log reaches. Read
+      // everything again; the changes after it are applied as usual (a
+      // change the reload already holds is applied twice, which is harmless).
+      auto reloaded = reload();
+      if (!reloaded) return std::unexpected(reloaded.error());
+      applied += *reloaded;
+      continue;
+    }
     std::vector<SnapshotEntry> entries;
     const auto flush = [&] {
       for (const auto& e : entries)
@@ -248,6 +259,22 @@ Expected<std::size_t> Index::follow() {
   state_->data_version = *version;
   return applied;
 }
+
+Expected<std::size_t> Index::reload() {
+  auto seq = state_->writer.last_change();
+  if (!seq) return std::unexpected(seq.error());
+  auto snapshot = Snapshot::load(state_->readers.empty() ? state_->writer : state_->readers.front());
+  if (!snapshot) return std::unexpected(snapshot.error());
+  const std::size_t models = snapshot->size();
+  state_->snapshot = std::move(*snapshot);
+  if (state_->prefilter)
+    if (auto ok = state_->prefilter->reconcile(*state_->snapshot.data()); !ok) return std::unexpected(ok.error());
+  state_->followed_seq = *seq;
+  ++state_->reloads;
+  return models;
+}
+
+std::size_t Index::reloads() const noexcept { return state_->reloads; }
 
 Expected<void> Index::remove(ModelId id) {
   const std::lock_guard lock(state_->write_mutex);

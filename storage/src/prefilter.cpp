@@ -427,6 +427,8 @@ Expected<void> Prefilter::reconcile(const SnapshotData& data, PrefilterReport* r
     if (wanted(ref)) refs.push_back(ref);
   });
 
+  // Searches may run beside a reconcile after open (Index::follow's reload).
+  std::unique_lock lock(state->mutex);
   try {
     if (state->graph) {
       // Reconcile: the snapshot (SQLite) is the truth.

@@ -170,7 +170,9 @@ struct Store::Impl {
          "SELECT m.id, m.name, m.label, r.signature, r.d2, r.spectral, r.shapedna FROM models AS m "
          "LEFT JOIN ranking AS r ON r.model_id = m.id WHERE m.id = ?1"},
         {&select_changes, "SELECT seq, model_id, op FROM changes WHERE seq > ?1 ORDER BY seq LIMIT ?2"},
-        {&last_change, "SELECT coalesce(max(seq), 0) FROM changes"},
+        // The last number handed out, even when its entry is gone (AUTOINCREMENT
+        // never reuses one): what a follower starts after.
+        {&last_change, "SELECT coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'changes'), 0)"},
     };
     for (const Item& item : items) {
       auto s = Statement::prepare(db, item.sql);
@@ -336,12 +338,14 @@ Expected<void> Store::Impl::create_or_migrate() {
   if (!version) return std::unexpected(version.error());
   if (*version == schema_version) return tx->commit();
   if (*version == 0) {
-    for (const auto sql : {schema::v3, schema::v4_meshes_codec, schema::v4_additions})
+    for (const auto sql : {schema::v3, schema::v4_meshes_codec, schema::v4_additions, schema::v5_change_log_bound})
       if (auto ok = execute(db, std::string(sql).c_str()); !ok) return ok;
     return tx->commit();
   }
-  if (*version < 4) {
-    if (auto ok = migrate_to_v4(*version); !ok) return ok;
+  if (*version < 5) {
+    if (*version < 4)
+      if (auto ok = migrate_to_v4(*version); !ok) return ok;
+    if (auto ok = execute(db, std::string(schema::v5_change_log_bound).c_str()); !ok) return ok;
     return tx->commit();
   }
   return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(*version));

@@ -5,6 +5,7 @@
 #include "topomatch/shapes/generate_shape.hpp"
 #include "topomatch/storage/index.hpp"
 
+#include "sqlite_inspect.hpp"
 #include "synthetic_collection.hpp"
 #include "test_support.hpp"
 
@@ -217,6 +218,35 @@ TEST_CASE("prefilter file: reloaded, reconciled with the database, rebuilt when 
   auto index = Index::open(db, prefilter_options());
   REQUIRE(index);
   CHECK(index->prefilter_report().why_built == "its header is of another format");
+}
+
+TEST_CASE("prefilter: a follow that reloads (the change log no longer reaches back) reconciles the graph", "[storage][prefilter][follow]") {
+  TempDir dir;
+  const auto db = dir / "behind.db";
+  write_scale_collection(db, 20, 10);
+  auto serving = Index::open(db, prefilter_options());
+  REQUIRE(serving);
+  REQUIRE(serving->prefilter()->size() == 200);
+  ModelId added = 0;
+  {
+    auto other = Store::open(db);
+    REQUIRE(other);
+    REQUIRE(other->remove(7));
+    added = other->put(topomatch::testing::synthetic_scale_model(creature_bases()[3], 900, 0)).value().id;
+  }
+  const auto last = topomatch::testing::query_int(db, "SELECT max(seq) FROM changes");
+  topomatch::testing::exec_sql(db, "DELETE FROM changes WHERE seq < " + std::to_string(last));
+  REQUIRE(serving->follow());
+  CHECK(serving->reloads() == 1);
+  CHECK(serving->prefilter()->size() == 200);
+  auto hits = serving->search_similar(added, top_k(10, false));
+  REQUIRE(hits);
+  auto all = serving->search_similar(8, top_k(200, false));
+  REQUIRE(all);
+  for (const auto& h : *all) CHECK(h.id != 7);
+  auto again = serving->search_similar(added, top_k(10, true));
+  REQUIRE(again);
+  CHECK(hit_ids(*hits) == hit_ids(*again));  // the prefiltered answer is the exhaustive one here
 }
 
 TEST_CASE("prefilter: small collections are ranked exhaustively", "[storage][prefilter]") {

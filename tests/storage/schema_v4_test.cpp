@@ -103,7 +103,7 @@ TEST_CASE("stored meshes are zstd-compressed and read back byte for byte", "[sto
   CHECK(damaged.error().code == ErrorCode::corrupt_record);
 }
 
-TEST_CASE("a version 3 database migrates to 4: raw meshes still read, the change log starts", "[storage][store][migration]") {
+TEST_CASE("a version 3 database migrates to the current one: raw meshes still read, the change log starts", "[storage][store][migration]") {
   topomatch::testing::TempDir dir;
   const auto db = dir / "v3.db";
   topomatch::testing::exec_sql(db, std::string(schema::v3));
@@ -123,6 +123,71 @@ TEST_CASE("a version 3 database migrates to 4: raw meshes still read, the change
   REQUIRE(changes->size() == 1);
   CHECK(changes->front().removed);
   CHECK(changes->front().id == 1);
+}
+
+TEST_CASE("the change log keeps its last entries, and a version 4 database's long log is cut on migration", "[storage][store][migration]") {
+  topomatch::testing::TempDir dir;
+  const auto db = dir / "v4.db";
+  topomatch::testing::exec_sql(db, std::string(schema::v3) + std::string(schema::v4_meshes_codec) +
+                                       std::string(schema::v4_additions));
+  const long long kept = schema::change_log_kept;
+  // A v4 log that grew past the bound (v4 had none).
+  topomatch::testing::exec_sql(db, "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < " +
+                                       std::to_string(kept + 500) +
+                                       ") INSERT INTO changes(model_id, op) SELECT i, 'put' FROM n;");
+  REQUIRE(topomatch::testing::query_int(db, "SELECT count(*) FROM changes") == kept + 500);
+  auto store = Store::open(db);
+  REQUIRE(store);
+  CHECK(topomatch::testing::query_int(db, "PRAGMA user_version") == 5);
+  CHECK(topomatch::testing::query_int(db, "SELECT count(*) FROM changes") == kept);
+  CHECK(topomatch::testing::query_int(db, "SELECT min(seq) FROM changes") == 501);
+  CHECK(store->last_change().value() == kept + 500);
+  // New entries push the oldest out, whoever writes them.
+  auto put = store->put(synthetic_model(1));
+  REQUIRE(put);
+  REQUIRE(store->remove(put->id));
+  CHECK(topomatch::testing::query_int(db, "SELECT count(*) FROM changes") == kept);
+  CHECK(topomatch::testing::query_int(db, "SELECT min(seq) FROM changes") == 503);
+  CHECK(store->last_change().value() == kept + 502);
+  auto latest = store->changes_since(kept + 500);
+  REQUIRE(latest);
+  REQUIRE(latest->size() == 2);
+  CHECK_FALSE((*latest)[0].removed);
+  CHECK((*latest)[1].removed);
+}
+
+TEST_CASE("follow: an index further behind than the change log reaches reloads, and stays right", "[storage][index][follow]") {
+  topomatch::testing::TempDir dir;
+  const auto db = dir / "behind.db";
+  auto serving = Index::open(db);
+  REQUIRE(serving);
+  std::vector<ModelId> ids;
+  {
+    auto other = Store::open(db);
+    REQUIRE(other);
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) ids.push_back(other->put(synthetic_model(seed)).value().id);
+    REQUIRE(other->remove(ids[1]));
+  }
+  // As if the bound had dropped the entries the serving index has not read.
+  const auto last = topomatch::testing::query_int(db, "SELECT max(seq) FROM changes");
+  topomatch::testing::exec_sql(db, "DELETE FROM changes WHERE seq < " + std::to_string(last));
+  auto applied = serving->follow();
+  REQUIRE(applied);
+  CHECK(serving->reloads() == 1);
+  CHECK(serving->size() == 5);
+  CHECK_FALSE(serving->snapshot()->find(ids[1]).has_value());
+  CHECK(ranks(*serving, ids[0], ids[5]));
+  CHECK_FALSE(ranks(*serving, ids[0], ids[1]));
+  // Following goes on from there as usual: no second reload.
+  {
+    auto other = Store::open(db);
+    REQUIRE(other);
+    REQUIRE(other->remove(ids[5]));
+  }
+  REQUIRE(serving->follow());
+  CHECK(serving->reloads() == 1);
+  CHECK(serving->size() == 4);
+  CHECK_FALSE(ranks(*serving, ids[0], ids[5]));
 }
 
 TEST_CASE("listing pages by cursor: after an id, with and without a label", "[storage][store]") {

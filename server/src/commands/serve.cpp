@@ -47,6 +47,7 @@ std::jthread follow_database(storage::Index& index, std::chrono::milliseconds pe
     std::mutex m;
     std::condition_variable_any cv;
     auto last_warning = std::chrono::steady_clock::time_point{};
+    std::size_t reloads = index.reloads();
     while (!stop.stop_requested()) {
       {
         std::unique_lock lock(m);
@@ -60,6 +61,11 @@ std::jthread follow_database(storage::Index& index, std::chrono::milliseconds pe
           last_warning = std::chrono::steady_clock::now();
         }
       } else if (*applied > 0) {
+        if (index.reloads() != reloads)
+          spdlog::warn("following the database: this server fell further behind than the change log reaches; "
+                       "reloaded all {} models",
+                       index.size());
+        reloads = index.reloads();
         spdlog::info("followed {} changes made by other processes ({} models)", *applied, index.size());
       }
     }

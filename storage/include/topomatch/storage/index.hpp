@@ -103,9 +103,14 @@ public:
   /// last call (their ingests, deletes and reindexes, from the change log
   /// the schema's triggers write): the snapshot and the prefilter follow the
   /// file. Cheap when nothing changed (one PRAGMA data_version). `serve`
-  /// calls it every --follow-ms. Returns the changes applied. Errors:
-  /// database_error, database_busy.
+  /// calls it every --follow-ms. Returns the changes applied (a reload
+  /// counts its models). The log keeps only its last entries (schema.hpp,
+  /// v5): an index that fell further behind reloads the snapshot from the
+  /// database and reconciles the prefilter with it. Errors: database_error,
+  /// database_busy.
   Expected<std::size_t> follow();
+  /// How many times follow() had to reload.
+  std::size_t reloads() const noexcept;
 
   /// The prefilter, or nullptr; what opening it found.
   const Prefilter* prefilter() const noexcept;
@@ -122,6 +127,10 @@ public:
   bool prefiltered(const SearchOptions& options) const;
 
 private:
+  /// The whole snapshot read again, the prefilter reconciled with it; the
+  /// caller holds the write mutex. Returns the models loaded.
+  Expected<std::size_t> reload();
+
   struct State;
   explicit Index(std::unique_ptr<State> state);
   Store& reader() const;

@@ -189,9 +189,25 @@ END;
 PRAGMA user_version = 4;
 )sql";
 
-/// Version 4 (current): v3, meshes.codec, and the change log.
+/// Version 4: v3, meshes.codec, and the change log.
 inline constexpr std::string_view v4_meshes_codec = R"sql(
 ALTER TABLE meshes ADD COLUMN codec TEXT NOT NULL DEFAULT 'raw';
 )sql";
+
+/// Version 5 (current): v4 and a bound on the change log. Readers follow
+/// the log (Index::follow) a second at a time, so only its recent end is ever
+/// read; a trigger keeps the last `change_log_kept` entries and drops older
+/// ones as new ones arrive, which bounds the table whoever writes. A reader
+/// that falls further behind than that sees a gap in the sequence numbers and
+/// reloads instead.
+inline constexpr std::string_view v5_change_log_bound = R"sql(
+CREATE TRIGGER changes_bound AFTER INSERT ON changes BEGIN
+  DELETE FROM changes WHERE seq <= new.seq - 100000;
+END;
+DELETE FROM changes WHERE seq <= (SELECT max(seq) FROM changes) - 100000;
+PRAGMA user_version = 5;
+)sql";
+/// Entries the change log keeps (the constant in v5_change_log_bound).
+inline constexpr long long change_log_kept = 100000;
 
 }  // namespace topomatch::storage::schema

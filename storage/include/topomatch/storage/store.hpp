@@ -181,7 +181,7 @@ public:
   /// Schema version written to PRAGMA user_version by this build. Opening an
   /// older database migrates it in one transaction; a newer one is refused
   /// (database_error) so that an old binary never damages a newer file.
-  static constexpr int schema_version = 4;
+  static constexpr int schema_version = 5;
 
   /// Opens (creating when allowed) the database at `path`, or an in-memory one
   /// for ":memory:" (private to this Store). Sets WAL, foreign keys and the
