@@ -19,7 +19,7 @@ struct Index::State {
   double snapshot_seconds = 0.0;
   std::int64_t followed_seq = 0;     ///< change log entries up to this one are in the snapshot
   std::int64_t data_version = -1;    ///< the writer's PRAGMA data_version when last followed
-  std::size_t reloads = 0;           ///< follow() fell behind the change log and read everything again
+  std::atomic<std::size_t> reloads{0};  ///< follow() fell behind the change log and read everything again
 
   ~State() {
     if (prefilter) (void)prefilter->save();
@@ -210,6 +210,17 @@ Expected<Stored> Index::put(const NewModel& model) {
 }
 
 Expected<std::size_t> Index::follow() {
+  // A reload holds a second snapshot beside the live one: out of memory
+  // there is an error for the caller (serve logs it and tries again), not
+  // the end of the process.
+  try {
+    return follow_changes();
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::internal_error, std::string("following the database: ") + e.what());
+  }
+}
+
+Expected<std::size_t> Index::follow_changes() {
   const std::lock_guard lock(state_->write_mutex);
   auto version = state_->writer.data_version();
   if (!version) return std::unexpected(version.error());

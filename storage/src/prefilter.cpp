@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <mutex>
 #include <shared_mutex>
@@ -216,10 +217,14 @@ std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesyst
   const std::size_t links = max_m * sizeof(hnswlib::tableint) + sizeof(hnswlib::linklistsizeint);
   const bool sane = m > 0 && m <= 4096 && max_m == m && max_m0 == 2 * m && offset_level0 == 0 && offset_data == links0 &&
                     label_offset == links0 + data_size && per_element == label_offset + sizeof(hnswlib::labeltype) &&
-                    count <= max_elements && max_elements <= (std::size_t{1} << 32) && mult > 0.0 &&
+                    count <= max_elements && count < (std::size_t{1} << 30) && mult > 0.0 &&
                     (count == 0 ? max_level == -1 : (max_level >= 0 && max_level < 64 && enter < count)) &&
                     count * per_element <= in.left();
   if (!sane) return std::string("its graph header is not one this build writes");
+  // Room for the nodes it holds and some more (reserve() grows it later),
+  // whatever spare room the file claims: nothing is allocated by a number
+  // the checksum has not vouched for yet beyond what the file's size allows.
+  max_elements = std::min(max_elements, count + std::max<std::size_t>(1024, count / 8));
 
   auto g = std::make_unique<Graph>(&space);  // the empty constructor initialises nothing: set every field
   g->data_level0_memory_ = nullptr;
@@ -279,6 +284,7 @@ std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesyst
       return std::string("it holds a model twice");
     if (g->isMarkedDeleted(static_cast<hnswlib::tableint>(i))) ++g->num_deleted_;
   }
+  if (count > 0 && g->element_levels_[enter] != max_level) return std::string("its entry point is not on its top level");
   if (in.left() != 0) return std::string("it has bytes past its link lists");
   if (in.checksum() != meta.graph_checksum) return std::string("its checksum does not match its header");
   return g;
@@ -306,6 +312,40 @@ bool prefilter_vector_into(const SpectralSignature& s, const SpectralCalibration
   return true;
 }
 
+/// A new graph of every ref's vector, built on all cores. Throws what
+/// hnswlib throws (out of memory), after joining its threads.
+std::unique_ptr<Graph> build_graph(SpectralSpace& space, const std::vector<SnapshotRef>& refs,
+                                   const SpectralCalibration& constants, const PrefilterOptions& options) {
+  auto graph = std::make_unique<Graph>(&space, refs.size() + 1024, options.m, options.ef_construction);
+  const auto insert = [&](const SnapshotRef& ref) {
+    std::array<float, prefilter_dimensions> v;
+    prefilter_vector_into(*ref.spectral(), constants, v);
+    graph->addPoint(v.data(), static_cast<hnswlib::labeltype>(ref.id()));
+  };
+  // hnswlib inserts concurrently; the first one alone sets the entry point.
+  if (!refs.empty()) insert(refs[0]);
+  std::atomic<std::size_t> next{1};
+  std::mutex failed_mutex;
+  std::exception_ptr failed;
+  const auto work = [&] {
+    try {
+      for (std::size_t i; (i = next.fetch_add(1)) < refs.size();) insert(refs[i]);
+    } catch (...) {
+      next = refs.size();  // the others stop too
+      std::lock_guard lock(failed_mutex);
+      if (!failed) failed = std::current_exception();
+    }
+  };
+  const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  {
+    std::vector<std::jthread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }
+  if (failed) std::rethrow_exception(failed);
+  return graph;
+}
+
 }  // namespace
 
 std::optional<std::vector<float>> prefilter_vector(const SpectralSignature& s, const SpectralCalibration& c) {
@@ -324,6 +364,8 @@ float prefilter_distance(const float* a, const float* b) noexcept {
   for (std::size_t i = spectrum_floats + shapedna_floats; i < prefilter_dimensions; ++i) l1 += std::fabs(a[i] - b[i]);
   return l1 + std::sqrt(l2);
 }
+
+std::optional<std::uint64_t> prefilter_file_checksum(const std::filesystem::path& file) { return file_checksum(file); }
 
 std::filesystem::path prefilter_file_for(const std::filesystem::path& database) {
   if (database.empty()) return {};
@@ -421,65 +463,56 @@ Expected<void> Prefilter::reconcile(const SnapshotData& data, PrefilterReport* r
     return s && s->log_spectrum.size() == spectrum_floats && s->eigenvalues.size() == shapedna_floats &&
            s->hks.size() == hks_floats;
   };
+  r.added = r.removed = r.replaced = 0;  // this reconcile's (a reload's, after open)
   std::vector<SnapshotRef> refs;
   refs.reserve(data.with_spectral);
   data.for_each([&](const SnapshotRef& ref) {
     if (wanted(ref)) refs.push_back(ref);
   });
 
-  // Searches may run beside a reconcile after open (Index::follow's reload).
-  std::unique_lock lock(state->mutex);
   try {
-    if (state->graph) {
-      // Reconcile: the snapshot (SQLite) is the truth.
-      state->reserve(refs.size() > state->graph->cur_element_count ? refs.size() - state->graph->cur_element_count : 0);
-      std::array<float, prefilter_dimensions> v;
-      for (const SnapshotRef& ref : refs) {
-        prefilter_vector_into(*ref.spectral(), state->constants, v);
-        const auto it = state->graph->label_lookup_.find(static_cast<hnswlib::labeltype>(ref.id()));
-        const bool had = it != state->graph->label_lookup_.end() && !state->graph->isMarkedDeleted(it->second);
-        if (state->put(ref.id(), v)) ++(had ? r.replaced : r.added);
-      }
-      std::vector<hnswlib::labeltype> gone;
-      for (const auto& [label, internal] : state->graph->label_lookup_) {
-        if (state->graph->isMarkedDeleted(internal)) continue;
-        const auto ref = data.find(static_cast<ModelId>(label));
-        if (!ref || !wanted(*ref)) gone.push_back(label);
-      }
-      for (const auto label : gone) state->erase(static_cast<ModelId>(label));
-      r.removed = gone.size();
-      // Deleted nodes keep their slots (hnswlib 0.6 cannot reuse them): past
-      // a quarter of the graph, build it again.
-      if (state->graph->num_deleted_ * 4 > state->graph->cur_element_count) {
-        r.why_built = "a quarter of its nodes were deleted";
-        state->graph.reset();
-        r.loaded = false;
+    // Searches may run beside a reconcile after open (Index::follow's
+    // reload): changes to the graph take the exclusive lock, a new graph is
+    // built without it and swapped in whole.
+    bool rebuild = true;
+    {
+      std::unique_lock lock(state->mutex);
+      if (state->graph) {
+        // Reconcile: the snapshot (SQLite) is the truth.
+        rebuild = false;
+        state->reserve(refs.size() > state->graph->cur_element_count ? refs.size() - state->graph->cur_element_count : 0);
+        std::array<float, prefilter_dimensions> v;
+        for (const SnapshotRef& ref : refs) {
+          prefilter_vector_into(*ref.spectral(), state->constants, v);
+          const auto it = state->graph->label_lookup_.find(static_cast<hnswlib::labeltype>(ref.id()));
+          const bool had = it != state->graph->label_lookup_.end() && !state->graph->isMarkedDeleted(it->second);
+          if (state->put(ref.id(), v)) ++(had ? r.replaced : r.added);
+        }
+        std::vector<hnswlib::labeltype> gone;
+        for (const auto& [label, internal] : state->graph->label_lookup_) {
+          if (state->graph->isMarkedDeleted(internal)) continue;
+          const auto ref = data.find(static_cast<ModelId>(label));
+          if (!ref || !wanted(*ref)) gone.push_back(label);
+        }
+        for (const auto label : gone) state->erase(static_cast<ModelId>(label));
+        r.removed = gone.size();
+        // Deleted nodes keep their slots (hnswlib 0.6 cannot reuse them):
+        // past a quarter of the graph, build it again.
+        if (state->graph->num_deleted_ * 4 > state->graph->cur_element_count) {
+          r.why_built = "a quarter of its nodes were deleted";
+          rebuild = true;
+        }
       }
     }
-    if (!state->graph) {
+    if (rebuild) {
+      auto fresh = build_graph(state->space, refs, state->constants, options);
+      std::unique_lock lock(state->mutex);
+      state->graph = std::move(fresh);
       r.built = true;
-      state->graph = std::make_unique<Graph>(&state->space, refs.size() + 1024, options.m, options.ef_construction);
-      // hnswlib inserts concurrently; the first one alone sets the entry point.
-      const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-      std::atomic<std::size_t> next{0};
-      const auto insert = [&](const SnapshotRef& ref) {
-        std::array<float, prefilter_dimensions> v;
-        prefilter_vector_into(*ref.spectral(), state->constants, v);
-        state->graph->addPoint(v.data(), static_cast<hnswlib::labeltype>(ref.id()));
-      };
-      const auto work = [&] {
-        for (std::size_t i; (i = next.fetch_add(1)) < refs.size();) insert(refs[i]);
-      };
-      if (!refs.empty()) {
-        insert(refs[0]);
-        next = 1;
-      }
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-      work();
-      for (auto& t : pool) t.join();
+      r.loaded = false;
       state->dirty = true;
     }
+    std::unique_lock lock(state->mutex);
     state->graph->setEf(16);  // searches ask for their own count, which hnswlib uses when larger
   } catch (const std::exception& e) {
     return make_error(ErrorCode::internal_error, std::string("prefilter: ") + e.what());

@@ -182,6 +182,10 @@ std::string tunables_of(pid_t pid) {
 }  // namespace
 
 TEST_CASE("serve: runs with glibc's heaps on huge pages unless told otherwise", "[server][serve]") {
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("a sanitizer build does not re-execute (server/src/app/allocator.cpp)");
+  return;
+#endif
   // The re-exec keeps the pid: the process the test started serves, with the
   // allocator settings in its environment.
   TempDir dir;

@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <set>
@@ -227,6 +228,8 @@ TEST_CASE("prefilter: a follow that reloads (the change log no longer reaches ba
   auto serving = Index::open(db, prefilter_options());
   REQUIRE(serving);
   REQUIRE(serving->prefilter()->size() == 200);
+  const SpectralSignature removed_copy = *serving->snapshot()->find(7)->spectral();
+  const SpectralSignature* removed_signature = &removed_copy;
   ModelId added = 0;
   {
     auto other = Store::open(db);
@@ -239,6 +242,14 @@ TEST_CASE("prefilter: a follow that reloads (the change log no longer reaches ba
   REQUIRE(serving->follow());
   CHECK(serving->reloads() == 1);
   CHECK(serving->prefilter()->size() == 200);
+  // The graph itself holds the new model and not the removed one (rerank
+  // would hide a stale candidate; the graph must not have one).
+  const SpectralSignature* added_signature = serving->snapshot()->find(added)->spectral();
+  REQUIRE(added_signature);
+  CHECK(serving->prefilter()->candidates(*added_signature, 1) == std::vector<ModelId>{added});
+  const auto every = serving->prefilter()->candidates(*removed_signature, 300);
+  CHECK(every.size() == 200);
+  CHECK(std::find(every.begin(), every.end(), ModelId{7}) == every.end());
   auto hits = serving->search_similar(added, top_k(10, false));
   REQUIRE(hits);
   auto all = serving->search_similar(8, top_k(200, false));
@@ -247,6 +258,41 @@ TEST_CASE("prefilter: a follow that reloads (the change log no longer reaches ba
   auto again = serving->search_similar(added, top_k(10, true));
   REQUIRE(again);
   CHECK(hit_ids(*hits) == hit_ids(*again));  // the prefiltered answer is the exhaustive one here
+}
+
+TEST_CASE("prefilter file: its checksum keeps its value, and a damaged link list is caught before use", "[storage][prefilter]") {
+  TempDir dir;
+  // The value earlier builds wrote for these bytes (words mixed, the tail byte by byte).
+  topomatch::testing::write_file(dir / "bytes", "topomatch!123");
+  CHECK(prefilter_file_checksum(dir / "bytes") == std::uint64_t{0xd4d94ca1b28c40e9ULL});
+  CHECK_FALSE(prefilter_file_checksum(dir / "missing"));
+
+  const auto db = dir / "graph.db";
+  write_scale_collection(db, 10, 10);
+  REQUIRE(Index::open(db, prefilter_options()));
+  const auto file = prefilter_file_for(db);
+  // hnswlib's layout: 96 bytes of header, the nodes, then per node the byte
+  // size of its upper-level links. The first size made impossible, the file
+  // the same size: the graph is refused while it is read, and rebuilt.
+  std::uint64_t count = 0, per_element = 0;
+  {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(16);
+    in.read(reinterpret_cast<char*>(&count), 8);
+    in.read(reinterpret_cast<char*>(&per_element), 8);
+  }
+  REQUIRE(count == 100);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(96 + count * per_element));
+    const std::uint32_t impossible = 0xfffffff0u;
+    f.write(reinterpret_cast<const char*>(&impossible), 4);
+  }
+  auto index = Index::open(db, prefilter_options());
+  REQUIRE(index);
+  CHECK(index->prefilter_report().built);
+  CHECK(index->prefilter_report().why_built == "a link list has an impossible size");
+  CHECK(index->prefilter()->size() == 100);
 }
 
 TEST_CASE("prefilter: small collections are ranked exhaustively", "[storage][prefilter]") {

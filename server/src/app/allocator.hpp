@@ -11,8 +11,10 @@ namespace topomatch::cli {
 /// then takes about a third of the time: most of it was page faults, one per
 /// 4 KiB of the 3.6 GB the snapshot and graph take (docs/scaling.md). glibc
 /// reads tunables only from the environment at start, hence the exec.
-/// Returns when nothing is to be done, the exec fails, or not on glibc;
-/// GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps glibc's defaults.
+/// Returns when nothing is to be done (other commands, the second run, a
+/// set-uid or file-capability process, a sanitizer build), the exec fails,
+/// or not on glibc; GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps glibc's
+/// defaults.
 void prefer_huge_page_heaps(int argc, char** argv);
 
 }  // namespace topomatch::cli

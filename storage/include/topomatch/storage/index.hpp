@@ -127,6 +127,8 @@ public:
   bool prefiltered(const SearchOptions& options) const;
 
 private:
+  /// follow() without its catch.
+  Expected<std::size_t> follow_changes();
   /// The whole snapshot read again, the prefilter reconciled with it; the
   /// caller holds the write mutex. Returns the models loaded.
   Expected<std::size_t> reload();

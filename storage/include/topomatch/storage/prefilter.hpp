@@ -18,6 +18,7 @@
 #include "topomatch/storage/store.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -48,6 +49,11 @@ inline constexpr std::size_t prefilter_dimensions = 60 + 30 + 48;
 std::optional<std::vector<float>> prefilter_vector(const SpectralSignature& s, const SpectralCalibration& c = {});
 /// 3 D between two prefilter vectors (what the graph is built on).
 float prefilter_distance(const float* a, const float* b) noexcept;
+
+/// The 64-bit checksum the `.meta` header holds for the graph file, of any
+/// file (nullopt when it cannot be read). Its value for given bytes never
+/// changes: files written by earlier builds must keep loading.
+std::optional<std::uint64_t> prefilter_file_checksum(const std::filesystem::path& file);
 
 /// What opening found and did, for the start-up log and tests.
 struct PrefilterReport {
