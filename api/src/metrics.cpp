@@ -73,6 +73,11 @@ void Metrics::record_connection_limit_reached() {
   ++limit_reached_;
 }
 
+void Metrics::record_idle_eviction() {
+  std::lock_guard lock(mutex_);
+  ++idle_evictions_;
+}
+
 void Metrics::set_connections(std::uint64_t open, std::uint64_t limit) {
   std::lock_guard lock(mutex_);
   connections_open_ = open;
@@ -117,6 +122,9 @@ std::string Metrics::prometheus_text(std::uint64_t models_stored, std::uint64_t 
   append_header(out, "topomatch_connection_limit_reached_total", "counter",
                 "Times accepting paused because --max-connections were open.");
   out += "topomatch_connection_limit_reached_total " + std::to_string(limit_reached_) + "\n";
+  append_header(out, "topomatch_idle_connections_evicted_total", "counter",
+                "Idle keep-alive connections closed at the connection limit to let a new client in.");
+  out += "topomatch_idle_connections_evicted_total " + std::to_string(idle_evictions_) + "\n";
   append_header(out, "topomatch_connections_open", "gauge", "Client connections open.");
   out += "topomatch_connections_open " + std::to_string(connections_open_) + "\n";
   append_header(out, "topomatch_connections_max", "gauge", "The connection limit (--max-connections).");

@@ -175,23 +175,27 @@ def case_connection_cap(binary, scratch):
     check(found is not None and int(found.group(1)) == 32, "the limit is derived from RLIMIT_NOFILE 64: 32")
     held = idle_connections(server.port, 32)
     time.sleep(0.3)
+    # At the limit, a new client is let in by closing the connection that
+    # has waited longest for a request, instead of waiting for a close.
+    started = time.time()
     waiting = socket.create_connection(("127.0.0.1", server.port), timeout=5)
     waiting.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    answer = waiting.recv(4096)
+    served_in = time.time() - started
+    check(answer.startswith(b"HTTP/1.1 200"), "a client over the limit is served")
+    check(served_in < 2.0, "at once, not after the idle timeout (%.2f s)" % served_in)
+    held[0].settimeout(2)
+    try:
+        gone = held[0].recv(1) == b""
+    except OSError:
+        gone = True
+    check(gone, "the connection idle the longest was closed to make room")
     more = idle_connections(server.port, 48)
     before = server.cpu_seconds()
     time.sleep(2.0)
     used = server.cpu_seconds() - before
     check(used < 0.3, "at the limit the server is idle (%.2f s of CPU in 2 s)" % used)
-    waiting.settimeout(0.3)
-    try:
-        early = waiting.recv(100)
-    except socket.timeout:
-        early = None
-    check(early is None, "a client over the limit waits instead of being accepted")
-    held[0].close()
-    waiting.settimeout(5)
-    answer = waiting.recv(4096)
-    check(answer.startswith(b"HTTP/1.1 200"), "and is served once a connection closes")
+    check(server.metric("topomatch_connections_open") <= 32, "never more than the limit open")
     for s in held[1:] + more:
         s.close()
     time.sleep(0.3)
@@ -202,6 +206,8 @@ def case_connection_cap(binary, scratch):
     reached = server.metric("topomatch_connection_limit_reached_total")
     check(reached is not None and reached >= 1, "/metrics counts the pauses (%s)" % reached)
     check(server.metric("topomatch_connections_max") == 32, "/metrics shows the limit")
+    evicted = server.metric("topomatch_idle_connections_evicted_total")
+    check(evicted is not None and evicted >= 1, "/metrics counts the idle connections closed (%s)" % evicted)
     server.stop()
 
 

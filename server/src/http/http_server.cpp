@@ -57,6 +57,20 @@ public:
     if (phase_ == Phase::idle) close();
   }
 
+  /// Called on the session's strand: closes the connection if it is still
+  /// waiting for a request (the listener needs its slot).
+  void evict_if_idle() {
+    if (phase_ == Phase::idle) close();
+  }
+
+  /// Since when (steady clock) this connection waits for a request, or
+  /// nullopt while it reads, runs or writes one. Any thread.
+  std::optional<std::chrono::steady_clock::time_point> idle_since() const {
+    const auto ticks = idle_since_.load(std::memory_order_relaxed);
+    if (ticks < 0) return std::nullopt;
+    return std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(ticks));
+  }
+
   net::any_io_executor executor() { return socket_.get_executor(); }
 
 private:
@@ -93,6 +107,7 @@ private:
     if (stopping_ || context_.stopping) return close();
     if (buffer_.size() > 0) return begin_read();  // a pipelined request is already here
     phase_ = Phase::idle;
+    idle_since_.store(std::chrono::steady_clock::now().time_since_epoch().count(), std::memory_order_relaxed);
     arm(config_.idle_timeout);
     await_request();
   }
@@ -131,6 +146,7 @@ private:
   void begin_read() {
     ++request_number_;
     phase_ = Phase::reading;
+    idle_since_.store(-1, std::memory_order_relaxed);
     timed_out_ = false;
     start_ = Clock::now();
     arm(config_.read_timeout);
@@ -359,6 +375,7 @@ private:
   void close() {
     if (phase_ == Phase::closed) return;
     phase_ = Phase::closed;
+    idle_since_.store(-1, std::memory_order_relaxed);
     disarm();
     beast::error_code ignored;
     socket_.shutdown(tcp::socket::shutdown_send, ignored);
@@ -375,6 +392,7 @@ private:
   std::optional<bhttp::response<bhttp::empty_body>> continue_;
   std::optional<bhttp::response<bhttp::string_body>> response_;
   Phase phase_ = Phase::idle;
+  std::atomic<std::chrono::steady_clock::rep> idle_since_{-1};  ///< idle_since() as ticks, -1: not idle
   std::uint64_t timer_generation_ = 0;
   std::uint64_t request_number_ = 0;  ///< tells a stale watch_for_close from the current one
   /// Set when the client of the job in the worker pool has gone; shared with the job.
@@ -500,11 +518,20 @@ void HttpServer::accept_next() {
   accept_paused_ = true;
   context_.service.metrics().record_connection_limit_reached();
   ++unlogged_pauses_;
+  // A connection that only waits for its next request gives way to one
+  // that wants to be served, the longest waiting first (as nginx reuses
+  // keep-alive connections), so idle connections cannot lock clients out;
+  // its close frees the slot, which resumes accepting.
+  if (evict_longest_idle()) {
+    context_.service.metrics().record_idle_eviction();
+    ++unlogged_evictions_;
+  }
   if (due(pause_logged_, config_.accept_log_interval)) {
-    spdlog::warn("connection limit of {} reached {} time(s) since the last such line: not accepting until a "
-                 "connection closes (--max-connections)",
-                 slots_->limit(), unlogged_pauses_);
+    spdlog::warn("connection limit of {} reached {} time(s) since the last such line, {} idle connection(s) closed "
+                 "to make room; otherwise not accepting until a connection closes (--max-connections)",
+                 slots_->limit(), unlogged_pauses_, unlogged_evictions_);
     unlogged_pauses_ = 0;
+    unlogged_evictions_ = 0;
     pause_logged_ = std::chrono::steady_clock::now();
   }
 }
@@ -533,6 +560,26 @@ void HttpServer::on_accept_error(const beast::error_code& ec) {
     if (wait_ec || stopping_ || !acceptor_.is_open()) return;
     accept();
   });
+}
+
+bool HttpServer::evict_longest_idle() {
+  std::shared_ptr<Session> oldest;
+  std::chrono::steady_clock::time_point since;
+  {
+    std::lock_guard lock(sessions_mutex_);
+    for (const auto& weak : sessions_) {
+      auto session = weak.lock();
+      if (!session) continue;
+      const auto idle = session->idle_since();
+      if (idle && (!oldest || *idle < since)) {
+        oldest = std::move(session);
+        since = *idle;
+      }
+    }
+  }
+  if (!oldest) return false;
+  net::post(oldest->executor(), [oldest] { oldest->evict_if_idle(); });
+  return true;
 }
 
 void HttpServer::track(const std::shared_ptr<Session>& session) {

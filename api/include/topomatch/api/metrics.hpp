@@ -34,6 +34,8 @@ public:
   void record_accept_failure(std::string_view reason);
   /// The connection limit was reached: accepting paused until a connection closes.
   void record_connection_limit_reached();
+  /// At the limit, an idle keep-alive connection was closed to make room.
+  void record_idle_eviction();
   /// The connections open now and the most allowed (gauges).
   void set_connections(std::uint64_t open, std::uint64_t limit);
   /// One display mesh of a stored model answered, from the cache or read anew.
@@ -57,6 +59,7 @@ private:
   std::map<std::string, std::uint64_t> dropped_;
   std::map<std::string, std::uint64_t> accept_failures_;
   std::uint64_t limit_reached_ = 0;
+  std::uint64_t idle_evictions_ = 0;
   std::uint64_t connections_open_ = 0;
   std::uint64_t connections_limit_ = 0;
   std::array<std::uint64_t, 2> display_meshes_{};  ///< read anew, from the cache
