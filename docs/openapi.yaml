@@ -311,8 +311,9 @@ components:
     QueryTooLarge:
       description: >
         The body is over --max-body-bytes (body_too_large), or the mesh has more vertices or faces than
-        a search or describe upload may have, --max-query-vertices / --max-query-faces (mesh_too_large;
-        the message names the limit)
+        a search, describe or mesh upload may have, --max-query-vertices / --max-query-faces
+        (mesh_too_large; the message names the limit). Smaller meshes over
+        --query-simplify-vertices are simplified, not refused.
       content:
         application/json:
           schema: {$ref: '#/components/schemas/Error'}

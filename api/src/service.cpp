@@ -235,8 +235,7 @@ private:
     Execution execution = options_.extraction;
     std::optional<CpuBudget> budget;
     if (query) {
-      options.read.max_vertices = std::min(options.read.max_vertices, options_.max_query_vertices);
-      options.read.max_faces = std::min(options.read.max_faces, options_.max_query_faces);
+      options.read = query_read_options(options.read);
       if (options_.query_cpu_budget.count() > 0) {
         budget.emplace(options_.query_cpu_budget);
         execution.budget = &*budget;
@@ -248,12 +247,26 @@ private:
     metrics_.record_extraction(ms_since(start) / 1000.0);
     if (!analysis && query && analysis.error().code == ErrorCode::mesh_too_large) {
       Error error = analysis.error();
-      error.message += " (the limit for meshes sent to search or describe: max_query_vertices " +
-                       std::to_string(options_.max_query_vertices) + ", max_query_faces " +
-                       std::to_string(options_.max_query_faces) + ")";
+      error.message += query_limits_note();
       return std::unexpected(std::move(error));
     }
     return analysis;
+  }
+
+  /// What a query is read with: the query limits, and simplified above
+  /// query_simplify_vertices.
+  ReadOptions query_read_options(ReadOptions read) const {
+    read.max_vertices = std::min(read.max_vertices, options_.max_query_vertices);
+    read.max_faces = std::min(read.max_faces, options_.max_query_faces);
+    read.simplify_above = options_.query_simplify_vertices;
+    return read;
+  }
+
+  std::string query_limits_note() const {
+    return " (the limit for meshes sent to search, describe or mesh: max_query_vertices " +
+           std::to_string(options_.max_query_vertices) + ", max_query_faces " + std::to_string(options_.max_query_faces) +
+           "; larger than query_simplify_vertices " + std::to_string(options_.query_simplify_vertices) +
+           " is simplified to it)";
   }
 
   /// Results as JSON. Spectral: each result's points score (its points
@@ -387,18 +400,12 @@ private:
     auto upload = upload_of(request, target);
     if (!upload) return std::unexpected(upload.error());
     // Open to anyone and sent the same file as a search: the query limits.
-    ReadOptions read = options_.analyze.read;
-    read.max_vertices = std::min(read.max_vertices, options_.max_query_vertices);
-    read.max_faces = std::min(read.max_faces, options_.max_query_faces);
+    const ReadOptions read = query_read_options(options_.analyze.read);
     auto shown = display_mesh(std::as_bytes(std::span(upload->bytes.data(), upload->bytes.size())), upload->format,
                               read, *max_vertices);
     if (!shown) {
       Error error = shown.error();
-      if (error.code == ErrorCode::mesh_too_large) {
-        error.message += " (the limit for meshes sent to search, describe or mesh: max_query_vertices " +
-                         std::to_string(options_.max_query_vertices) + ", max_query_faces " +
-                         std::to_string(options_.max_query_faces) + ")";
-      }
+      if (error.code == ErrorCode::mesh_too_large) error.message += query_limits_note();
       return std::unexpected(std::move(error));
     }
     Response response = display_mesh_response(*shown);

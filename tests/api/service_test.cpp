@@ -575,6 +575,31 @@ TEST_CASE("search and describe uploads have their own vertex limit and CPU-time 
   CHECK(tight.admin("POST", "/api/v1/admin/models?name=t", big).status == 201);
 }
 
+TEST_CASE("a query over query_simplify_vertices is simplified, answered, and says so", "[api][service]") {
+  ServiceOptions options = Fixture::with_token();
+  options.query_simplify_vertices = 300;
+  Fixture f(options);
+  const std::string& torus = mesh_off(ShapeKind::torus);  // about 800 vertices
+  REQUIRE(f.admin("POST", "/api/v1/admin/models?name=torus", torus).status == 201);  // stored whole
+  REQUIRE(f.admin("POST", "/api/v1/admin/models?name=sphere", mesh_off(ShapeKind::sphere)).status == 201);
+  const auto described = f.call("POST", "/api/v1/describe", torus);
+  REQUIRE(described.status == 200);
+  const auto mesh = json::parse(described.body)["mesh"];
+  INFO(mesh.dump());
+  const int read = mesh["input_vertices"].get<int>();
+  CHECK(read > 700);
+  CHECK(mesh["vertices"].get<int>() <= 300);
+  CHECK(mesh["vertices"].get<int>() >= 250);
+  CHECK(mesh["warnings"].dump().find("simplified from " + std::to_string(read) + " to ") != std::string::npos);
+  const auto found = f.call("POST", "/api/v1/search", torus);
+  REQUIRE(found.status == 200);
+  const auto body = json::parse(found.body);
+  CHECK(body["query"]["mesh"]["vertices"].get<int>() <= 300);
+  REQUIRE(body["results"].size() == 2);
+  CHECK(body["results"][0]["name"] == "torus");  // its own simplified copy finds it first
+  CHECK(body["results"][0]["score"].get<double>() > body["results"][1]["score"].get<double>());
+}
+
 TEST_CASE("the page's files are answered outside /api/, the API's errors inside it", "[api][service]") {
   static const std::array<StaticAsset, 2> assets{{
       {"/", "text/html; charset=utf-8", "<!doctype html>", "", "\"p1\""},

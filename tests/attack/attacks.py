@@ -219,13 +219,14 @@ def case_big_upload(binary, scratch):
     status, body = server.request("POST", "/api/v1/search", huge, {"Content-Type": "model/off"})
     wall = time.time() - start
     used = server.cpu_seconds() - before
-    error = json.loads(body)["error"]
     print("200k-vertex search: %d in %.2f s wall, %.2f s server CPU" % (status, wall, used))
-    check(status == 413 and error["code"] == "mesh_too_large", "refused as too large: " + error["message"])
-    check("max_query_vertices" in error["message"], "the message names the limit")
-    check(used < 1.0, "at a cost under a second (%.2f s of CPU)" % used)
+    check(status == 200, "answered, from a simplified copy (%d: %s)" % (status, body[:200]))
+    mesh = json.loads(body)["query"]["mesh"]
+    check(mesh["vertices"] <= 20000, "extracted at query_simplify_vertices (%d vertices)" % mesh["vertices"])
+    check(any("simplified from 202500" in w for w in mesh["warnings"]), "and it says so: %s" % mesh["warnings"])
+    check(used < 1.5, "a worker is held about a second at most (%.2f s of CPU)" % used)
 
-    near = torus_off(240, 240)  # 57,600 vertices, under the default query limit
+    near = torus_off(240, 240)  # 57,600 vertices
     before = server.cpu_seconds()
     start = time.time()
     status, body = server.request("POST", "/api/v1/search", near, {"Content-Type": "model/off"})

@@ -8,6 +8,7 @@
 #include "mesh_measure.hpp"
 #include "polygon_soup.hpp"
 #include "polygon_triangles.hpp"
+#include "simplified_triangles.hpp"
 #include "topomatch/base/read_file.hpp"
 #include "topomatch/mesh/read_mesh.hpp"
 
@@ -304,6 +305,30 @@ namespace {
 
 using detail::measure;
 
+/// The triangles simplified towards `vertices` vertices by meshoptimizer's
+/// edge collapse (simplified_triangles), kept vertices where they were.
+void simplify(Points& points, Polygons& triangles, std::size_t vertices) {
+  std::vector<float> positions;
+  positions.reserve(3 * points.size());
+  for (const auto& p : points) {
+    positions.push_back(static_cast<float>(p.x()));
+    positions.push_back(static_cast<float>(p.y()));
+    positions.push_back(static_cast<float>(p.z()));
+  }
+  std::vector<unsigned int> indices;
+  indices.reserve(3 * triangles.size());
+  for (const auto& t : triangles)
+    for (const std::size_t v : t) indices.push_back(static_cast<unsigned int>(v));
+  triangles = {};
+  SimplifiedTriangles kept = simplified_triangles(std::move(indices), positions, points.size(), vertices);
+  Points fewer;
+  fewer.reserve(kept.source.size());
+  for (const std::uint32_t v : kept.source) fewer.push_back(points[v]);
+  points = std::move(fewer);
+  triangles.reserve(kept.triangles.size());
+  for (const auto& t : kept.triangles) triangles.push_back({t[0], t[1], t[2]});
+}
+
 Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t input_bytes, const ReadOptions& options) {
   LoadedMesh loaded;
   MeshReport& report = loaded.report;
@@ -359,6 +384,13 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     // Input vertices that no face uses any more (as opposed to merged duplicates).
     const std::uint64_t kept = points.size() + report.duplicate_vertices_merged;
     report.isolated_vertices_removed = report.input_vertices > kept ? report.input_vertices - kept : 0;
+  }
+  if (options.simplify_above > 0 && points.size() > options.simplify_above) {
+    // Before the costly repairs, which then run on the smaller soup.
+    const std::size_t before = points.size();
+    simplify(points, polygons, options.simplify_above);
+    report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
+                              " vertices before repair and extraction (the reader's simplify_above limit)");
   }
 
   // Most files are already consistently oriented manifolds; orienting is the

@@ -302,12 +302,16 @@ void add_serve(CLI::App& app) {
       ->envname("TOPOMATCH_MAX_FACES")
       ->capture_default_str();
   cmd->add_option("--max-query-vertices", service.max_query_vertices,
-                  "largest mesh sent to search or describe (never stored), vertices")
+                  "largest mesh sent to search, describe or mesh (never stored), vertices")
       ->envname("TOPOMATCH_MAX_QUERY_VERTICES")
       ->capture_default_str();
   cmd->add_option("--max-query-faces", service.max_query_faces,
-                  "largest mesh sent to search or describe (never stored), faces")
+                  "largest mesh sent to search, describe or mesh (never stored), faces")
       ->envname("TOPOMATCH_MAX_QUERY_FACES")
+      ->capture_default_str();
+  cmd->add_option("--query-simplify-vertices", service.query_simplify_vertices,
+                  "a query mesh with more vertices is simplified to this many before extraction (0 = never)")
+      ->envname("TOPOMATCH_QUERY_SIMPLIFY_VERTICES")
       ->capture_default_str();
   add_milliseconds(*cmd, "--query-cpu-ms", service.query_cpu_budget,
                    "CPU time one search or describe extraction may take; then 422 (0 = no limit)",

@@ -360,3 +360,51 @@ TEST_CASE("every mesh in the shared data reads as one closed component", "[core]
   }
   CHECK(count >= 200);
 }
+
+TEST_CASE("simplify_above: a larger mesh is simplified before repair, and the report says so", "[core][read_mesh]") {
+  // A closed UV sphere of quads (poles as triangle fans): 40 x 80 + 2 vertices.
+  constexpr int rings = 40, segments = 80;
+  std::string off = "OFF\n" + std::to_string((rings - 1) * segments + 2) + " " +
+                    std::to_string((rings - 2) * segments + 2 * segments) + " 0\n";
+  constexpr double pi = 3.14159265358979323846;
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double t = pi * i / rings, p = 2 * pi * j / segments;
+      off += std::to_string(std::sin(t) * std::cos(p)) + " " + std::to_string(std::sin(t) * std::sin(p)) + " " +
+             std::to_string(std::cos(t)) + "\n";
+    }
+  off += "0 0 1\n0 0 -1\n";
+  const int north = (rings - 1) * segments, south = north + 1;
+  const auto at = [&](int i, int j) { return std::to_string((i - 1) * segments + (j % segments)); };
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < segments; ++j)
+      off += "4 " + at(i, j) + " " + at(i + 1, j) + " " + at(i + 1, j + 1) + " " + at(i, j + 1) + "\n";
+  for (int j = 0; j < segments; ++j) {
+    off += "3 " + std::to_string(north) + " " + at(1, j) + " " + at(1, j + 1) + "\n";
+    off += "3 " + std::to_string(south) + " " + at(rings - 1, j + 1) + " " + at(rings - 1, j) + "\n";
+  }
+  const auto whole = topomatch::read_mesh(as_bytes(off), MeshFormat::off);
+  REQUIRE(whole);
+  REQUIRE(whole->report.vertices == 3122);
+  CHECK(whole->report.warnings.empty());
+
+  topomatch::ReadOptions options;
+  options.simplify_above = 500;
+  const auto fewer = topomatch::read_mesh(as_bytes(off), MeshFormat::off, options);
+  REQUIRE(fewer);
+  const auto& r = fewer->report;
+  CHECK(r.input_vertices == 3122);
+  CHECK(r.vertices <= 500);
+  CHECK(r.vertices >= 450);
+  CHECK(r.genus == 0);
+  CHECK(r.boundary_loops == 0);
+  CHECK(r.area == Approx(whole->report.area).epsilon(0.05));
+  REQUIRE(r.warnings.size() == 1);
+  CHECK(r.warnings[0].find("simplified from 3122 to " + std::to_string(r.vertices) + " vertices") == 0);
+  // At or under the limit nothing changes.
+  options.simplify_above = 3122;
+  const auto same = topomatch::read_mesh(as_bytes(off), MeshFormat::off, options);
+  REQUIRE(same);
+  CHECK(same->report.vertices == 3122);
+  CHECK(same->report.warnings.empty());
+}

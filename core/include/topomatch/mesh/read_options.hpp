@@ -10,6 +10,11 @@ struct ReadOptions {
   std::uint64_t max_vertices = 2'000'000;    ///< vertex limit, as read and after repair
   std::uint64_t max_faces = 2'000'000;       ///< face limit, as read and after repair
   bool keep_largest_component = true;        ///< false: refuse meshes with several components
+  /// More vertices than this once parsed and triangulated: simplified to this
+  /// many (meshoptimizer's edge collapse) before the repairs, with a warning
+  /// in the report. 0: never. The server's queries use it (max_query_vertices
+  /// are read, query_simplify_vertices extracted).
+  std::uint64_t simplify_above = 0;
 };
 
 }  // namespace topomatch
