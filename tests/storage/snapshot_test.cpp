@@ -1,10 +1,10 @@
 #include "topomatch/storage/snapshot.hpp"
 
+#include "sqlite_inspect.hpp"
 #include "storage_fixtures.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
@@ -36,10 +36,26 @@ SearchOptions options(Method method, std::size_t k, bool exclude_self = true) {
   return o;
 }
 
+/// Overwrites the stored signatures of `ids` with bytes no decoder accepts.
+void corrupt_signatures(const std::filesystem::path& db, const std::vector<ModelId>& ids) {
+  for (const ModelId id : ids)
+    topomatch::testing::exec_sql(db, "UPDATE ranking SET signature = x'00ff' WHERE model_id = " + std::to_string(id));
+}
+
 std::vector<ModelId> ids_of(const std::vector<SnapshotHit>& hits) {
   std::vector<ModelId> out;
   for (const auto& h : hits) out.push_back(h.id);
   return out;
+}
+
+/// Both snapshots rank a synthetic query (the paper method, top k; 0: all) alike.
+void check_same_ranking(const Snapshot& loaded, const Snapshot& direct, std::uint32_t seed, std::size_t k) {
+  const Signature query = signature(synthetic_descriptor(seed));
+  auto a = loaded.search(query_of(query, std::nullopt), options(Method::paper, k));
+  auto b = direct.search(query_of(query, std::nullopt), options(Method::paper, k));
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(ids_of(*a) == ids_of(*b));
 }
 
 }  // namespace
@@ -211,14 +227,7 @@ TEST_CASE("load reads every stored model and skips corrupt ones", "[storage][sna
     REQUIRE(store);
     for (std::uint32_t i = 0; i < 12; ++i) ids.push_back(store->put(synthetic_model(i, "c" + std::to_string(i % 2))).value().id);
   }
-  {
-    sqlite3* db = nullptr;
-    REQUIRE(sqlite3_open(path.string().c_str(), &db) == SQLITE_OK);
-    const std::string sql = "UPDATE ranking SET signature = x'00ff' WHERE model_id = " +
-                            std::to_string(ids[4]);
-    REQUIRE(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
-    sqlite3_close(db);
-  }
+  corrupt_signatures(path, {ids[4]});
   auto store = Store::open(path);
   REQUIRE(store);
   auto snap = Snapshot::load(*store);
@@ -235,12 +244,7 @@ TEST_CASE("load reads every stored model and skips corrupt ones", "[storage][sna
   for (std::uint32_t i = 0; i < 12; ++i) {
     if (i != 4) direct.insert(entry(ids[i], i));
   }
-  const Signature query = signature(synthetic_descriptor(7));
-  auto a = snap->search(query_of(query, std::nullopt), options(Method::paper, 0));
-  auto b = direct.search(query_of(query, std::nullopt), options(Method::paper, 0));
-  REQUIRE(a);
-  REQUIRE(b);
-  CHECK(ids_of(*a) == ids_of(*b));
+  check_same_ranking(*snap, direct, 7, 0);
   CHECK(data->memory_bytes() > 11 * sizeof(Signature));
 }
 
@@ -261,15 +265,7 @@ TEST_CASE("load over several segments: every model once, in id order, corrupt ro
     for (const auto& r : *put) ids.push_back(r.id);
   }
   const std::vector<ModelId> bad{ids[5], ids[snapshot_segment_models + 17], ids[n - 1]};
-  {
-    sqlite3* db = nullptr;
-    REQUIRE(sqlite3_open(path.string().c_str(), &db) == SQLITE_OK);
-    for (const ModelId id : bad) {
-      const std::string sql = "UPDATE ranking SET signature = x'00ff' WHERE model_id = " + std::to_string(id);
-      REQUIRE(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
-    }
-    sqlite3_close(db);
-  }
+  corrupt_signatures(path, bad);
   auto store = Store::open(path);
   REQUIRE(store);
   auto snap = Snapshot::load(*store);
@@ -293,12 +289,7 @@ TEST_CASE("load over several segments: every model once, in id order, corrupt ro
   for (std::uint32_t i = 0; i < n; ++i)
     if (std::find(bad.begin(), bad.end(), ids[i]) == bad.end()) entries.push_back(entry(ids[i], i));
   direct.insert(std::move(entries));
-  const Signature query = signature(synthetic_descriptor(11));
-  auto a = snap->search(query_of(query, std::nullopt), options(Method::paper, 50));
-  auto b = direct.search(query_of(query, std::nullopt), options(Method::paper, 50));
-  REQUIRE(a);
-  REQUIRE(b);
-  CHECK(ids_of(*a) == ids_of(*b));
+  check_same_ranking(*snap, direct, 11, 50);
 }
 
 TEST_CASE("readers see whole models while a writer inserts and erases", "[storage][snapshot][concurrency]") {
