@@ -176,14 +176,15 @@ def case_connection_cap(binary, scratch):
     held = idle_connections(server.port, 32)
     time.sleep(0.3)
     # At the limit, a new client is let in by closing the connection that
-    # has waited longest for a request, instead of waiting for a close.
+    # has waited longest for a request (2 s at least), instead of waiting
+    # for a close.
     started = time.time()
     waiting = socket.create_connection(("127.0.0.1", server.port), timeout=5)
     waiting.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
     answer = waiting.recv(4096)
     served_in = time.time() - started
     check(answer.startswith(b"HTTP/1.1 200"), "a client over the limit is served")
-    check(served_in < 2.0, "at once, not after the idle timeout (%.2f s)" % served_in)
+    check(served_in < 4.0, "within seconds, not after the 60 s idle timeout (%.2f s)" % served_in)
     held[0].settimeout(2)
     try:
         gone = held[0].recv(1) == b""
@@ -199,6 +200,35 @@ def case_connection_cap(binary, scratch):
     for s in held[1:] + more:
         s.close()
     time.sleep(0.3)
+    # Clients whose requests are on their way are never taken for idle ones:
+    # more at once than the limit, every one answered.
+    clients = [socket.create_connection(("127.0.0.1", server.port), timeout=10) for _ in range(40)]
+    for c in clients:
+        c.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    answered = 0
+    for c in clients:
+        try:
+            answered += c.recv(4096).startswith(b"HTTP/1.1 200")
+        except OSError:
+            pass
+        c.close()
+    check(answered == 40, "40 requests at once over a limit of 32: all answered (%d)" % answered)
+    # Nor is the one free slot's newcomer when every other slot is a slow
+    # sender (reading, so never evicted): its request is read and answered.
+    slow = idle_connections(server.port, 31)
+    for c in slow:
+        c.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\n")
+    time.sleep(0.3)
+    newcomer = socket.create_connection(("127.0.0.1", server.port), timeout=5)
+    time.sleep(0.2)  # as a client between its connect and its first bytes (a TLS proxy, a slow network)
+    newcomer.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    try:
+        reply = newcomer.recv(4096)
+    except OSError:
+        reply = b""
+    check(reply.startswith(b"HTTP/1.1 200"), "beside 31 slow senders a new client is answered (%r)" % reply[:40])
+    for c in slow + [newcomer]:
+        c.close()
     text = server.text()
     check("accept failed" not in text, "no accept ever failed")
     pauses = [l for l in text.splitlines() if "connection limit of 32 reached" in l]

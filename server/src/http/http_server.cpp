@@ -32,6 +32,11 @@ namespace beast = boost::beast;
 namespace bhttp = beast::http;
 using tcp = net::ip::tcp;
 
+/// How long a connection must have waited for a request before it may be
+/// closed to make room at the connection limit: longer than a keep-alive
+/// client's pause between two requests.
+constexpr std::chrono::milliseconds idle_eviction_age{2000};
+
 class Session : public std::enable_shared_from_this<Session> {
 public:
   /// `slots` has counted this connection already; the session releases it when destroyed.
@@ -57,10 +62,16 @@ public:
     if (phase_ == Phase::idle) close();
   }
 
-  /// Called on the session's strand: closes the connection if it is still
-  /// waiting for a request (the listener needs its slot).
-  void evict_if_idle() {
-    if (phase_ == Phase::idle) close();
+  /// Called on the session's strand: closes the connection if it has waited
+  /// for a request for at least `min_idle` and none has begun to arrive (the
+  /// listener needs its slot). A request whose bytes are here is read.
+  void evict_if_idle(std::chrono::milliseconds min_idle) {
+    if (phase_ != Phase::idle) return;
+    const auto since = idle_since();
+    if (!since || std::chrono::steady_clock::now() - *since < min_idle) return;
+    if (buffer_.size() > 0 || readable_state() == Readable::bytes) return;
+    context_.service.metrics().record_idle_eviction();
+    close();
   }
 
   /// Since when (steady clock) this connection waits for a request, or
@@ -460,6 +471,7 @@ HttpServer::HttpServer(net::io_context& io, api::Service& service, WorkerPool& p
       context_{service, pool, config, stopping_},
       acceptor_(net::make_strand(io)),
       accept_timer_(acceptor_.get_executor()),
+      evict_timer_(acceptor_.get_executor()),
       slots_(std::make_shared<ConnectionSlots>(std::max<std::size_t>(1, config.max_connections), service.metrics())) {
   service.set_queue_depth([&pool] { return static_cast<std::uint64_t>(pool.depth()); });
   // A closed connection frees a slot: resume accepting if the limit had paused it.
@@ -518,22 +530,14 @@ void HttpServer::accept_next() {
   accept_paused_ = true;
   context_.service.metrics().record_connection_limit_reached();
   ++unlogged_pauses_;
-  // A connection that only waits for its next request gives way to one
-  // that wants to be served, the longest waiting first (as nginx reuses
-  // keep-alive connections), so idle connections cannot lock clients out;
-  // its close frees the slot, which resumes accepting.
-  if (evict_longest_idle()) {
-    context_.service.metrics().record_idle_eviction();
-    ++unlogged_evictions_;
-  }
   if (due(pause_logged_, config_.accept_log_interval)) {
-    spdlog::warn("connection limit of {} reached {} time(s) since the last such line, {} idle connection(s) closed "
-                 "to make room; otherwise not accepting until a connection closes (--max-connections)",
-                 slots_->limit(), unlogged_pauses_, unlogged_evictions_);
+    spdlog::warn("connection limit of {} reached {} time(s) since the last such line: not accepting until a "
+                 "connection closes; connections idle for {} ms or more are closed to make room (--max-connections)",
+                 slots_->limit(), unlogged_pauses_, idle_eviction_age.count());
     unlogged_pauses_ = 0;
-    unlogged_evictions_ = 0;
     pause_logged_ = std::chrono::steady_clock::now();
   }
+  evict_while_paused();
 }
 
 // Failing accepts are retried after a pause, never at once, and logged at
@@ -562,24 +566,39 @@ void HttpServer::on_accept_error(const beast::error_code& ec) {
   });
 }
 
-bool HttpServer::evict_longest_idle() {
+// At the limit, a connection that has only waited for its next request for
+// idle_eviction_age gives way, the longest waiting first (as nginx reuses
+// keep-alive connections), so that silent connections cannot lock clients
+// out for the whole idle timeout; its close frees the slot, which resumes
+// accepting. Connections reading, running or writing a request, or with a
+// request's first bytes already here, are never closed for this. Checked
+// again every 500 ms while the listener stays paused.
+void HttpServer::evict_while_paused() {
+  if (!accept_paused_ || stopping_) return;
+  evict_longest_idle();
+  evict_timer_.expires_after(std::chrono::milliseconds(500));
+  evict_timer_.async_wait([this](beast::error_code ec) {
+    if (!ec) evict_while_paused();
+  });
+}
+
+void HttpServer::evict_longest_idle() {
   std::shared_ptr<Session> oldest;
   std::chrono::steady_clock::time_point since;
+  const auto now = std::chrono::steady_clock::now();
   {
     std::lock_guard lock(sessions_mutex_);
     for (const auto& weak : sessions_) {
       auto session = weak.lock();
       if (!session) continue;
       const auto idle = session->idle_since();
-      if (idle && (!oldest || *idle < since)) {
+      if (idle && now - *idle >= idle_eviction_age && (!oldest || *idle < since)) {
         oldest = std::move(session);
         since = *idle;
       }
     }
   }
-  if (!oldest) return false;
-  net::post(oldest->executor(), [oldest] { oldest->evict_if_idle(); });
-  return true;
+  if (oldest) net::post(oldest->executor(), [oldest] { oldest->evict_if_idle(idle_eviction_age); });
 }
 
 void HttpServer::track(const std::shared_ptr<Session>& session) {
@@ -600,6 +619,7 @@ void HttpServer::stop() {
     beast::error_code ignored;
     acceptor_.close(ignored);
     accept_timer_.cancel();
+    evict_timer_.cancel();
   });
   std::lock_guard lock(sessions_mutex_);
   for (auto& weak : sessions_) {

@@ -82,8 +82,11 @@ private:
   void accept_next();
   void on_accept_error(const boost::system::error_code& ec);
   void track(const std::shared_ptr<Session>& session);
-  /// Asks the connection idle the longest to close; false when none is idle.
-  bool evict_longest_idle();
+  /// Asks the connection idle the longest (and at least idle_eviction_age)
+  /// to close, if any.
+  void evict_longest_idle();
+  /// evict_longest_idle now and every 500 ms while accepting is paused.
+  void evict_while_paused();
 
   boost::asio::io_context& io_;
   const ServeConfig& config_;
@@ -91,11 +94,12 @@ private:
   SessionContext context_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer accept_timer_;
+  boost::asio::steady_timer evict_timer_;  ///< evict_while_paused's
   std::shared_ptr<ConnectionSlots> slots_;
   bool accept_paused_ = false;  ///< at the connection limit: no accept pending
   std::chrono::milliseconds backoff_{0};
   /// Accept failures and limit pauses not yet logged, and when each was last logged.
-  std::uint64_t unlogged_failures_ = 0, unlogged_pauses_ = 0, unlogged_evictions_ = 0;
+  std::uint64_t unlogged_failures_ = 0, unlogged_pauses_ = 0;
   std::optional<std::chrono::steady_clock::time_point> failure_logged_, pause_logged_;
   std::mutex sessions_mutex_;
   std::vector<std::weak_ptr<Session>> sessions_;
