@@ -600,6 +600,23 @@ TEST_CASE("a query over query_simplify_vertices is simplified, answered, and say
   CHECK(body["results"][0]["score"].get<double>() > body["results"][1]["score"].get<double>());
 }
 
+TEST_CASE("a query too small for the spectral method is a 422 naming the query, not a call to reindex", "[api][service]") {
+  Fixture f(Fixture::with_token());
+  REQUIRE(f.admin("POST", "/api/v1/admin/models?name=torus", mesh_off(ShapeKind::torus)).status == 201);
+  const std::string tiny(topomatch::testing::octahedron_off);  // 6 vertices: 5 eigenvalues, not 60
+  const auto refused = f.call("POST", "/api/v1/search", tiny);
+  CHECK(refused.status == 422);
+  CHECK(error_code(refused) == "descriptor_failed");
+  const std::string message = json::parse(refused.body)["error"]["message"].get<std::string>();
+  CHECK(message.find("too small for the spectral method") != std::string::npos);
+  CHECK(message.find("reindex") == std::string::npos);
+  // Nor can it be stored to break every later spectral search.
+  CHECK(f.admin("POST", "/api/v1/admin/models?name=tiny", tiny).status == 422);
+  CHECK(f.call("POST", "/api/v1/search", mesh_off(ShapeKind::torus)).status == 200);
+  // The paper method describes it.
+  CHECK(f.call("POST", "/api/v1/search?method=paper", tiny).status == 200);
+}
+
 TEST_CASE("the page's files are answered outside /api/, the API's errors inside it", "[api][service]") {
   static const std::array<StaticAsset, 2> assets{{
       {"/", "text/html; charset=utf-8", "<!doctype html>", "", "\"p1\""},

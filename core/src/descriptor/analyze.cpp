@@ -109,7 +109,9 @@ AnalyzeOptions analyze_options_for(Method method, AnalyzeOptions options) {
 Expected<Analysis> analyze(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
                            const AnalyzeOptions& options, const Execution& execution) {
   const auto start = Clock::now();
-  return analysis_of(read_mesh(bytes, format, options.read), start, options, execution);
+  ReadOptions read = options.read;
+  if (!read.budget) read.budget = execution.budget;
+  return analysis_of(read_mesh(bytes, format, read), start, options, execution);
 }
 
 Expected<Analysis> analyze_file(const std::filesystem::path& path, const AnalyzeOptions& options,

@@ -144,6 +144,14 @@ Expected<SpectralDescriptor> spectral_of_collected(const Mesh& mesh, const Descr
   auto spectrum = laplace_spectrum(*coarse, spectrum_options);
   if (!spectrum) return std::unexpected(spectrum.error());
 
+  // Signatures are compared eigenvalue by eigenvalue: a shorter spectrum
+  // could be compared with nothing stored (and, stored, with no query).
+  if (spectrum->nonzero().size() < options.eigenpairs)
+    return make_error(ErrorCode::descriptor_failed,
+                      "the mesh is too small for the spectral method: its " +
+                          std::to_string(coarse->positions.size()) + " vertices give " +
+                          std::to_string(spectrum->nonzero().size()) + " of the " + std::to_string(options.eigenpairs) +
+                          " eigenvalues it compares (send a finer mesh, or use method=paper)");
   SpectralDescriptor out;
   out.options = options;
   out.coarse_vertices = static_cast<std::uint32_t>(coarse->positions.size());

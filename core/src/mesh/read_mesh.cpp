@@ -9,6 +9,7 @@
 #include "polygon_soup.hpp"
 #include "polygon_triangles.hpp"
 #include "simplified_triangles.hpp"
+#include "topomatch/base/cpu_budget.hpp"
 #include "topomatch/base/read_file.hpp"
 #include "topomatch/mesh/read_mesh.hpp"
 
@@ -305,6 +306,10 @@ namespace {
 
 using detail::measure;
 
+Expected<void> budget_left(const ReadOptions& options, std::string_view stage) {
+  return options.budget ? options.budget->check(stage) : Expected<void>{};
+}
+
 /// The triangles simplified towards `vertices` vertices by meshoptimizer's
 /// edge collapse (simplified_triangles), kept vertices where they were.
 void simplify(Points& points, Polygons& triangles, std::size_t vertices) {
@@ -385,12 +390,22 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     const std::uint64_t kept = points.size() + report.duplicate_vertices_merged;
     report.isolated_vertices_removed = report.input_vertices > kept ? report.input_vertices - kept : 0;
   }
+  if (auto ok = budget_left(options, "triangulating"); !ok) return std::unexpected(ok.error());
   if (options.simplify_above > 0 && points.size() > options.simplify_above) {
     // Before the costly repairs, which then run on the smaller soup.
     const std::size_t before = points.size();
     simplify(points, polygons, options.simplify_above);
+    // Edge collapse cannot shrink a soup of separate faces (every edge is a
+    // border): refuse it rather than repair hundreds of thousands of pieces.
+    if (points.size() > 2 * options.simplify_above)
+      return make_error(ErrorCode::mesh_too_large,
+                        std::to_string(before) + " vertices could be simplified only to " +
+                            std::to_string(points.size()) + ", over twice the limit of " +
+                            std::to_string(options.simplify_above) +
+                            " (are the faces separate pieces rather than one surface?)");
     report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
                               " vertices before repair and extraction (the reader's simplify_above limit)");
+    if (auto ok = budget_left(options, "simplifying"); !ok) return std::unexpected(ok.error());
   }
 
   // Most files are already consistently oriented manifolds; orienting is the
@@ -410,6 +425,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
       return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
   }
+  if (auto ok = budget_left(options, "orienting the faces"); !ok) return std::unexpected(ok.error());
 
   auto [component, component_count] = triangle_components(points.size(), polygons);
   if (component_count > 1) {
@@ -460,6 +476,7 @@ Expected<LoadedMesh> read_mesh(std::span<const std::byte> bytes, std::optional<M
     const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     auto soup = detail::polygon_soup(text, format, options);
     if (!soup) return std::unexpected(soup.error());
+    if (auto ok = budget_left(options, "parsing"); !ok) return std::unexpected(ok.error());
     return repaired_mesh(std::move(*soup), bytes.size(), options);
   } catch (const CGAL::Failure_exception& e) {
     return make_error(ErrorCode::unrepairable_mesh, std::string("CGAL could not repair the mesh: ") + e.what());

@@ -35,13 +35,13 @@ struct ServiceOptions {
   /// limits (which stay those of admin ingest) so that one request cannot
   /// hold a worker for long: vertex and face counts as read (413
   /// mesh_too_large), the size a larger query is simplified to before its
-  /// extraction (a scan of 400,000 vertices is answered like its 20,000-vertex
+  /// extraction (a scan of 200,000 vertices is answered like its 20,000-vertex
   /// copy: retrieval is decimation-invariant, docs/evaluation.md), and the
   /// CPU time of reading and extraction together (422 budget_exceeded; 0 =
   /// no budget). The defaults keep a query under about a second on a 2-core
   /// machine (docs/operations.md).
-  std::uint64_t max_query_vertices = 500'000;
-  std::uint64_t max_query_faces = 1'000'000;
+  std::uint64_t max_query_vertices = 250'000;
+  std::uint64_t max_query_faces = 500'000;
   std::uint64_t query_simplify_vertices = 20'000;
   std::chrono::milliseconds query_cpu_budget{1000};
   /// The bearer token of the admin endpoints; nullopt or empty: admin disabled (403).

@@ -5,6 +5,8 @@
 
 namespace topomatch {
 
+class CpuBudget;
+
 struct ReadOptions {
   std::uint64_t max_bytes = 256ull << 20;    ///< input size limit (256 MiB)
   std::uint64_t max_vertices = 2'000'000;    ///< vertex limit, as read and after repair
@@ -15,6 +17,9 @@ struct ReadOptions {
   /// in the report. 0: never. The server's queries use it (max_query_vertices
   /// are read, query_simplify_vertices extracted).
   std::uint64_t simplify_above = 0;
+  /// Checked between the reader's steps (parsing, simplifying, repairing):
+  /// budget_exceeded once it is used up. nullptr: no limit.
+  const CpuBudget* budget = nullptr;
 };
 
 }  // namespace topomatch
