@@ -83,7 +83,7 @@ Plane projected(std::span<const Vec3> corners) {
       high[a] = std::max(high[a], corners[i][a]);
     }
   }
-  // hypot: squared lengths of coordinates near read_mesh's 1e100 cap overflow.
+  // hypot: squared lengths of coordinates near read_mesh's 1e50 cap overflow.
   const double twice_area = std::hypot(normal[0], normal[1], normal[2]);
   const double extent = std::hypot(high[0] - low[0], high[1] - low[1], high[2] - low[2]);
   if (!(twice_area > 1e-12 * extent * extent) || !std::isfinite(twice_area)) return {};

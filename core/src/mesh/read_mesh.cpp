@@ -347,13 +347,13 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
 
   // Squared lengths and cross products of larger coordinates overflow to
   // infinity, and no scanned or modelled object needs them.
-  constexpr double max_coordinate = 1e100;
+  constexpr double max_coordinate = 1e50;
   Points points;
   points.reserve(soup.points.size());
   for (const auto& p : soup.points) {
     if (std::abs(p[0]) > max_coordinate || std::abs(p[1]) > max_coordinate || std::abs(p[2]) > max_coordinate)
       return make_error(ErrorCode::non_finite_coordinates,
-                        "vertex " + std::to_string(points.size()) + " has a coordinate beyond 1e100");
+                        "vertex " + std::to_string(points.size()) + " has a coordinate beyond 1e50");
     points.emplace_back(p[0], p[1], p[2]);
   }
   soup.points = {};

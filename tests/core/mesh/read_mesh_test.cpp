@@ -199,7 +199,15 @@ TEST_CASE("refusals carry the right code and say where", "[core][read_mesh]") {
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "line 4");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "line 4");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 1e999\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates);
-  check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 1e200\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "1e100");
+  check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 1e200\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "1e50");
+  // Below the cap, a surface's area (squared lengths squared) stays finite:
+  // at 1e78 it overflowed and the mesh was called zero-area.
+  check_refusal(read_text("OFF\n4 4 0\n0 0 0\n1e78 0 0\n0 1e78 0\n0 0 1e78\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"),
+                ErrorCode::non_finite_coordinates, "1e50");
+  const auto big = read_text("OFF\n4 4 0\n0 0 0\n1e49 0 0\n0 1e49 0\n0 0 1e49\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  REQUIRE(big);
+  CHECK(std::isfinite(big->report.area));
+  CHECK(big->report.area > 1e97);
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), ErrorCode::index_out_of_range, "line 6");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), ErrorCode::too_few_faces);
   check_refusal(read_text("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "end of file");
