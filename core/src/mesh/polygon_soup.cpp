@@ -847,8 +847,19 @@ std::optional<SniffedFormat> sniffed_format(std::string_view bytes) noexcept {
 Expected<PolygonSoup> polygon_soup(std::string_view bytes, std::optional<MeshFormat> hint, const ReadOptions& options) {
   const auto sniffed = sniffed_format(bytes);
   std::optional<MeshFormat> format = sniffed ? std::optional(sniffed->format) : hint;
-  if (!format)
-    return make_error(ErrorCode::unknown_format, "the content is none of OFF, OBJ, PLY or STL");
+  if (!format) {
+    std::string message = "the content is none of OFF, OBJ, PLY or STL";
+    // Binary bytes are most often a binary STL of the wrong length (cut off,
+    // or its count wrong): say what its header claims.
+    const std::string_view head = bytes.substr(0, std::min<std::size_t>(bytes.size(), 512));
+    if (bytes.size() >= stl_header_bytes && head.find('\0') != std::string_view::npos) {
+      const std::uint64_t count = stl_declared_triangles(bytes);
+      message += " (binary data; read as a binary STL, its header declares " + std::to_string(count) +
+                 " triangles, which take " + std::to_string(stl_header_bytes + count * stl_triangle_bytes) +
+                 " bytes, and it has " + std::to_string(bytes.size()) + ")";
+    }
+    return make_error(ErrorCode::unknown_format, message);
+  }
   Expected<PolygonSoup> soup = make_error(ErrorCode::internal_error, "no parser ran");
   switch (*format) {
     case MeshFormat::off: soup = off_soup(bytes, options); break;

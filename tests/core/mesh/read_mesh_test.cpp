@@ -416,3 +416,14 @@ TEST_CASE("simplify_above: a larger mesh is simplified before repair, and the re
   CHECK(same->report.vertices == 3122);
   CHECK(same->report.warnings.empty());
 }
+
+TEST_CASE("binary data of the wrong length says what it would be as an STL", "[core][read_mesh]") {
+  std::string stl(84, '\0');
+  const std::uint32_t count = 2;
+  std::memcpy(stl.data() + 80, &count, 4);
+  stl += std::string(50, '\0');  // one triangle of the two declared: cut off
+  const auto r = topomatch::read_mesh(as_bytes(stl), std::nullopt);
+  REQUIRE_FALSE(r);
+  CHECK(r.error().code == ErrorCode::unknown_format);
+  CHECK(r.error().message.find("declares 2 triangles, which take 184 bytes, and it has 134") != std::string::npos);
+}
