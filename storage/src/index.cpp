@@ -168,14 +168,8 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
 
 Expected<std::vector<SnapshotHit>> Index::search_similar(ModelId id, const SearchOptions& options) const {
   if (!prefiltered(options)) return state_->snapshot.search_similar(id, options);
-  auto query = query_of_stored(*state_->snapshot.data(), id, options.method);
-  if (!query) return std::unexpected(query.error());
-  SearchOptions inner = options;
-  if (options.exclude_self) ++inner.rank.k;
-  auto hits = search(*query, inner);
-  if (!hits) return hits;
-  if (options.exclude_self) drop_self(*hits, id, options.rank.k);
-  return hits;
+  return search_like_stored(*state_->snapshot.data(), id, options,
+                            [this](const QueryDescriptors& q, const SearchOptions& o) { return search(q, o); });
 }
 
 Store& Index::reader() const {

@@ -617,15 +617,8 @@ Expected<QueryDescriptors> query_of_stored(const SnapshotData& data, ModelId id,
 }
 
 Expected<std::vector<SnapshotHit>> Snapshot::search_similar(ModelId id, const SearchOptions& options) const {
-  auto query = query_of_stored(*data(), id, options.method);
-  if (!query) return std::unexpected(query.error());
-  SearchOptions inner = options;
-  // One more than asked, so that dropping the model itself still leaves k.
-  if (options.exclude_self && inner.rank.k != 0) ++inner.rank.k;
-  auto hits = search(*query, inner);
-  if (!hits) return hits;
-  if (options.exclude_self) drop_self(*hits, id, options.rank.k);
-  return hits;
+  return search_like_stored(*data(), id, options,
+                            [this](const QueryDescriptors& q, const SearchOptions& o) { return search(q, o); });
 }
 
 void drop_self(std::vector<SnapshotHit>& hits, ModelId id, std::size_t k) {

@@ -163,6 +163,22 @@ Expected<QueryDescriptors> query_of_stored(const SnapshotData& data, ModelId id,
 /// Removes `id` from hits and keeps at most k (0: all).
 void drop_self(std::vector<SnapshotHit>& hits, ModelId id, std::size_t k);
 
+/// A search by stored model: its descriptors as the query, `search(query,
+/// options)` asked for one result more when the model itself is to be left
+/// out, then the model dropped (Snapshot's and Index's search_similar).
+template <class Search>
+Expected<std::vector<SnapshotHit>> search_like_stored(const SnapshotData& data, ModelId id,
+                                                      const SearchOptions& options, Search&& search) {
+  auto query = query_of_stored(data, id, options.method);
+  if (!query) return std::unexpected(query.error());
+  SearchOptions inner = options;
+  if (options.exclude_self && inner.rank.k != 0) ++inner.rank.k;
+  auto hits = search(*query, inner);
+  if (!hits) return hits;
+  if (options.exclude_self) drop_self(*hits, id, options.rank.k);
+  return hits;
+}
+
 class Snapshot {
 public:
   /// An empty snapshot.
