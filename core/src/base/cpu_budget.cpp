@@ -33,4 +33,8 @@ Expected<void> CpuBudget::check(std::string_view stage) const {
                         " ms (used up during " + std::string(stage) + "); send a smaller mesh");
 }
 
+Expected<void> check_budget(const CpuBudget* budget, std::string_view stage) {
+  return budget ? budget->check(stage) : Expected<void>{};
+}
+
 }  // namespace topomatch

@@ -36,9 +36,7 @@ std::string variant_note(const AnalyzeOptions& options, std::uint64_t vertices_r
 Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point start, const AnalyzeOptions& options,
                                const Execution& execution) {
   if (!loaded) return std::unexpected(loaded.error());
-  const auto budget_left = [&](const char* stage) -> Expected<void> {
-    return execution.budget ? execution.budget->check(stage) : Expected<void>{};
-  };
+  const auto budget_left = [&](const char* stage) { return check_budget(execution.budget, stage); };
   if (auto ok = budget_left("reading"); !ok) return std::unexpected(ok.error());
   Analysis out;
   out.read_ms = ms_since(start);

@@ -47,9 +47,7 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   out.mesh = report;
   out.options = options;
   auto stage = [&](const char* name, Clock::time_point t0) { out.timings.push_back({name, ms_since(t0)}); };
-  const auto budget_left = [&](const char* name) -> Expected<void> {
-    return execution.budget ? execution.budget->check(name) : Expected<void>{};
-  };
+  const auto budget_left = [&](const char* name) { return check_budget(execution.budget, name); };
 
   auto t0 = Clock::now();
   const MeshGraph graph = mesh_graph(mesh);

@@ -306,10 +306,6 @@ namespace {
 
 using detail::measure;
 
-Expected<void> budget_left(const ReadOptions& options, std::string_view stage) {
-  return options.budget ? options.budget->check(stage) : Expected<void>{};
-}
-
 /// The triangles simplified towards `vertices` vertices by meshoptimizer's
 /// edge collapse (simplified_triangles), kept vertices where they were.
 void simplify(Points& points, Polygons& triangles, std::size_t vertices) {
@@ -390,7 +386,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     const std::uint64_t kept = points.size() + report.duplicate_vertices_merged;
     report.isolated_vertices_removed = report.input_vertices > kept ? report.input_vertices - kept : 0;
   }
-  if (auto ok = budget_left(options, "triangulating"); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_budget(options.budget, "triangulating"); !ok) return std::unexpected(ok.error());
   if (options.simplify_above > 0 && points.size() > options.simplify_above) {
     // Before the costly repairs, which then run on the smaller soup.
     const std::size_t before = points.size();
@@ -405,7 +401,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
                             " (are the faces separate pieces rather than one surface?)");
     report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
                               " vertices before repair and extraction (the reader's simplify_above limit)");
-    if (auto ok = budget_left(options, "simplifying"); !ok) return std::unexpected(ok.error());
+    if (auto ok = check_budget(options.budget, "simplifying"); !ok) return std::unexpected(ok.error());
   }
 
   // Most files are already consistently oriented manifolds; orienting is the
@@ -425,7 +421,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
       return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
   }
-  if (auto ok = budget_left(options, "orienting the faces"); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_budget(options.budget, "orienting the faces"); !ok) return std::unexpected(ok.error());
 
   auto [component, component_count] = triangle_components(points.size(), polygons);
   if (component_count > 1) {
@@ -476,7 +472,7 @@ Expected<LoadedMesh> read_mesh(std::span<const std::byte> bytes, std::optional<M
     const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     auto soup = detail::polygon_soup(text, format, options);
     if (!soup) return std::unexpected(soup.error());
-    if (auto ok = budget_left(options, "parsing"); !ok) return std::unexpected(ok.error());
+    if (auto ok = check_budget(options.budget, "parsing"); !ok) return std::unexpected(ok.error());
     return repaired_mesh(std::move(*soup), bytes.size(), options);
   } catch (const CGAL::Failure_exception& e) {
     return make_error(ErrorCode::unrepairable_mesh, std::string("CGAL could not repair the mesh: ") + e.what());

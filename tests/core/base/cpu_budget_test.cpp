@@ -50,3 +50,13 @@ TEST_CASE("CpuBudget: another thread reads the creator's clock; 0 is no limit", 
   CHECK_FALSE(unlimited.exceeded());
   CHECK(unlimited.check("anything"));
 }
+
+TEST_CASE("check_budget: no budget always passes, a spent one names the stage", "[core][base][cpu_budget]") {
+  CHECK(check_budget(nullptr, "parsing"));
+  CpuBudget budget(1ms);
+  burn(5ms, budget);
+  const auto spent = check_budget(&budget, "parsing");
+  REQUIRE_FALSE(spent);
+  CHECK(spent.error().code == ErrorCode::budget_exceeded);
+  CHECK(spent.error().message.find("during parsing") != std::string::npos);
+}

@@ -32,4 +32,8 @@ private:
   std::chrono::nanoseconds start_{};
 };
 
+/// budget->check(stage), or success without a budget (nullptr): what each
+/// step of a computation that may run under one calls.
+Expected<void> check_budget(const CpuBudget* budget, std::string_view stage);
+
 }  // namespace topomatch
