@@ -230,7 +230,7 @@ std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesyst
   g->data_level0_memory_ = nullptr;
   g->linkLists_ = nullptr;
   g->visited_list_pool_ = nullptr;
-  g->cur_element_count = 0;  // the destructor frees the link lists of the nodes counted so far
+  g->cur_element_count = 0;  // raised node by node as their link lists are read
   g->num_deleted_ = 0;
   g->metric_distance_computations = 0;
   g->metric_hops = 0;
@@ -271,14 +271,15 @@ std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesyst
     if (!in.pod(bytes)) return std::string("it ends inside its link lists");
     if (bytes % links != 0 || bytes / links > static_cast<std::size_t>(max_level))
       return std::string("a link list has an impossible size");
+    // Counted before its links are allocated: the destructor frees a node's
+    // links once its level is set, and its level is 0 until then.
+    g->cur_element_count = i + 1;
     if (bytes != 0) {
       g->linkLists_[i] = static_cast<char*>(std::malloc(bytes));
       if (!g->linkLists_[i]) throw std::bad_alloc();
       g->element_levels_[i] = static_cast<int>(bytes / links);
-      g->cur_element_count = i + 1;
       if (!in.read(g->linkLists_[i], bytes)) return std::string("it ends inside its link lists");
     }
-    g->cur_element_count = i + 1;
     const auto label = g->getExternalLabel(static_cast<hnswlib::tableint>(i));
     if (!g->label_lookup_.emplace(label, static_cast<hnswlib::tableint>(i)).second)
       return std::string("it holds a model twice");
@@ -290,17 +291,15 @@ std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesyst
   return g;
 }
 
-
-
-}  // namespace
-
-namespace {
+/// Whether a signature has this build's lengths, so that it has a vector.
+bool has_prefilter_lengths(const SpectralSignature& s) noexcept {
+  return s.log_spectrum.size() == spectrum_floats && s.eigenvalues.size() == shapedna_floats &&
+         s.hks.size() == hks_floats;
+}
 
 /// prefilter_vector into `v`; false when the lengths differ.
 bool prefilter_vector_into(const SpectralSignature& s, const SpectralCalibration& c, std::span<float> v) noexcept {
-  if (s.log_spectrum.size() != spectrum_floats || s.eigenvalues.size() != shapedna_floats || s.hks.size() != hks_floats ||
-      v.size() != prefilter_dimensions)
-    return false;
+  if (!has_prefilter_lengths(s) || v.size() != prefilter_dimensions) return false;
   // D = (mean|dlog| / c1 + L2((da_i)/i) / c2 + mean|dhks| / c3) / 3.
   float* out = v.data();
   const double a = 1.0 / (static_cast<double>(spectrum_floats) * c.spectrum);
@@ -393,20 +392,26 @@ struct Prefilter::State {
     graph->resizeIndex(std::max(need, graph->max_elements_ * 2));
   }
 
-  /// Adds or replaces; false when the graph held this vector already.
-  bool put(ModelId id, std::span<const float> v) {
+  enum class Put { unchanged, added, replaced };
+
+  /// Adds the vector, or replaces a live node's that differs (a deleted
+  /// node's counts as added).
+  Put put(ModelId id, std::span<const float> v) {
     const auto label = static_cast<hnswlib::labeltype>(id);
     const auto it = graph->label_lookup_.find(label);
+    Put done = Put::added;
     if (it != graph->label_lookup_.end()) {
-      const float* stored = reinterpret_cast<const float*>(graph->getDataByInternalId(it->second));
-      const bool deleted = graph->isMarkedDeleted(it->second);
-      if (!deleted && std::memcmp(stored, v.data(), v.size() * sizeof(float)) == 0) return false;
+      if (!graph->isMarkedDeleted(it->second)) {
+        const float* stored = reinterpret_cast<const float*>(graph->getDataByInternalId(it->second));
+        if (std::memcmp(stored, v.data(), v.size() * sizeof(float)) == 0) return Put::unchanged;
+        done = Put::replaced;
+      }
     } else {
       reserve(1);
     }
     graph->addPoint(v.data(), label);
     dirty = true;
-    return true;
+    return done;
   }
 
   void erase(ModelId id) {
@@ -458,10 +463,9 @@ Expected<void> Prefilter::reconcile(const SnapshotData& data, PrefilterReport* r
   const PrefilterOptions& options = state->options;
   // What the graph must hold: every stored model with a signature of this
   // build's lengths.
-  const auto wanted = [&](const SnapshotRef& ref) {
+  const auto wanted = [](const SnapshotRef& ref) {
     const SpectralSignature* s = ref.spectral();
-    return s && s->log_spectrum.size() == spectrum_floats && s->eigenvalues.size() == shapedna_floats &&
-           s->hks.size() == hks_floats;
+    return s && has_prefilter_lengths(*s);
   };
   r.added = r.removed = r.replaced = 0;  // this reconcile's (a reload's, after open)
   std::vector<SnapshotRef> refs;
@@ -484,9 +488,11 @@ Expected<void> Prefilter::reconcile(const SnapshotData& data, PrefilterReport* r
         std::array<float, prefilter_dimensions> v;
         for (const SnapshotRef& ref : refs) {
           prefilter_vector_into(*ref.spectral(), state->constants, v);
-          const auto it = state->graph->label_lookup_.find(static_cast<hnswlib::labeltype>(ref.id()));
-          const bool had = it != state->graph->label_lookup_.end() && !state->graph->isMarkedDeleted(it->second);
-          if (state->put(ref.id(), v)) ++(had ? r.replaced : r.added);
+          switch (state->put(ref.id(), v)) {
+            case State::Put::unchanged: break;
+            case State::Put::added: ++r.added; break;
+            case State::Put::replaced: ++r.replaced; break;
+          }
         }
         std::vector<hnswlib::labeltype> gone;
         for (const auto& [label, internal] : state->graph->label_lookup_) {
@@ -542,11 +548,11 @@ void Prefilter::remove(ModelId id) {
 }
 
 std::vector<ModelId> Prefilter::candidates(const SpectralSignature& query, std::size_t n) const {
-  const auto v = prefilter_vector(query, state_->constants);
+  std::array<float, prefilter_dimensions> v;
   std::vector<ModelId> out;
-  if (!v || n == 0) return out;
+  if (!prefilter_vector_into(query, state_->constants, v) || n == 0) return out;
   std::shared_lock lock(state_->mutex);
-  auto found = state_->graph->searchKnn(v->data(), n);
+  auto found = state_->graph->searchKnn(v.data(), n);
   out.resize(found.size());
   for (std::size_t i = found.size(); i-- > 0;) {  // the queue pops the farthest first
     out[i] = static_cast<ModelId>(found.top().second);
