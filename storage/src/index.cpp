@@ -27,6 +27,24 @@ struct Index::State {
 
   State(Store w, std::vector<Store> r, Snapshot s)
       : writer(std::move(w)), readers(std::move(r)), snapshot(std::move(s)) {}
+
+  /// Where a whole snapshot is read: a reader when there is one, so that a
+  /// long scan never holds the writer's connection.
+  Store& scan_store() { return readers.empty() ? writer : readers.front(); }
+
+  /// Stored models enter the prefilter before the snapshot, and leave it
+  /// first: a search in between finds a candidate the snapshot does not have
+  /// yet (or any more) and skips it, never the reverse.
+  void enter(std::vector<SnapshotEntry> entries) {
+    if (prefilter)
+      for (const auto& e : entries)
+        if (e.spectral) prefilter->add(e.id, *e.spectral);
+    snapshot.insert(std::move(entries));
+  }
+  void leave(ModelId id) {
+    if (prefilter) prefilter->remove(id);
+    snapshot.erase(id);
+  }
 };
 
 Index::Index(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -84,8 +102,7 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
   std::future<Prefilter> preloading;
   if (with_prefilter)
     preloading = std::async(std::launch::async, [&] { return Prefilter::preload(prefilter_file, *options.prefilter); });
-  // The snapshot is loaded on a reader when there is one, so that it never
-  // holds the writer's connection for the length of a large scan.
+  // On a reader when there is one (State::scan_store).
   const auto loading = std::chrono::steady_clock::now();
   auto snapshot = Snapshot::load(readers.empty() ? *writer : readers.front());
   const double snapshot_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loading).count();
@@ -194,9 +211,9 @@ Expected<Stored> Index::put(const NewModel& model) {
   auto put = state_->writer.put(model);
   if (!put) return std::unexpected(put.error());
   if (!put->existed) {
-    SnapshotEntry entry = snapshot_entry(put->id, model);
-    if (state_->prefilter && entry.spectral) state_->prefilter->add(put->id, *entry.spectral);
-    state_->snapshot.insert(std::move(entry));
+    std::vector<SnapshotEntry> entry;
+    entry.push_back(snapshot_entry(put->id, model));
+    state_->enter(std::move(entry));
   }
   auto record = state_->writer.get(put->id);
   if (!record) return std::unexpected(record.error());
@@ -236,9 +253,7 @@ Expected<std::size_t> Index::follow_changes() {
     }
     std::vector<SnapshotEntry> entries;
     const auto flush = [&] {
-      for (const auto& e : entries)
-        if (state_->prefilter && e.spectral) state_->prefilter->add(e.id, *e.spectral);
-      state_->snapshot.insert(std::move(entries));
+      state_->enter(std::move(entries));
       entries.clear();
     };
     for (const Change& c : *changes) {
@@ -251,8 +266,7 @@ Expected<std::size_t> Index::follow_changes() {
       }
       if (gone) {
         flush();  // keep the order of a put and a later remove of one id
-        if (state_->prefilter) state_->prefilter->remove(c.id);
-        state_->snapshot.erase(c.id);
+        state_->leave(c.id);
       } else {
         entries.push_back(std::move(*entry));
       }
@@ -268,7 +282,7 @@ Expected<std::size_t> Index::follow_changes() {
 Expected<std::size_t> Index::reload() {
   auto seq = state_->writer.last_change();
   if (!seq) return std::unexpected(seq.error());
-  auto snapshot = Snapshot::load(state_->readers.empty() ? state_->writer : state_->readers.front());
+  auto snapshot = Snapshot::load(state_->scan_store());
   if (!snapshot) return std::unexpected(snapshot.error());
   const std::size_t models = snapshot->size();
   state_->snapshot = std::move(*snapshot);
@@ -284,10 +298,7 @@ std::size_t Index::reloads() const noexcept { return state_->reloads; }
 Expected<void> Index::remove(ModelId id) {
   const std::lock_guard lock(state_->write_mutex);
   if (auto removed = state_->writer.remove(id); !removed) return std::unexpected(removed.error());
-  // Out of the prefilter first: a search between the two steps finds a
-  // candidate the snapshot no longer has and skips it.
-  if (state_->prefilter) state_->prefilter->remove(id);
-  state_->snapshot.erase(id);
+  state_->leave(id);
   return {};
 }
 
