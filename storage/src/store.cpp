@@ -119,7 +119,8 @@ struct Store::Impl {
 
   Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
       count_all, count_label, count_named, select_labels, delete_model, select_mesh, model_exists, select_descriptor,
-      descriptor_infos, delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change;
+      descriptor_infos, delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change,
+      data_version;
 
   ~Impl() { sqlite3_close_v2(db); }
 
@@ -173,6 +174,7 @@ struct Store::Impl {
         // The last number handed out, even when its entry is gone (AUTOINCREMENT
         // never reuses one): what a follower starts after.
         {&last_change, "SELECT coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'changes'), 0)"},
+        {&data_version, "PRAGMA data_version"},
     };
     for (const Item& item : items) {
       auto s = Statement::prepare(db, item.sql);
@@ -884,9 +886,7 @@ Expected<std::int64_t> Store::last_change() {
 
 Expected<std::int64_t> Store::data_version() {
   std::lock_guard lock(impl_->mutex);
-  auto st = Statement::prepare(impl_->db, "PRAGMA data_version");
-  if (!st) return std::unexpected(st.error());
-  StatementUse use(*st);
+  StatementUse use(impl_->data_version);
   if (use.step() != SQLITE_ROW) return sqlite_error(impl_->db, "data_version");
   return use.int64(0);
 }
