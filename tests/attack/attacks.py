@@ -251,14 +251,17 @@ def case_connection_cap(binary, scratch):
     server.stop()
 
 
-def case_big_upload(binary, scratch):
-    server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"), ["--threads", "1"])
-    huge = torus_off(400, 400)  # 160,000 vertices
+def timed_search(server, mesh):
+    """POST /search of `mesh`: status, body, wall seconds, server CPU seconds."""
     before = server.cpu_seconds()
     start = time.time()
-    status, body = server.request("POST", "/api/v1/search", huge, {"Content-Type": "model/off"})
-    wall = time.time() - start
-    used = server.cpu_seconds() - before
+    status, body = server.request("POST", "/api/v1/search", mesh, {"Content-Type": "model/off"})
+    return status, body, time.time() - start, server.cpu_seconds() - before
+
+
+def case_big_upload(binary, scratch):
+    server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"), ["--threads", "1"])
+    status, body, wall, used = timed_search(server, torus_off(400, 400))  # 160,000 vertices
     print("160k-vertex search: %d in %.2f s wall, %.2f s server CPU" % (status, wall, used))
     # Simplified first, so answered; on a loaded machine the budget may still
     # run out, and the refusal must then say so.
@@ -271,20 +274,13 @@ def case_big_upload(binary, scratch):
         check(json.loads(body)["error"]["code"] == "budget_exceeded", "the refusal is budget_exceeded")
     check(used < 1.5, "a worker is held about a second at most (%.2f s of CPU)" % used)
 
-    soup = random_soup(100000)  # faces that share no edge: nothing to simplify
-    before = server.cpu_seconds()
-    status, body = server.request("POST", "/api/v1/search", soup, {"Content-Type": "model/off"})
-    used = server.cpu_seconds() - before
+    # faces that share no edge: nothing to simplify
+    status, body, wall, used = timed_search(server, random_soup(100000))
     print("100k-vertex soup of separate faces: %d, %.2f s server CPU" % (status, used))
     check(status in (413, 422), "refused (%d: %s)" % (status, body[:160]))
     check(used < 1.5, "at a bounded cost (%.2f s of CPU)" % used)
 
-    near = torus_off(240, 240)  # 57,600 vertices
-    before = server.cpu_seconds()
-    start = time.time()
-    status, body = server.request("POST", "/api/v1/search", near, {"Content-Type": "model/off"})
-    wall = time.time() - start
-    used = server.cpu_seconds() - before
+    status, body, wall, used = timed_search(server, torus_off(240, 240))  # 57,600 vertices
     print("57.6k-vertex search: %d in %.2f s wall, %.2f s server CPU" % (status, wall, used))
     check(status in (200, 422), "answered, or refused by the budget (%d)" % status)
     if status == 422:
