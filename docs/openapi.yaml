@@ -25,6 +25,7 @@ paths:
         - $ref: '#/components/parameters/explain'
         - $ref: '#/components/parameters/exact'
         - $ref: '#/components/parameters/candidates'
+        - $ref: '#/components/parameters/expand'
         - $ref: '#/components/parameters/format'
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
@@ -54,6 +55,7 @@ paths:
         - $ref: '#/components/parameters/explain'
         - $ref: '#/components/parameters/exact'
         - $ref: '#/components/parameters/candidates'
+        - $ref: '#/components/parameters/expand'
       responses:
         '200':
           description: The query model and the ranked results
@@ -272,6 +274,7 @@ components:
     ws: {name: ws, in: query, description: W_s of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
     method: {name: method, in: query, description: 'spectral (the default), paper (topo is its former name), shapedna or d2', schema: {type: string, enum: [spectral, paper, topo, shapedna, d2], default: spectral}}
     exact: {name: exact, in: query, description: 'rank every stored model rather than re-rank the prefilter''s candidates (1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
+    expand: {name: expand, in: query, description: 'spectral method: query expansion by the nearest stored model (1/true/yes/on or 0/false/no/off; docs/api.md)', schema: {type: boolean, default: true}}
     candidates: {name: candidates, in: query, description: 'candidates the spectral prefilter gives this search to re-rank exactly (default the server''s --candidates)', schema: {type: integer, minimum: 10, maximum: 10000}}
     explain: {name: explain, in: query, description: 'add each result''s point pairs (methods spectral and paper; 1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
     max_vertices: {name: max_vertices, in: query, description: 'vertices of the display copy at most (about: simplification keeps the topology); from 4 up to --max-vertices', schema: {type: integer, minimum: 4, default: 20000}}
@@ -380,6 +383,7 @@ components:
         name: {type: string}
         label: {type: string, nullable: true}
         score: {type: number, minimum: 0, maximum: 1}
+        direct: {type: number, minimum: 0, maximum: 1, description: 'spectral method only: the score before query expansion'}
         terms:
           type: object
           description: 'per-term scores: spectral {spectrum, shapedna, hks, points}; paper {saddles, maxima}; others none'
@@ -392,6 +396,7 @@ components:
       properties:
         query: {type: object, description: 'POST /search: the mesh report, maxima, saddles, read_ms, extraction_ms and points (the query''s topological points, always); /similar: id, name, label'}
         method: {type: string}
+        expand: {type: boolean, description: 'spectral method only: whether the ranking used query expansion'}
         prefiltered: {type: boolean, description: 'the results are the exact ranking of the prefilter''s candidates (spectral method, large collections, exact not set)'}
         results: {type: array, items: {$ref: '#/components/schemas/Hit'}}
         took_ms: {type: number}

@@ -21,8 +21,9 @@ nlohmann::json model_match_json(const ModelMatch& match) {
   return j;
 }
 
-nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms) {
+nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct) {
   nlohmann::json j{{"score", score}};
+  if (method == Method::spectral) j["direct"] = direct;
   auto& named = j["terms"] = nlohmann::json::object();
   const auto names = term_names(method);
   for (std::size_t i = 0; i < names.size(); ++i) named[std::string(names[i])] = terms[i];
@@ -33,6 +34,6 @@ nlohmann::json scores_json(Method method, double score, const std::array<double,
   return j;
 }
 
-nlohmann::json ranked_hit_json(const RankedHit& hit, Method method) { return scores_json(method, hit.score, hit.terms); }
+nlohmann::json ranked_hit_json(const RankedHit& hit, Method method) { return scores_json(method, hit.score, hit.terms, hit.direct); }
 
 }  // namespace topomatch::api

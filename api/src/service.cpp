@@ -138,6 +138,9 @@ Expected<SearchParams> search_params(const Target& target, const ServiceOptions&
   if (!exact) return std::unexpected(exact.error());
   auto candidates = int_param(target, "candidates", 0, 10, static_cast<std::int64_t>(max_candidates));
   if (!candidates) return std::unexpected(candidates.error());
+  auto expand = bool_param(target, "expand", true);
+  if (!expand) return std::unexpected(expand.error());
+  params.search.rank.expand = *expand;
   params.search.exact = *exact;
   params.search.candidates = static_cast<std::size_t>(*candidates);
   if (auto method = target.param("method")) {
@@ -310,7 +313,7 @@ private:
 
   Expected<Response> search(const Request& request, const Target& target) {
     auto start = Clock::now();
-    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "format"}); !ok) {
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand", "format"}); !ok) {
       return std::unexpected(ok.error());
     }
     auto params = search_params(target, options_);
@@ -326,6 +329,7 @@ private:
     if (!results) return std::unexpected(results.error());
     json body{{"query", query_summary_json(*analysis)}, {"method", std::string(to_string(params->search.method))},
               {"prefiltered", index_.prefiltered(params->search)}, {"results", std::move(*results)}};
+    if (params->search.method == Method::spectral) body["expand"] = params->search.rank.expand;
     body["query"]["points"] = points_json(analysis->topo, analysis->spectral ? &*analysis->spectral : nullptr);
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
@@ -333,7 +337,7 @@ private:
 
   Expected<Response> similar(const Target& target, const RouteMatch& match) {
     auto start = Clock::now();
-    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates"}); !ok) return std::unexpected(ok.error());
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand"}); !ok) return std::unexpected(ok.error());
     auto id = model_id(match);
     if (!id) return std::unexpected(id.error());
     auto params = search_params(target, options_);
@@ -374,6 +378,7 @@ private:
               {"method", std::string(to_string(params->search.method))},
               {"prefiltered", index_.prefiltered(params->search)},
               {"results", std::move(*results)}};
+    if (params->search.method == Method::spectral) body["expand"] = params->search.rank.expand;
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
   }

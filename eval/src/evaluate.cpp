@@ -11,6 +11,9 @@
 #include <cassert>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <cstdio>
+#include <cstdlib>
 
 namespace topomatch::eval {
 
@@ -44,13 +47,27 @@ double fused_distance(const std::array<double, 4>& terms, const SpectralCalibrat
 }
 
 /// Every hit of the spectral method with other weights than the product's,
-/// best first, ties by index (as rank_spectral orders them).
+/// best first, ties by index (as rank_spectral orders them, expanded as it
+/// expands).
 std::vector<RankedHit> spectral_ablation_hits(std::span<const SpectralSignature> s, std::size_t q,
-                                              const SpectralCalibration& c, const SpectralTermWeights& w) {
+                                              const RankOptions& options, const SpectralTermWeights& w) {
+  const SpectralCalibration& c = options.spectral;
+  const auto distance = [&](std::size_t a, std::size_t b) {
+    return fused_distance(spectral_terms(s[a], s[b], w[3] != 0.0), c, w);
+  };
+  std::vector<double> d(s.size());
+  std::optional<std::size_t> nearest;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    d[i] = distance(q, i);
+    if (d[i] > 0.0 && (!nearest || d[i] < d[*nearest])) nearest = i;
+  }
   std::vector<RankedHit> hits;
   hits.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i)
-    hits.push_back(RankedHit{i, std::exp(-fused_distance(spectral_terms(s[q], s[i], w[3] != 0.0), c, w) / c.tau), {}});
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double direct = std::exp(-d[i] / c.tau);
+    const double fused = options.expand && nearest && d[i] > 0.0 ? 0.5 * (d[i] + distance(*nearest, i)) : d[i];
+    hits.push_back(RankedHit{i, std::exp(-fused / c.tau), {}, direct});
+  }
   std::sort(hits.begin(), hits.end(), [](const RankedHit& a, const RankedHit& b) {
     return a.score > b.score || (a.score == b.score && a.index < b.index);
   });
@@ -65,7 +82,7 @@ std::vector<RankedHit> ranked_all(Method method, std::size_t q, const RankOption
     case Method::paper: return rank(signatures[q], signatures, options);
     case Method::spectral:
       if (w == product_weights) return rank_spectral(spectral[q], spectral, options);
-      return spectral_ablation_hits(spectral, q, options.spectral, w);
+      return spectral_ablation_hits(spectral, q, options, w);
     case Method::shapedna: return rank_shapedna(shapedna[q], shapedna, options);
     case Method::d2: return rank_d2(d2[q], d2, options);
   }
@@ -174,12 +191,14 @@ MethodResult evaluate(Method method, std::span<const LabeledModel> models, const
   rank_options.match = match;
   rank_options.spectral = ranking.constants;
   rank_options.k = 0;
+  rank_options.expand = ranking.expand;
   if (method == Method::spectral) {
     SpectralCalibration measured;
     result.calibration = spectral_calibration(models, spectral, ranking.weights, measured);
     if (ranking.calibrate) rank_options.spectral = measured;
     result.ranked_with = rank_options.spectral;
     result.weights = ranking.weights;
+    result.expand = ranking.expand;
   }
   const auto start = Clock::now();
   std::unique_ptr<bool[]> relevant(new bool[models.size()]);

@@ -128,7 +128,8 @@ nlohmann::json metrics_json(const EvalSettings& settings, const EvalRun& run) {
       m["ranked_with"] = {{"constants",
                            {{"spectrum", k.spectrum}, {"shapedna", k.shapedna}, {"hks", k.hks}, {"points", k.points}}},
                           {"tau", k.tau},
-                          {"weights", weights}};
+                          {"weights", weights},
+                          {"expand", r.expand}};
     }
     j["methods"][r.method] = m;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <future>
 
 namespace topomatch::storage {
@@ -54,19 +55,40 @@ Index::~Index() = default;
 
 namespace {
 
-/// The exact ranking of `candidates` by the spectral method, best first.
+/// The exact ranking of `candidates` by the spectral method, best first,
+/// expanded (RankOptions::expand) by the nearest candidate.
 std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignature& query,
                                 std::span<const ModelId> candidates, const SearchOptions& options) {
+  const SpectralCalibration& c = options.rank.spectral;
   std::vector<SnapshotHit> hits;
+  std::vector<const SpectralSignature*> signatures;
+  std::vector<double> distances;
   hits.reserve(candidates.size());
+  const SpectralSignature* neighbour = nullptr;
+  double nearest = 0.0;
+  ModelId nearest_id = 0;
   for (const ModelId id : candidates) {
     const auto ref = data.find(id);
     if (!ref) continue;  // removed since the prefilter saw it
     const SpectralSignature* s = ref->spectral();
     if (!s) continue;
-    const SpectralScores scores = spectral_scores(query, *s, options.rank.spectral);
-    hits.push_back(SnapshotHit{id, ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks}});
+    const SpectralScores scores = spectral_scores(query, *s, c);
+    hits.push_back(SnapshotHit{id, ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
+                               scores.score});
+    signatures.push_back(s);
+    distances.push_back(scores.distance);
+    // As rank_spectral: the nearest above 0, ties by ascending id.
+    if (scores.distance > 0.0 &&
+        (!neighbour || scores.distance < nearest || (scores.distance == nearest && id < nearest_id))) {
+      neighbour = s;
+      nearest = scores.distance;
+      nearest_id = id;
+    }
   }
+  if (options.rank.expand && neighbour)
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      if (distances[i] > 0.0)
+        hits[i].score = std::exp(-0.5 * (distances[i] + spectral_distance(*neighbour, *signatures[i], c)) / c.tau);
   std::sort(hits.begin(), hits.end(), better_hit);
   if (options.rank.k != 0 && hits.size() > options.rank.k) hits.resize(options.rank.k);
   return hits;

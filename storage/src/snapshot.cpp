@@ -96,7 +96,7 @@ std::size_t segment_for(const SnapshotData& data, ModelId id) {
 }
 
 SnapshotHit hit_of(const SnapshotSegment& seg, std::size_t row, const RankedHit& h) {
-  return SnapshotHit{seg.ids[row], seg.names[row], seg.labels[row], h.score, h.terms};
+  return SnapshotHit{seg.ids[row], seg.names[row], seg.labels[row], h.score, h.terms, h.direct};
 }
 
 /// The best k of hits gathered segment by segment (k = 0: all).
@@ -553,9 +553,30 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& quer
                                                         }));
       if (data->missing(method) + other > 0)
         return make_error(ErrorCode::conflict, need_reindex(method, data->missing(method) + other, data->size()));
-      for (const auto& seg : data->segments)
-        for (const RankedHit& h : rank_spectral(*query.spectral, seg->spectral.values, rank_options))
+      if (!rank_options.expand) {
+        for (const auto& seg : data->segments)
+          for (const RankedHit& h : rank_spectral(*query.spectral, seg->spectral.values, rank_options))
+            hits.push_back(hit_of(*seg, seg->spectral.rows[h.index], h));
+        return best_of(std::move(hits), rank_options.k);
+      }
+      // The expansion's neighbour is the nearest over every segment (ties:
+      // the first segment's).
+      std::vector<std::vector<double>> distances;
+      const SpectralSignature* neighbour = nullptr;
+      double nearest = 0.0;
+      for (const auto& seg : data->segments) {
+        distances.push_back(spectral_distances(*query.spectral, seg->spectral.values, rank_options));
+        if (const auto n = nearest_of(distances.back()); n && (!neighbour || n->distance < nearest)) {
+          neighbour = &seg->spectral.values[n->index];
+          nearest = n->distance;
+        }
+      }
+      for (std::size_t s = 0; s < data->segments.size(); ++s) {
+        const auto& seg = data->segments[s];
+        for (const RankedHit& h : rank_spectral_expanded(*query.spectral, neighbour, nearest, distances[s],
+                                                         seg->spectral.values, rank_options))
           hits.push_back(hit_of(*seg, seg->spectral.rows[h.index], h));
+      }
       return best_of(std::move(hits), rank_options.k);
     }
     case Method::shapedna: {

@@ -317,6 +317,37 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     CHECK(body["results"][0]["pairs"][0].contains("model_position"));
   }
 
+  SECTION("spectral search expands the query by its nearest model unless expand=0; direct is the query's own score") {
+    const std::string query = mesh_off(ShapeKind::creature, 1, 4);  // a1's mesh
+    auto expanded = json::parse(f.call("POST", "/api/v1/search?k=3", query).body);
+    auto plain = json::parse(f.call("POST", "/api/v1/search?k=3&expand=0", query).body);
+    CHECK(expanded["expand"] == true);
+    CHECK(plain["expand"] == false);
+    REQUIRE(expanded["results"].size() == 3);
+    REQUIRE(plain["results"].size() == 3);
+    // The stored copy of the query is first either way, at 1.
+    CHECK(expanded["results"][0]["id"] == a1);
+    CHECK(expanded["results"][0]["score"].get<double>() == 1.0);
+    CHECK(plain["results"][0]["id"] == a1);
+    bool moved = false;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& p = plain["results"][i];
+      CHECK(p["score"].get<double>() == p["direct"].get<double>());
+      const auto& e = expanded["results"][i];
+      moved = moved || e["score"].get<double>() != e["direct"].get<double>();
+    }
+    CHECK(moved);
+    // The direct score is the same whichever way the list is ranked.
+    for (const auto& e : expanded["results"])
+      for (const auto& p : plain["results"])
+        if (e["id"] == p["id"]) CHECK(e["direct"].get<double>() == p["direct"].get<double>());
+    auto similar = f.call("GET", "/api/v1/models/" + std::to_string(a1) + "/similar?k=2&expand=0");
+    REQUIRE(similar.status == 200);
+    CHECK(json::parse(similar.body)["expand"] == false);
+    CHECK(f.call("GET", "/api/v1/models/" + std::to_string(a1) + "/similar?expand=2").status == 400);
+    CHECK_FALSE(json::parse(f.call("POST", "/api/v1/search?k=1&method=paper", query).body).contains("expand"));
+  }
+
   SECTION("search by multipart upload, with wt/ws and the format named") {
     auto response = f.call("POST", "/api/v1/search?k=1&wt=0.2&ws=0.8&format=off",
                            multipart("mesh", "t.off", mesh_off(ShapeKind::torus)), {multipart_type});
@@ -425,7 +456,7 @@ TEST_CASE("search parameters are validated and named", "[api][service]") {
   Fixture f;
   const std::string& torus = mesh_off(ShapeKind::torus);
   for (const char* query : {"k=0", "k=1001", "k=x", "wt=1.5", "ws=-0.1", "wt=abc", "method=zz", "explain=maybe",
-                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5",
+                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5", "expand=perhaps",
                             "candidates=10001", "candidates=x"}) {
     INFO(query);
     auto response = f.call("POST", std::string("/api/v1/search?") + query, torus);

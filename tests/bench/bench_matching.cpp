@@ -146,20 +146,28 @@ void BM_spectral_points_match(benchmark::State& state) {
 }
 BENCHMARK(BM_spectral_points_match)->Arg(10)->Arg(20)->Arg(60)->Unit(benchmark::kMicrosecond);
 
+/// Arg 0: threads; arg 1: query expansion (the product's default) on or off.
 void BM_rank_spectral_10000(benchmark::State& state) {
   const auto stored = spectral_collection(10'000, 20, 7);
   const auto queries = spectral_collection(16, 20, 8);
   RankOptions options;
   options.k = 10;
   options.threads = static_cast<unsigned>(state.range(0));
+  options.expand = state.range(1) != 0;
   std::size_t q = 0;
   for (auto _ : state) {
     auto hits = rank_spectral(queries[q++ % queries.size()], stored, options);
     benchmark::DoNotOptimize(hits.data());
   }
   state.counters["threads"] = static_cast<double>(state.range(0));
+  state.counters["expand"] = static_cast<double>(state.range(1));
 }
-BENCHMARK(BM_rank_spectral_10000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_rank_spectral_10000)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

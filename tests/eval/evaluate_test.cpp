@@ -1,11 +1,14 @@
 #include "topomatch/eval/evaluate.hpp"
 
 #include "topomatch/eval/features.hpp"
+#include "topomatch/eval/report.hpp"
 #include "topomatch/shapes/write_generated_shape.hpp"
 
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
@@ -98,4 +101,32 @@ TEST_CASE("evaluate spectral: term weights change the ranking and are reported",
   CHECK(points.weights == points_only.weights);
   // Different terms give different distances, so different similarities.
   CHECK(points.within_class_similarity != Approx(product.within_class_similarity));
+}
+
+TEST_CASE("evaluate spectral: query expansion is on by default, off on request, alike on both ranking paths",
+          "[eval][evaluate]") {
+  const auto& c = collection();
+  const MethodResult product = evaluate(Method::spectral, c.models, MatchOptions{});
+  CHECK(product.expand);
+  // Doubled weights give the product's distances through the ablation path.
+  SpectralRanking doubled;
+  doubled.weights = {2.0, 2.0, 2.0, 0.0};
+  const MethodResult ablation = evaluate(Method::spectral, c.models, MatchOptions{}, doubled);
+  CHECK(ablation.within_class_similarity == Approx(product.within_class_similarity).epsilon(1e-12));
+  CHECK(ablation.between_class_similarity == Approx(product.between_class_similarity).epsilon(1e-12));
+  CHECK(ablation.overall.map == Approx(product.overall.map).epsilon(1e-12));
+
+  SpectralRanking plain;
+  plain.expand = false;
+  const MethodResult alone = evaluate(Method::spectral, c.models, MatchOptions{}, plain);
+  CHECK_FALSE(alone.expand);
+  doubled.expand = false;
+  const MethodResult alone_ablation = evaluate(Method::spectral, c.models, MatchOptions{}, doubled);
+  CHECK(alone_ablation.within_class_similarity == Approx(alone.within_class_similarity).epsilon(1e-12));
+  // Expanded, a model is also compared through its nearest neighbour: the
+  // similarities move.
+  CHECK(alone.within_class_similarity != Approx(product.within_class_similarity).epsilon(1e-9));
+  EvalRun run;
+  run.results.push_back(alone);
+  CHECK(metrics_json(EvalSettings{}, run)["methods"]["spectral"]["ranked_with"]["expand"] == false);
 }

@@ -25,6 +25,15 @@ TEST_CASE("search --db ranks the stored models", "[server][search_db]") {
   CHECK(j["results"][0]["name"] == "shape_2.off");
   CHECK(j["results"][0]["score"].get<double>() == Approx(1.0));
   CHECK(j["results"][0]["score"] >= j["results"][1]["score"]);
+  CHECK(j["options"]["expand"] == true);
+
+  // Without expansion each score is the query's own (the direct score).
+  auto alone = run_topomatch(dir, "search " + quoted(files[2]) + " --db " + quoted(db) + " -k 0 --json --no-expansion");
+  REQUIRE(alone.exit_code == 0);
+  const auto ja = nlohmann::json::parse(alone.out);
+  CHECK(ja["options"]["expand"] == false);
+  REQUIRE(ja["results"].size() == 5);
+  for (const auto& r : ja["results"]) CHECK(r["score"].get<double>() == r["direct"].get<double>());
 
   auto d2 = run_topomatch(dir, "search " + quoted(files[2]) + " --db " + quoted(db) + " --method d2 -k 0 --json");
   REQUIRE(d2.exit_code == 0);

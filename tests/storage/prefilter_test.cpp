@@ -127,6 +127,52 @@ TEST_CASE("prefiltered search: recall@10 against the exhaustive ranking, and the
   CHECK_FALSE(index->prefiltered(top_k(0, false)));
 }
 
+TEST_CASE("spectral search over several segments expands by the nearest model of all of them", "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "segments.db";
+  write_scale_collection(db, 60, 40);  // 2400 models: three snapshot segments
+  auto index = Index::open(db);
+  REQUIRE(index);
+  const auto data = index->snapshot();
+  REQUIRE(data->segments.size() >= 3);
+  const std::vector<ModelId> ids = data->ids();
+  std::vector<SpectralSignature> all;
+  for (const ModelId id : ids) all.push_back(*data->find(id)->spectral());
+  std::size_t reordered = 0;
+  for (const ModelId id : {ModelId{5}, ModelId{1300}, ModelId{2399}}) {
+    const SpectralSignature& query = *data->find(id)->spectral();
+    for (const bool expand : {true, false}) {
+      SearchOptions o = top_k(30, true);
+      o.rank.expand = expand;
+      auto hits = index->search_similar(id, o);
+      REQUIRE(hits);
+      RankOptions whole;
+      whole.k = 31;
+      whole.expand = expand;
+      auto expected = rank_spectral(query, all, whole);
+      std::erase_if(expected, [&](const RankedHit& h) { return ids[h.index] == id; });
+      expected.resize(30);
+      REQUIRE(hits->size() == 30);
+      for (std::size_t i = 0; i < 30; ++i) {
+        CHECK((*hits)[i].id == ids[expected[i].index]);
+        CHECK((*hits)[i].score == expected[i].score);
+        CHECK((*hits)[i].direct == expected[i].direct);
+        if (!expand) CHECK((*hits)[i].score == (*hits)[i].direct);
+      }
+      if (expand) {
+        auto plain = index->search_similar(id, [&] {
+          SearchOptions p = top_k(30, true);
+          p.rank.expand = false;
+          return p;
+        }());
+        REQUIRE(plain);
+        reordered += hit_ids(*plain) != hit_ids(*hits);
+      }
+    }
+  }
+  CHECK(reordered > 0);  // the expansion changes some ranking
+}
+
 TEST_CASE("prefilter: ingest then search finds it, delete then search never returns it", "[storage][prefilter]") {
   TempDir dir;
   const auto db = dir / "live.db";

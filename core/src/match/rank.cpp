@@ -13,6 +13,7 @@
 #include "similarity_bound.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <thread>
 
@@ -56,13 +57,18 @@ private:
 
 /// `score_one(i, floor)` returns the hit of entry i, or nullopt when its
 /// score is certainly below `floor`.
+/// Threads for a pass over n entries.
+unsigned threads_for(std::size_t n, const RankOptions& options) {
+  if (n < parallel_threshold) return 1;
+  const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::min<std::size_t>(threads, n / (parallel_threshold / 2) + 1));
+}
+
 template <class ScoreOne>
 std::vector<RankedHit> ranked(std::size_t n, const RankOptions& options, ScoreOne score_one) {
   const std::size_t k = options.k == 0 ? n : std::min(options.k, n);
   if (k == 0) return {};
-  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n / (parallel_threshold / 2) + 1));
-  if (n < parallel_threshold) threads = 1;
+  const unsigned threads = threads_for(n, options);
 
   std::vector<TopK> best(threads, TopK(k));
   auto score_range = [&](unsigned t, std::size_t begin, std::size_t end) {
@@ -90,29 +96,86 @@ std::vector<RankedHit> rank(const Signature& query, std::span<const Signature> c
   return ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
     const auto m = model_similarity_at_least(query, collection[i], options.match, floor);
     if (!m) return std::nullopt;
-    return RankedHit{i, m->score, {m->saddle_score, m->maximum_score, 0.0}};
+    return RankedHit{i, m->score, {m->saddle_score, m->maximum_score, 0.0}, m->score};
   });
 }
 
 std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Descriptor> collection,
                                const RankOptions& options) {
   return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
-    return RankedHit{i, d2_similarity(query, collection[i]), {}};
+    const double score = d2_similarity(query, collection[i]);
+    return RankedHit{i, score, {}, score};
   });
+}
+
+std::vector<RankedHit> rank_spectral_plain(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+                                           const RankOptions& options) {
+  return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
+    const SpectralScores s = spectral_scores(query, collection[i], options.spectral);
+    return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}, s.score};
+  });
+}
+
+std::vector<double> spectral_distances(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+                                       const RankOptions& options) {
+  std::vector<double> out(collection.size());
+  const std::size_t n = collection.size();
+  const unsigned threads = threads_for(n, options);
+  const std::size_t chunk = (n + threads - 1) / threads;
+  run_on_threads(threads, [&](unsigned t) {
+    for (std::size_t i = std::min(n, t * chunk); i < std::min(n, (t + 1) * chunk); ++i)
+      out[i] = spectral_distance(query, collection[i], options.spectral);
+  });
+  return out;
+}
+
+std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances) {
+  std::optional<SpectralNeighbour> best;
+  for (std::size_t i = 0; i < distances.size(); ++i)
+    if (distances[i] > 0.0 && (!best || distances[i] < best->distance)) best = SpectralNeighbour{i, distances[i]};
+  return best;
+}
+
+std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralSignature* neighbour,
+                                              double neighbour_distance, std::span<const double> distances,
+                                              std::span<const SpectralSignature> collection, const RankOptions& options) {
+  const SpectralCalibration& c = options.spectral;
+  // Ranked by -D' = -(D(q, x) + D(n, x)) / 2 first, so that the k-th best so
+  // far bounds it. D is a metric (a sum of L1 and weighted L2 distances), so
+  // D(n, x) >= |D(q, x) - D(q, n)|: with n near the query the bound is tight
+  // and spares the second comparison of most entries. The bound is lowered
+  // by far more than rounding can move it. Only the hits kept get their
+  // exponentials and terms.
+  constexpr double slack = 1.0 - 1e-9;
+  auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
+    const double d = distances[i];
+    if (d == 0.0 || !neighbour) return RankedHit{i, -d, {}, 0.0};  // d = 0: the query's own descriptor, score 1
+    if (-0.5 * (d + std::fabs(d - neighbour_distance)) * slack < floor) return std::nullopt;
+    return RankedHit{i, -0.5 * (d + spectral_distance(*neighbour, collection[i], c)), {}, 0.0};
+  });
+  for (RankedHit& h : hits) {
+    const SpectralScores s = spectral_scores(query, collection[h.index], c);
+    h.score = std::exp(h.score / c.tau);
+    h.terms = {s.spectrum, s.shapedna, s.hks};
+    h.direct = s.score;
+  }
+  return hits;
 }
 
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options) {
-  return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
-    const SpectralScores s = spectral_scores(query, collection[i], options.spectral);
-    return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}};
-  });
+  if (!options.expand) return rank_spectral_plain(query, collection, options);
+  const auto distances = spectral_distances(query, collection, options);
+  const auto n = nearest_of(distances);
+  return rank_spectral_expanded(query, n ? &collection[n->index] : nullptr, n ? n->distance : 0.0, distances, collection,
+                                options);
 }
 
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,
                                      const RankOptions& options) {
   return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
-    return RankedHit{i, shapedna_similarity(query, collection[i]), {}};
+    const double score = shapedna_similarity(query, collection[i]);
+    return RankedHit{i, score, {}, score};
   });
 }
 

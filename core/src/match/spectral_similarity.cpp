@@ -55,15 +55,31 @@ SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const D
   return s;
 }
 
+namespace {
+
+std::array<double, 3> raw_terms(const SpectralSignature& a, const SpectralSignature& b) {
+  return {mean_abs_difference(a.log_spectrum, b.log_spectrum), shapedna_distance(a.eigenvalues, b.eigenvalues),
+          mean_abs_difference(a.hks, b.hks)};
+}
+
+double fused(const std::array<double, 3>& terms, const SpectralCalibration& c) {
+  return (terms[0] / c.spectrum + terms[1] / c.shapedna + terms[2] / c.hks) / 3.0;
+}
+
+}  // namespace
+
+double spectral_distance(const SpectralSignature& a, const SpectralSignature& b, const SpectralCalibration& c) {
+  return fused(raw_terms(a, b), c);
+}
+
 SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignature& b,
                                const SpectralCalibration& c) {
   SpectralScores out;
-  out.terms = {mean_abs_difference(a.log_spectrum, b.log_spectrum), shapedna_distance(a.eigenvalues, b.eigenvalues),
-               mean_abs_difference(a.hks, b.hks)};
+  out.terms = raw_terms(a, b);
   const double spectrum = out.terms[0] / c.spectrum;
   const double shapedna = out.terms[1] / c.shapedna;
   const double hks = out.terms[2] / c.hks;
-  out.distance = (spectrum + shapedna + hks) / 3.0;
+  out.distance = fused(out.terms, c);
   out.score = std::exp(-out.distance / c.tau);
   out.spectrum = std::exp(-spectrum / c.tau);
   out.shapedna = std::exp(-shapedna / c.tau);

@@ -146,6 +146,8 @@ void add_search(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the results as JSON");
   cmd->add_flag("--exact", args->exact, "--db: rank every stored model, not the prefilter's candidates");
+  cmd->add_flag("--no-expansion", args->no_expansion,
+                "Spectral method: rank by the query alone, without query expansion by its nearest model");
   cmd->add_option("--candidates", args->candidates, "--db: candidates the prefilter gives to re-rank exactly")
       ->check(CLI::Range(std::size_t{10}, std::size_t{10000}));
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
@@ -182,6 +184,9 @@ void add_eval(CLI::App& app) {
                   "Spectral method: rank by these terms only (spectrum, shapedna, hks, points; default the first three)")
       ->delimiter(',')
       ->check(CLI::IsMember({"spectrum", "shapedna", "hks", "points"}));
+  cmd->add_flag_callback(
+      "--no-expansion", [args] { args->settings.spectral.expand = false; },
+      "Spectral method: rank by each query alone, without query expansion by its nearest model");
   auto* calibrate = cmd->add_flag("--calibrate", settings.spectral.calibrate,
                                   "Spectral method: rank with the constants measured on this collection");
   cmd->add_option("--calibration", args->calibration,

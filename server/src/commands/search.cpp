@@ -130,6 +130,7 @@ void print_hits(const SearchArgs& args, Method method, std::size_t count, HitJso
     j["method"] = std::string(to_string(method));
     j["options"] = api::match_options_json(args.match);
     j["options"]["k"] = args.k;
+    if (method == Method::spectral) j["options"]["expand"] = !args.no_expansion;
     extra(j);
     auto& results = j["results"] = nlohmann::json::array();
     for (std::size_t r = 0; r < count; ++r) {
@@ -205,6 +206,7 @@ int search_files(const SearchArgs& args, Method method) {
   }
   RankOptions rank_options;
   rank_options.k = args.k;
+  rank_options.expand = !args.no_expansion;
   rank_options.match = args.match;
   const auto hits = ranked(method, query_forms, collection, rank_options);
   print_hits(args, method, hits.size(), [&](std::size_t r, nlohmann::json& hit) {
@@ -238,6 +240,7 @@ int search_db(const SearchArgs& args, Method method) {
   storage::SearchOptions options;
   options.method = method;
   options.rank.k = args.k;
+  options.rank.expand = !args.no_expansion;
   options.rank.match = args.match;
   options.exact = args.exact;
   options.candidates = args.candidates;
@@ -245,7 +248,7 @@ int search_db(const SearchArgs& args, Method method) {
   if (!hits) return refuse(args.query, hits.error());
   print_hits(args, method, hits->size(), [&](std::size_t r, nlohmann::json& hit) {
     const storage::SnapshotHit& h = (*hits)[r];
-    hit = api::scores_json(method, h.score, h.terms);
+    hit = api::scores_json(method, h.score, h.terms, h.direct);
     hit["id"] = h.id;
     hit["name"] = h.name;
     hit["label"] = h.label ? nlohmann::json(*h.label) : nlohmann::json(nullptr);

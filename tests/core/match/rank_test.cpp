@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 
 using namespace topomatch;
@@ -115,4 +116,114 @@ TEST_CASE("rank_d2 orders by D2 similarity", "[core][rank]") {
   REQUIRE(hits[0].score == 1.0);
   REQUIRE(hits[2].score == Approx(0.5));
   REQUIRE(hits[2].terms == std::array<double, 3>{});
+}
+
+namespace {
+
+/// A spectral signature that differs from others only in its HKS
+/// distribution, every value `hks`: the fused distance of two is then
+/// |hks_a - hks_b| / c.hks / 3.
+SpectralSignature flat_signature(float hks) {
+  SpectralSignature s;
+  for (int i = 1; i <= 60; ++i) {
+    s.log_spectrum.push_back(std::log(10.0f * static_cast<float>(i)));
+    if (i <= 30) s.eigenvalues.push_back(10.0f * static_cast<float>(i));
+  }
+  s.hks.assign(48, hks);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy keeps score 1", "[core][rank]") {
+  const auto q = flat_signature(0.0f);
+  // x1 is nearer the query than x2, x2 nearer the query's nearest entry n.
+  const std::vector<SpectralSignature> collection{flat_signature(-0.15f), flat_signature(0.1f), flat_signature(0.2f),
+                                                  flat_signature(0.0f)};
+  RankOptions o;
+  o.k = 0;
+  const SpectralCalibration& c = o.spectral;
+  const auto distance = [&](const SpectralSignature& a, const SpectralSignature& b) { return spectral_scores(a, b, c).distance; };
+
+  const auto n = nearest_of(spectral_distances(q, collection, o));
+  REQUIRE(n);
+  CHECK(n->index == 1);  // the copy (index 3) is at distance 0 and skipped
+  CHECK(n->distance == Approx(distance(q, collection[1])));
+
+  const auto expanded = rank_spectral(q, collection, o);
+  REQUIRE(expanded.size() == 4);
+  CHECK(expanded[0].index == 3);
+  CHECK(expanded[0].score == 1.0);
+  CHECK(expanded[1].index == 1);
+  CHECK(expanded[2].index == 2);
+  CHECK(expanded[3].index == 0);
+  for (const RankedHit& h : expanded) {
+    const SpectralScores direct = spectral_scores(q, collection[h.index], c);
+    CHECK(h.direct == direct.score);
+    CHECK(h.terms[2] == direct.hks);
+    if (h.index != 3)
+      CHECK(h.score ==
+            Approx(std::exp(-0.5 * (direct.distance + distance(collection[1], collection[h.index])) / c.tau)).epsilon(1e-12));
+  }
+
+  o.expand = false;
+  const auto plain = rank_spectral(q, collection, o);
+  REQUIRE(plain.size() == 4);
+  CHECK(plain[0].index == 3);
+  CHECK(plain[1].index == 1);
+  CHECK(plain[2].index == 0);  // x1 before x2 by the query alone
+  CHECK(plain[3].index == 2);
+  for (const RankedHit& h : plain) CHECK(h.score == h.direct);
+  // In its two passes (as storage ranks several spans), the same.
+  o.expand = true;
+  const auto with =
+      rank_spectral_expanded(q, &collection[1], n->distance, spectral_distances(q, collection, o), collection, o);
+  REQUIRE(with.size() == expanded.size());
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    CHECK(with[i].index == expanded[i].index);
+    CHECK(with[i].score == expanded[i].score);
+  }
+  // The k best alone: the bound that spares comparisons keeps the same list.
+  o.k = 2;
+  const auto top = rank_spectral(q, collection, o);
+  REQUIRE(top.size() == 2);
+  CHECK(top[0].index == expanded[0].index);
+  CHECK(top[1].index == expanded[1].index);
+  CHECK(top[1].score == expanded[1].score);
+  o.k = 0;
+
+  // Nothing but copies of the query: no neighbour, the plain ranking.
+  const std::vector<SpectralSignature> copies{flat_signature(0.0f), flat_signature(0.0f)};
+  CHECK_FALSE(nearest_of(spectral_distances(q, copies, o)));
+  for (const RankedHit& h : rank_spectral(q, copies, o)) CHECK(h.score == 1.0);
+}
+
+TEST_CASE("rank_spectral expanded: top k on one thread and on two equals the whole list cut", "[core][rank]") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<SpectralSignature> collection;
+  for (int i = 0; i < 5000; ++i) {
+    auto s = flat_signature(u(rng));
+    for (float& x : s.log_spectrum) x += 0.05f * u(rng);
+    for (float& x : s.hks) x += 0.1f * u(rng);
+    collection.push_back(std::move(s));
+  }
+  const SpectralSignature query = collection[17];
+  RankOptions all;
+  all.k = 0;
+  all.threads = 1;
+  const auto whole = rank_spectral(query, collection, all);
+  for (const unsigned threads : {1u, 2u}) {
+    RankOptions o;
+    o.k = 25;
+    o.threads = threads;
+    const auto top = rank_spectral(query, collection, o);
+    REQUIRE(top.size() == 25);
+    for (std::size_t i = 0; i < top.size(); ++i) {
+      CHECK(top[i].index == whole[i].index);
+      CHECK(top[i].score == whole[i].score);
+    }
+  }
+  require_ordered(whole);
+  CHECK(whole[0].index == 17);
 }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct RankOptions {
   std::size_t k = 10;    ///< results returned; 0 = all
   unsigned threads = 0;  ///< 0 = hardware concurrency (used only for large collections)
   SpectralCalibration spectral;      ///< the spectral method's constants
+  /// Spectral method: rank by the distance averaged with the query's nearest
+  /// entry's (query expansion, rank_spectral).
+  bool expand = true;
 };
 
 struct RankedHit {
@@ -27,6 +31,15 @@ struct RankedHit {
   /// The method's per-term scores, named by term_names(method) (method.hpp):
   /// paper {saddles, maxima}, spectral {spectrum, shapedna, hks}; unused ones 0.
   std::array<double, 3> terms{};
+  /// The spectral method's score of the query alone, before expansion
+  /// (equal to `score` without it); the other methods' `score`.
+  double direct = 0.0;
+};
+
+/// The entry of a collection nearest to a spectral query.
+struct SpectralNeighbour {
+  std::size_t index = 0;
+  double distance = 0.0;  ///< SpectralScores::distance
 };
 
 /// The k most similar entries of `collection`, best first; equal scores are
@@ -45,8 +58,28 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 
 /// The same with the spectral method's global score (spectral_scores; the
 /// points are matched only for the hits shown, spectral_points_match).
+/// With options.expand the query is expanded by its nearest entry n
+/// (the entry nearest to it at a distance above 0: an entry at 0 has the
+/// query's own descriptor, the query itself or a copy of it; ties by
+/// ascending index): entry x is ranked by exp(-(D(q, x) + D(n, x)) / 2 / tau),
+/// which pulls up what resembles the query's best match as well as the
+/// query (docs/method.md, "Query expansion"), and an entry with the query's
+/// own descriptor (D = 0: a stored copy of it) keeps score 1; `terms` and
+/// `direct` stay those of the query alone.
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options = {});
+
+/// rank_spectral in its two passes, for collections held in several spans
+/// (storage's segments): D(query, x) for every entry, the nearest above 0
+/// of all spans' distances, and the expanded ranking of each span with the
+/// neighbour (nullptr: none, the query's own order), the neighbour's
+/// distance to the query and the span's distances.
+std::vector<double> spectral_distances(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+                                       const RankOptions& options);
+std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances);
+std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralSignature* neighbour,
+                                              double neighbour_distance, std::span<const double> distances,
+                                              std::span<const SpectralSignature> collection, const RankOptions& options);
 
 /// The same with the ShapeDNA baseline (shapedna_similarity; no terms).
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,

@@ -59,6 +59,11 @@ struct SpectralScores {
 SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignature& b,
                                const SpectralCalibration& calibration = {});
 
+/// spectral_scores(a, b, calibration).distance, the same bits, without the
+/// exponentials: what ranking compares.
+double spectral_distance(const SpectralSignature& a, const SpectralSignature& b,
+                         const SpectralCalibration& calibration = {});
+
 /// The points of two models matched kind by kind at least total cost (the
 /// L2 distance of their signatures); `score` is exp(-(d / c_points) / tau)
 /// with d the mean cost per point of the larger set, a point without a

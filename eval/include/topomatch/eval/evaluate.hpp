@@ -58,6 +58,8 @@ struct SpectralRanking {
   /// Measure the constants on the collection evaluated and rank with those
   /// ("choose on this set"); `constants` are then ignored.
   bool calibrate = false;
+  /// Query expansion (RankOptions::expand), as the product ranks.
+  bool expand = true;
 };
 
 /// The measures of one method over one collection.
@@ -74,9 +76,11 @@ struct MethodResult {
   double between_class_similarity = 0.0;  ///< mean similarity of two models of different classes
   double pair_us = 0.0;                   ///< mean wall time of one comparison, microseconds
   std::optional<Calibration> calibration;  ///< spectral and ShapeDNA: measured on this collection
-  /// Spectral: the constants and weights it ranked with.
+  /// Spectral: the constants and weights it ranked with, and whether it
+  /// expanded the queries.
   std::optional<SpectralCalibration> ranked_with;
   SpectralTermWeights weights = product_weights;
+  bool expand = true;
 };
 
 /// `method` over `models` (each must carry the method's descriptor,
