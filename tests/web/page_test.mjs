@@ -187,6 +187,9 @@ try {
     check(JSON.stringify(shown) === JSON.stringify(expected), `page ${shown} vs API ${expected}`);
     const names = await page.$$eval(".results .card .name", (n) => n.map((e) => e.textContent));
     check(names[0] === "1. " + api.body.results[0].name, "first name " + names[0]);
+    // Each card's first bar is the direct score (before query expansion), as the API gives it.
+    const direct = await page.$$eval(".results .card", (cards) => cards.map((c) => [c.querySelector(".term-name")?.textContent, c.querySelector(".term-value")?.textContent]));
+    check(direct.every(([n, v], i) => n === "direct" && v === api.body.results[i].direct.toFixed(3)), "direct bars " + JSON.stringify(direct.slice(0, 3)));
     const count = await page.$$eval(".results canvas.thumb", (c) => c.length);
     for (let i = 1; i <= count; ++i) {
       const v = await variance(`.results li:nth-child(${i}) canvas.thumb`);

@@ -70,8 +70,11 @@ function controls(onFile, onRun) {
   return { element, read };
 }
 
+/// The per-term scores, after the spectral method's direct score (the
+/// query's own, before query expansion) when the answer has one.
 function termsOf(result) {
-  return Object.entries(result.terms ?? {}).filter(([, v]) => typeof v === "number");
+  const terms = Object.entries(result.terms ?? {}).filter(([, v]) => typeof v === "number");
+  return typeof result.direct === "number" ? [["direct", result.direct], ...terms] : terms;
 }
 
 function bar(name, value) {
