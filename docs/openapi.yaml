@@ -396,7 +396,7 @@ components:
       properties:
         query: {type: object, description: 'POST /search: the mesh report, maxima, saddles, read_ms, extraction_ms and points (the query''s topological points, always); /similar: id, name, label'}
         method: {type: string}
-        expand: {type: boolean, description: 'spectral method only: whether the ranking used query expansion'}
+        expand: {type: boolean, description: 'spectral method only: whether query expansion was asked for (with no other stored model it changes nothing)'}
         prefiltered: {type: boolean, description: 'the results are the exact ranking of the prefilter''s candidates (spectral method, large collections, exact not set)'}
         results: {type: array, items: {$ref: '#/components/schemas/Hit'}}
         took_ms: {type: number}

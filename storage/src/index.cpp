@@ -55,40 +55,54 @@ Index::~Index() = default;
 
 namespace {
 
-/// The exact ranking of `candidates` by the spectral method, best first,
-/// expanded (RankOptions::expand) by the nearest candidate.
-std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignature& query,
-                                std::span<const ModelId> candidates, const SearchOptions& options) {
-  const SpectralCalibration& c = options.rank.spectral;
-  std::vector<SnapshotHit> hits;
+/// The candidates still in the snapshot with their signatures and
+/// distances to the query, and among them the query's neighbour for query
+/// expansion (as rank_spectral picks it: the nearest beyond
+/// spectral_copy_distance, ties by ascending id).
+struct Scored {
+  std::vector<ModelId> ids;
   std::vector<const SpectralSignature*> signatures;
   std::vector<double> distances;
-  hits.reserve(candidates.size());
-  const SpectralSignature* neighbour = nullptr;
-  double nearest = 0.0;
-  ModelId nearest_id = 0;
+  std::optional<std::size_t> nearest;
+};
+
+Scored scored(const SnapshotData& data, const SpectralSignature& query, std::span<const ModelId> candidates,
+              const SpectralCalibration& c) {
+  Scored out;
   for (const ModelId id : candidates) {
     const auto ref = data.find(id);
     if (!ref) continue;  // removed since the prefilter saw it
     const SpectralSignature* s = ref->spectral();
     if (!s) continue;
-    const SpectralScores scores = spectral_scores(query, *s, c);
-    hits.push_back(SnapshotHit{id, ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
-                               scores.score});
-    signatures.push_back(s);
-    distances.push_back(scores.distance);
-    // As rank_spectral: the nearest above 0, ties by ascending id.
-    if (scores.distance > 0.0 &&
-        (!neighbour || scores.distance < nearest || (scores.distance == nearest && id < nearest_id))) {
-      neighbour = s;
-      nearest = scores.distance;
-      nearest_id = id;
-    }
+    const double d = spectral_distance(query, *s, c);
+    if (d > spectral_copy_distance &&
+        (!out.nearest || d < out.distances[*out.nearest] || (d == out.distances[*out.nearest] && id < out.ids[*out.nearest])))
+      out.nearest = out.ids.size();
+    out.ids.push_back(id);
+    out.signatures.push_back(s);
+    out.distances.push_back(d);
   }
-  if (options.rank.expand && neighbour)
-    for (std::size_t i = 0; i < hits.size(); ++i)
-      if (distances[i] > 0.0)
-        hits[i].score = std::exp(-0.5 * (distances[i] + spectral_distance(*neighbour, *signatures[i], c)) / c.tau);
+  return out;
+}
+
+/// The exact ranking of `candidates` by the spectral method, best first,
+/// expanded (RankOptions::expand) by the nearest candidate.
+std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignature& query,
+                                std::span<const ModelId> candidates, const SearchOptions& options) {
+  const SpectralCalibration& c = options.rank.spectral;
+  const Scored s = scored(data, query, candidates, c);
+  const SpectralSignature* neighbour = options.rank.expand && s.nearest ? s.signatures[*s.nearest] : nullptr;
+  std::vector<SnapshotHit> hits;
+  hits.reserve(s.ids.size());
+  for (std::size_t i = 0; i < s.ids.size(); ++i) {
+    const SpectralScores scores = spectral_scores(query, *s.signatures[i], c);
+    const auto ref = data.find(s.ids[i]);
+    SnapshotHit hit{s.ids[i], ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
+                    scores.score};
+    if (neighbour && s.distances[i] > spectral_copy_distance)
+      hit.score = std::exp(-0.5 * (s.distances[i] + spectral_distance(*neighbour, *s.signatures[i], c)) / c.tau);
+    hits.push_back(std::move(hit));
+  }
   std::sort(hits.begin(), hits.end(), better_hit);
   if (options.rank.k != 0 && hits.size() > options.rank.k) hits.resize(options.rank.k);
   return hits;
@@ -200,8 +214,19 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
   if (data->missing(Method::spectral) > 0) return state_->snapshot.search(query, options);  // says to reindex
   const std::size_t n =
       std::max(options.candidates ? options.candidates : state_->prefilter->options().candidates, options.rank.k);
-  const auto candidates = state_->prefilter->candidates(*query.spectral, n);
+  auto candidates = state_->prefilter->candidates(*query.spectral, n);
   if (candidates.empty()) return state_->snapshot.search(query, options);  // signatures of other lengths
+  if (options.rank.expand) {
+    // Expansion ranks up models near the query's neighbour that need not be
+    // near the query: the neighbour's own candidates join the query's.
+    const Scored s = scored(*data, *query.spectral, candidates, options.rank.spectral);
+    if (s.nearest) {
+      auto more = state_->prefilter->candidates(*s.signatures[*s.nearest], n);
+      std::sort(candidates.begin(), candidates.end());
+      std::erase_if(more, [&](ModelId id) { return std::binary_search(candidates.begin(), candidates.end(), id); });
+      candidates.insert(candidates.end(), more.begin(), more.end());
+    }
+  }
   return rerank(*data, *query.spectral, candidates, options);
 }
 

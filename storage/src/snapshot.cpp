@@ -562,19 +562,16 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& quer
       // The expansion's neighbour is the nearest over every segment (ties:
       // the first segment's).
       std::vector<std::vector<double>> distances;
-      const SpectralSignature* neighbour = nullptr;
-      double nearest = 0.0;
+      SpectralExpansion expansion;
       for (const auto& seg : data->segments) {
         distances.push_back(spectral_distances(*query.spectral, seg->spectral.values, rank_options));
-        if (const auto n = nearest_of(distances.back()); n && (!neighbour || n->distance < nearest)) {
-          neighbour = &seg->spectral.values[n->index];
-          nearest = n->distance;
-        }
+        if (const auto n = nearest_of(distances.back()); n && (!expansion.neighbour || n->distance < expansion.distance))
+          expansion = {&seg->spectral.values[n->index], n->distance};
       }
       for (std::size_t s = 0; s < data->segments.size(); ++s) {
         const auto& seg = data->segments[s];
-        for (const RankedHit& h : rank_spectral_expanded(*query.spectral, neighbour, nearest, distances[s],
-                                                         seg->spectral.values, rank_options))
+        for (const RankedHit& h :
+             rank_spectral_expanded(*query.spectral, expansion, distances[s], seg->spectral.values, rank_options))
           hits.push_back(hit_of(*seg, seg->spectral.rows[h.index], h));
       }
       return best_of(std::move(hits), rank_options.k);

@@ -456,7 +456,7 @@ TEST_CASE("search parameters are validated and named", "[api][service]") {
   Fixture f;
   const std::string& torus = mesh_off(ShapeKind::torus);
   for (const char* query : {"k=0", "k=1001", "k=x", "wt=1.5", "ws=-0.1", "wt=abc", "method=zz", "explain=maybe",
-                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5", "expand=perhaps",
+                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5", "expand=perhaps", "method=d2&expand=1", "method=paper&expand=0",
                             "candidates=10001", "candidates=x"}) {
     INFO(query);
     auto response = f.call("POST", std::string("/api/v1/search?") + query, torus);

@@ -355,3 +355,56 @@ TEST_CASE("the stored structs have the sizes the blob encoders were written for"
   CHECK(sizeof(Signature) == 104);
 }
 #endif
+
+namespace {
+
+SpectralDescriptor small_spectral() {
+  SpectralDescriptor d;
+  d.options.coarse_vertices = 1500;
+  d.options.eigenpairs = 40;
+  d.options.point_radius = 0.125;
+  d.coarse_vertices = 1499;
+  d.zero_modes = 2;
+  for (int i = 1; i <= 40; ++i) d.eigenvalues.push_back(0.5f * static_cast<float>(i));
+  for (std::size_t i = 0; i < hks_distribution_times.size() * hks_quantiles; ++i)
+    d.hks_distribution.push_back(-2.0f + 0.01f * static_cast<float>(i));
+  std::array<float, point_hks_times.size()> p{};
+  for (std::size_t j = 0; j < p.size(); ++j) p[j] = -1.0f - static_cast<float>(j);
+  d.point_hks = {p, p};
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("spectral blobs round-trip, and non-finite or non-positive values are corrupt_record", "[storage][blob]") {
+  const SpectralDescriptor d = small_spectral();
+  auto back = decode_spectral(encode_spectral(d));
+  REQUIRE(back);
+  CHECK(back->options == d.options);
+  CHECK(back->coarse_vertices == d.coarse_vertices);
+  CHECK(back->zero_modes == d.zero_modes);
+  CHECK(back->eigenvalues == d.eigenvalues);
+  CHECK(back->hks_distribution == d.hks_distribution);
+  CHECK(back->point_hks == d.point_hks);
+
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const auto corrupt = [](const SpectralDescriptor& bad) {
+    const auto decoded = decode_spectral(encode_spectral(bad));
+    return !decoded && decoded.error().code == ErrorCode::corrupt_record;
+  };
+  for (const float v : {0.0f, -1.0f, nan, inf}) {
+    INFO(v);
+    SpectralDescriptor bad = d;
+    bad.eigenvalues[7] = v;
+    CHECK(corrupt(bad));
+  }
+  for (const float v : {nan, inf, -inf}) {
+    INFO(v);
+    SpectralDescriptor quantile = d;
+    quantile.hks_distribution[20] = v;
+    CHECK(corrupt(quantile));
+    SpectralDescriptor point = d;
+    point.point_hks[1][3] = v;
+    CHECK(corrupt(point));
+  }
+}

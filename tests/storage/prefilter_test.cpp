@@ -127,6 +127,40 @@ TEST_CASE("prefiltered search: recall@10 against the exhaustive ranking, and the
   CHECK_FALSE(index->prefiltered(top_k(0, false)));
 }
 
+TEST_CASE("prefiltered search: expanded with k up to the candidate count, and not expanded, as the exhaustive one",
+          "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "scale.db";
+  write_scale_collection(db, 150, 20);  // 3000 models
+  auto index = Index::open(db, prefilter_options());  // 100 candidates
+  REQUIRE(index);
+  for (const bool expand : {true, false}) {
+    for (const std::size_t k : {std::size_t{10}, std::size_t{100}}) {
+      double overlap = 0.0;
+      const int queries = 30;
+      for (int q = 0; q < queries; ++q) {
+        const ModelId id = 7 + q * 97;
+        SearchOptions fast_options = top_k(k, false), exact_options = top_k(k, true);
+        fast_options.rank.expand = exact_options.rank.expand = expand;
+        auto fast = index->search_similar(id, fast_options);
+        auto exact = index->search_similar(id, exact_options);
+        REQUIRE(fast);
+        REQUIRE(exact);
+        REQUIRE(fast->size() == k);
+        const auto e = hit_ids(*exact);
+        const std::set<ModelId> want(e.begin(), e.end());
+        for (const auto& h : *fast) {
+          overlap += want.count(h.id);
+          if (!expand) CHECK(h.score == h.direct);
+        }
+      }
+      const double recall = overlap / (static_cast<double>(k) * queries);
+      INFO("expand " << expand << " k " << k << " recall " << recall);
+      CHECK(recall >= 0.99);
+    }
+  }
+}
+
 TEST_CASE("spectral search over several segments expands by the nearest model of all of them", "[storage][prefilter]") {
   TempDir dir;
   const auto db = dir / "segments.db";

@@ -13,6 +13,7 @@
 #include "similarity_bound.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -132,25 +133,43 @@ std::vector<double> spectral_distances(const SpectralSignature& query, std::span
 std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances) {
   std::optional<SpectralNeighbour> best;
   for (std::size_t i = 0; i < distances.size(); ++i)
-    if (distances[i] > 0.0 && (!best || distances[i] < best->distance)) best = SpectralNeighbour{i, distances[i]};
+    if (distances[i] > spectral_copy_distance && (!best || distances[i] < best->distance))
+      best = SpectralNeighbour{i, distances[i]};
   return best;
 }
 
-std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralSignature* neighbour,
-                                              double neighbour_distance, std::span<const double> distances,
+namespace {
+
+/// The three global terms compare vectors of these lengths; the fused
+/// distance is a metric only among signatures whose lengths agree.
+bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
+  return a.log_spectrum.size() == b.log_spectrum.size() && a.eigenvalues.size() == b.eigenvalues.size() &&
+         a.hks.size() == b.hks.size();
+}
+
+}  // namespace
+
+std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralExpansion& expansion,
+                                              std::span<const double> distances,
                                               std::span<const SpectralSignature> collection, const RankOptions& options) {
+  assert(distances.size() == collection.size());
   const SpectralCalibration& c = options.spectral;
+  const SpectralSignature* neighbour = expansion.neighbour;
+  const bool metric = neighbour && same_lengths(query, *neighbour);
   // Ranked by -D' = -(D(q, x) + D(n, x)) / 2 first, so that the k-th best so
-  // far bounds it. D is a metric (a sum of L1 and weighted L2 distances), so
-  // D(n, x) >= |D(q, x) - D(q, n)|: with n near the query the bound is tight
-  // and spares the second comparison of most entries. The bound is lowered
-  // by far more than rounding can move it. Only the hits kept get their
-  // exponentials and terms.
+  // far bounds it. Among signatures of equal lengths D is a metric (a sum of
+  // L1 and weighted L2 distances), so D(n, x) >= |D(q, x) - D(q, n)|: with n
+  // near the query the bound is tight and spares the second comparison of
+  // most entries. The bound is lowered by far more than rounding can move
+  // it. Only the hits kept get their exponentials and terms.
   constexpr double slack = 1.0 - 1e-9;
   auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
     const double d = distances[i];
-    if (d == 0.0 || !neighbour) return RankedHit{i, -d, {}, 0.0};  // d = 0: the query's own descriptor, score 1
-    if (-0.5 * (d + std::fabs(d - neighbour_distance)) * slack < floor) return std::nullopt;
+    // At most spectral_copy_distance: the query itself, its direct score.
+    if (!neighbour || d <= spectral_copy_distance) return RankedHit{i, -d, {}, 0.0};
+    if (metric && same_lengths(query, collection[i]) &&
+        -0.5 * (d + std::fabs(d - expansion.distance)) * slack < floor)
+      return std::nullopt;
     return RankedHit{i, -0.5 * (d + spectral_distance(*neighbour, collection[i], c)), {}, 0.0};
   });
   for (RankedHit& h : hits) {
@@ -166,9 +185,9 @@ std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<c
                                      const RankOptions& options) {
   if (!options.expand) return rank_spectral_plain(query, collection, options);
   const auto distances = spectral_distances(query, collection, options);
-  const auto n = nearest_of(distances);
-  return rank_spectral_expanded(query, n ? &collection[n->index] : nullptr, n ? n->distance : 0.0, distances, collection,
-                                options);
+  SpectralExpansion expansion;
+  if (const auto n = nearest_of(distances)) expansion = {&collection[n->index], n->distance};
+  return rank_spectral_expanded(query, expansion, distances, collection, options);
 }
 
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,

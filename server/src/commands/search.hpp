@@ -22,8 +22,8 @@ struct SearchArgs {
   bool json = false;
   unsigned jobs = 2;                           ///< files extracted at the same time
   ReadOptions read;                            ///< limits and cleaning for every mesh read
-  bool exact = false;
-  bool no_expansion = false;                   ///< spectral: RankOptions::expand off                          ///< db: rank every model, not the prefilter's candidates
+  bool exact = false;                          ///< db: rank every model, not the prefilter's candidates
+  bool no_expansion = false;                   ///< spectral: RankOptions::expand off
   std::size_t candidates = 0;                  ///< db: prefilter candidates; 0 = the default
 };
 

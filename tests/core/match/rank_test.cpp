@@ -176,14 +176,15 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
   for (const RankedHit& h : plain) CHECK(h.score == h.direct);
   // In its two passes (as storage ranks several spans), the same.
   o.expand = true;
-  const auto with =
-      rank_spectral_expanded(q, &collection[1], n->distance, spectral_distances(q, collection, o), collection, o);
+  const auto with = rank_spectral_expanded(q, SpectralExpansion{&collection[1], n->distance},
+                                           spectral_distances(q, collection, o), collection, o);
   REQUIRE(with.size() == expanded.size());
   for (std::size_t i = 0; i < with.size(); ++i) {
     CHECK(with[i].index == expanded[i].index);
     CHECK(with[i].score == expanded[i].score);
   }
-  // The k best alone: the bound that spares comparisons keeps the same list.
+  // The k best alone, the same list (the bound that spares comparisons is
+  // exercised by the 5,000-model case below).
   o.k = 2;
   const auto top = rank_spectral(q, collection, o);
   REQUIRE(top.size() == 2);
@@ -192,10 +193,56 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
   CHECK(top[1].score == expanded[1].score);
   o.k = 0;
 
-  // Nothing but copies of the query: no neighbour, the plain ranking.
+  // Nothing but copies of the query: no neighbour, every score the direct one.
   const std::vector<SpectralSignature> copies{flat_signature(0.0f), flat_signature(0.0f)};
   CHECK_FALSE(nearest_of(spectral_distances(q, copies, o)));
   for (const RankedHit& h : rank_spectral(q, copies, o)) CHECK(h.score == 1.0);
+
+  // A near copy (a mesh written out and read back differs by rounding) is
+  // the query too: not the neighbour, first, at its direct score.
+  std::vector<SpectralSignature> near = collection;
+  near[3].hks[0] += 1e-5f;
+  const double tiny = distance(q, near[3]);
+  REQUIRE(tiny > 0.0);
+  REQUIRE(tiny <= spectral_copy_distance);
+  const auto with_near = rank_spectral(q, near, o);
+  REQUIRE(nearest_of(spectral_distances(q, near, o))->index == 1);
+  CHECK(with_near[0].index == 3);
+  CHECK(with_near[0].score == with_near[0].direct);
+  CHECK(with_near[0].score < 1.0);
+  for (std::size_t i = 1; i < with_near.size(); ++i) CHECK(with_near[i].index == expanded[i].index);
+}
+
+TEST_CASE("rank_spectral expanded: signatures of other lengths are never pruned away", "[core][rank]") {
+  // The fused distance compares over the shorter vector, so among unequal
+  // lengths it is no metric and the triangle bound does not hold: a
+  // neighbour with half the log spectrum, x equal to the query on that half
+  // and far on the rest.
+  const SpectralSignature q = flat_signature(0.0f);
+  SpectralSignature n = flat_signature(0.01f);
+  n.log_spectrum.resize(30);
+  SpectralSignature x = q;
+  for (std::size_t i = 30; i < x.log_spectrum.size(); ++i) x.log_spectrum[i] += 0.38f;
+  const SpectralSignature y = flat_signature(0.2f);
+  // y before x: when x is reached the k = 2 list is full, and the bound
+  // (D(q, x) + |D(q, x) - D(q, n)|) / 2 would put x below y, which it is not.
+  const std::vector<SpectralSignature> collection{n, y, x};
+  const SpectralCalibration c;
+  const double dqx = spectral_distance(q, x, c), dnx = spectral_distance(n, x, c), dqn = spectral_distance(q, n, c);
+  const double dy = 0.5 * (spectral_distance(q, y, c) + spectral_distance(n, y, c));
+  REQUIRE(0.5 * (dqx + dnx) < dy);
+  REQUIRE(0.5 * (dqx + std::fabs(dqx - dqn)) > dy);
+  RankOptions all;
+  all.k = 0;
+  const auto whole = rank_spectral(q, collection, all);
+  RankOptions two;
+  two.k = 2;
+  const auto top = rank_spectral(q, collection, two);
+  REQUIRE(whole.size() == 3);
+  REQUIRE(top.size() == 2);
+  CHECK(top[0].index == whole[0].index);
+  CHECK(top[1].index == whole[1].index);
+  CHECK(top[1].index == 2);  // x
 }
 
 TEST_CASE("rank_spectral expanded: top k on one thread and on two equals the whole list cut", "[core][rank]") {

@@ -36,10 +36,24 @@ struct RankedHit {
   double direct = 0.0;
 };
 
+/// Spectral fused distances at or below this are the query's own descriptor
+/// up to rounding (a rotated copy comes out at 0, a mesh written out and read
+/// back at about 1e-6; a model's 75% decimation at about 0.02, two poses of
+/// one class at about 0.3): query expansion never takes such an entry as the
+/// neighbour, and ranks it by its direct score.
+inline constexpr double spectral_copy_distance = 1e-4;
+
 /// The entry of a collection nearest to a spectral query.
 struct SpectralNeighbour {
   std::size_t index = 0;
   double distance = 0.0;  ///< SpectralScores::distance
+};
+
+/// What a spectral ranking is expanded with: the query's neighbour and its
+/// distance to the query (none: the query's own order).
+struct SpectralExpansion {
+  const SpectralSignature* neighbour = nullptr;
+  double distance = 0.0;
 };
 
 /// The k most similar entries of `collection`, best first; equal scores are
@@ -59,26 +73,25 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 /// The same with the spectral method's global score (spectral_scores; the
 /// points are matched only for the hits shown, spectral_points_match).
 /// With options.expand the query is expanded by its nearest entry n
-/// (the entry nearest to it at a distance above 0: an entry at 0 has the
-/// query's own descriptor, the query itself or a copy of it; ties by
+/// (nearest_of: the nearest beyond spectral_copy_distance, ties by
 /// ascending index): entry x is ranked by exp(-(D(q, x) + D(n, x)) / 2 / tau),
 /// which pulls up what resembles the query's best match as well as the
-/// query (docs/method.md, "Query expansion"), and an entry with the query's
-/// own descriptor (D = 0: a stored copy of it) keeps score 1; `terms` and
-/// `direct` stay those of the query alone.
+/// query (docs/method.md, "Query expansion"), and an entry within
+/// spectral_copy_distance (a stored copy of the query) keeps its direct
+/// score; `terms` and `direct` stay those of the query alone.
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options = {});
 
 /// rank_spectral in its two passes, for collections held in several spans
-/// (storage's segments): D(query, x) for every entry, the nearest above 0
-/// of all spans' distances, and the expanded ranking of each span with the
-/// neighbour (nullptr: none, the query's own order), the neighbour's
-/// distance to the query and the span's distances.
+/// (storage's segments): D(query, x) for every entry; the nearest of them
+/// beyond spectral_copy_distance (nearest_of, over all spans' distances);
+/// and the expanded ranking of each span with that neighbour and the span's
+/// distances (precondition: one distance per entry, asserted).
 std::vector<double> spectral_distances(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                        const RankOptions& options);
 std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances);
-std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralSignature* neighbour,
-                                              double neighbour_distance, std::span<const double> distances,
+std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralExpansion& expansion,
+                                              std::span<const double> distances,
                                               std::span<const SpectralSignature> collection, const RankOptions& options);
 
 /// The same with the ShapeDNA baseline (shapedna_similarity; no terms).
