@@ -117,6 +117,14 @@ TEST_CASE("eval ranks the spectral method with constants measured here, read fro
   REQUIRE(weights.at("hks") == 1.0);
   REQUIRE(weights.at("spectrum") == 0.0);
 
+  // Query expansion is on unless --no-expansion; either way the run says which.
+  REQUIRE(here.at("ranked_with").at("expand") == true);
+  run = run_topomatch(dir, common + " --calibrate --no-expansion --out '" + (dir / "alone").string() + "'");
+  REQUIRE(run.exit_code == 0);
+  const auto alone = metrics("alone");
+  REQUIRE(alone.at("ranked_with").at("expand") == false);
+  REQUIRE(alone.at("within_class_similarity") != here.at("within_class_similarity"));
+
   // A file that is not a metrics.json, and an unknown term, are refused.
   topomatch::testing::write_file(dir / "not.json", "{\"methods\": {}}");
   run = run_topomatch(dir, common + " --calibration '" + (dir / "not.json").string() + "'");

@@ -26,6 +26,10 @@ TEST_CASE("search --db ranks the stored models", "[server][search_db]") {
   CHECK(j["results"][0]["score"].get<double>() == Approx(1.0));
   CHECK(j["results"][0]["score"] >= j["results"][1]["score"]);
   CHECK(j["options"]["expand"] == true);
+  for (const auto& r : j["results"]) {
+    CHECK(r["direct"].get<double>() > 0.0);
+    CHECK(r["direct"].get<double>() <= 1.0);
+  }
 
   // Without expansion each score is the query's own (the direct score).
   auto alone = run_topomatch(dir, "search " + quoted(files[2]) + " --db " + quoted(db) + " -k 0 --json --no-expansion");
