@@ -154,7 +154,7 @@ Expected<SearchParams> search_params(const Target& target, const ServiceOptions&
   params.search.rank.threads = options.rank_threads;
   params.explain = *explain;
   const Method method = params.search.method;
-  if (target.param("expand") && method != Method::spectral)
+  if (*expand && target.param("expand") && method != Method::spectral)
     return make_error(ErrorCode::bad_parameter, "parameter 'expand' needs method spectral (" +
                                                     std::string(to_string(method)) + " has no query expansion)");
   if (params.explain && method != Method::spectral && method != Method::paper) {

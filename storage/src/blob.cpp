@@ -424,20 +424,15 @@ Expected<SpectralDescriptor> decode_spectral(std::span<const std::byte> bytes) {
   d.eigenvalues.resize(in.count(max_blob_eigenvalues, 4));
   for (float& v : d.eigenvalues) {
     v = in.f32();
-    if (in.ok() && !(v > 0.0f && std::isfinite(v))) in.fail("an eigenvalue is not positive and finite");
+    if (in.ok() && !(v > 0.0f)) in.fail("an eigenvalue is not positive");
   }
   const std::uint32_t quantiles = in.count(max_blob_eigenvalues, 4);
   if (in.ok() && quantiles != hks_distribution_times.size() * hks_quantiles) in.fail("wrong number of HKS quantiles");
   d.hks_distribution.resize(in.ok() ? quantiles : 0);
-  // Ranking orders by these: a NaN would break the order of every search.
-  const auto finite = [&](float v) {
-    if (in.ok() && !std::isfinite(v)) in.fail("a heat kernel signature value is not finite");
-    return v;
-  };
-  for (float& v : d.hks_distribution) v = finite(in.f32());
+  for (float& v : d.hks_distribution) v = in.f32();
   d.point_hks.resize(in.count(max_blob_points, 4 * point_floats));
   for (auto& p : d.point_hks)
-    for (float& v : p) v = finite(in.f32());
+    for (float& v : p) v = in.f32();
   return in.finish(std::move(d));
 }
 

@@ -99,8 +99,13 @@ std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignatur
     const auto ref = data.find(s.ids[i]);
     SnapshotHit hit{s.ids[i], ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
                     scores.score};
-    if (neighbour && s.distances[i] > spectral_copy_distance)
-      hit.score = std::exp(-0.5 * (s.distances[i] + spectral_distance(*neighbour, *s.signatures[i], c)) / c.tau);
+    if (neighbour) {
+      // As rank_spectral: a copy of the query (within spectral_copy_distance) at D' = d / 2.
+      const double d = s.distances[i];
+      hit.score = d > spectral_copy_distance
+                      ? std::exp(-0.5 * (d + spectral_distance(*neighbour, *s.signatures[i], c)) / c.tau)
+                      : std::exp(-0.5 * d / c.tau);
+    }
     hits.push_back(std::move(hit));
   }
   std::sort(hits.begin(), hits.end(), better_hit);

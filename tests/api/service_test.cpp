@@ -345,6 +345,8 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     REQUIRE(similar.status == 200);
     CHECK(json::parse(similar.body)["expand"] == false);
     CHECK(f.call("GET", "/api/v1/models/" + std::to_string(a1) + "/similar?expand=2").status == 400);
+    // Turning expansion off for a method that has none asks for nothing: accepted, as explain=0 is.
+    CHECK(f.call("POST", "/api/v1/search?k=1&method=paper&expand=0", query).status == 200);
     CHECK_FALSE(json::parse(f.call("POST", "/api/v1/search?k=1&method=paper", query).body).contains("expand"));
   }
 
@@ -456,7 +458,7 @@ TEST_CASE("search parameters are validated and named", "[api][service]") {
   Fixture f;
   const std::string& torus = mesh_off(ShapeKind::torus);
   for (const char* query : {"k=0", "k=1001", "k=x", "wt=1.5", "ws=-0.1", "wt=abc", "method=zz", "explain=maybe",
-                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5", "expand=perhaps", "method=d2&expand=1", "method=paper&expand=0",
+                            "format=png", "kk=3", "method=d2&explain=1", "exact=perhaps", "candidates=5", "expand=perhaps", "method=d2&expand=1", "method=paper&expand=yes",
                             "candidates=10001", "candidates=x"}) {
     INFO(query);
     auto response = f.call("POST", std::string("/api/v1/search?") + query, torus);

@@ -377,6 +377,8 @@ SpectralDescriptor small_spectral() {
 }  // namespace
 
 TEST_CASE("spectral blobs round-trip, and non-finite or non-positive values are corrupt_record", "[storage][blob]") {
+  // Every float the reader takes must be finite (Reader::f32) and every
+  // eigenvalue positive: ranking orders by these numbers.
   const SpectralDescriptor d = small_spectral();
   auto back = decode_spectral(encode_spectral(d));
   REQUIRE(back);
@@ -390,7 +392,9 @@ TEST_CASE("spectral blobs round-trip, and non-finite or non-positive values are 
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   const auto corrupt = [](const SpectralDescriptor& bad) {
     const auto decoded = decode_spectral(encode_spectral(bad));
-    return !decoded && decoded.error().code == ErrorCode::corrupt_record;
+    return !decoded && decoded.error().code == ErrorCode::corrupt_record &&
+           (decoded.error().message.find("non-finite") != std::string::npos ||
+            decoded.error().message.find("not positive") != std::string::npos);
   };
   for (const float v : {0.0f, -1.0f, nan, inf}) {
     INFO(v);

@@ -152,6 +152,9 @@ TEST_CASE("prefiltered search: expanded with k up to the candidate count, and no
         for (const auto& h : *fast) {
           overlap += want.count(h.id);
           if (!expand) CHECK(h.score == h.direct);
+          // The same neighbour on both paths gives the same expanded scores.
+          for (const auto& g : *exact)
+            if (h.id == g.id) CHECK(h.score == g.score);
         }
       }
       const double recall = overlap / (static_cast<double>(k) * queries);

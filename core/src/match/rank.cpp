@@ -165,8 +165,11 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
   constexpr double slack = 1.0 - 1e-9;
   auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
     const double d = distances[i];
-    // At most spectral_copy_distance: the query itself, its direct score.
-    if (!neighbour || d <= spectral_copy_distance) return RankedHit{i, -d, {}, 0.0};
+    if (!neighbour) return RankedHit{i, -d, {}, 0.0};
+    // Within spectral_copy_distance: the query itself, at D' = d / 2, below
+    // every other entry's D' >= D(q, x) / 2, so copies come first (an exact
+    // one at score 1), in the order of d.
+    if (d <= spectral_copy_distance) return RankedHit{i, -0.5 * d, {}, 0.0};
     if (metric && same_lengths(query, collection[i]) &&
         -0.5 * (d + std::fabs(d - expansion.distance)) * slack < floor)
       return std::nullopt;

@@ -208,7 +208,8 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
   const auto with_near = rank_spectral(q, near, o);
   REQUIRE(nearest_of(spectral_distances(q, near, o))->index == 1);
   CHECK(with_near[0].index == 3);
-  CHECK(with_near[0].score == with_near[0].direct);
+  CHECK(with_near[0].score == Approx(std::exp(-0.5 * tiny / c.tau)).epsilon(1e-15));
+  CHECK(with_near[0].score > with_near[0].direct);
   CHECK(with_near[0].score < 1.0);
   for (std::size_t i = 1; i < with_near.size(); ++i) CHECK(with_near[i].index == expanded[i].index);
 }
@@ -273,4 +274,23 @@ TEST_CASE("rank_spectral expanded: top k on one thread and on two equals the who
   }
   require_ordered(whole);
   CHECK(whole[0].index == 17);
+}
+
+TEST_CASE("rank_spectral expanded: every copy within spectral_copy_distance comes before every other entry",
+          "[core][rank]") {
+  // A copy near the threshold against a neighbour and an entry just beyond
+  // it: their expanded distances (d + D(n, x)) / 2 are below the copy's d.
+  const SpectralCalibration c;
+  const auto at = [&](double d) { return flat_signature(static_cast<float>(d * 3.0 * c.hks)); };
+  const SpectralSignature q = at(0.0);
+  const std::vector<SpectralSignature> collection{at(1.5e-4), at(1.64e-4), at(9e-5), at(0.0)};
+  RankOptions o;
+  o.k = 0;
+  const auto hits = rank_spectral(q, collection, o);
+  REQUIRE(hits.size() == 4);
+  CHECK(hits[0].index == 3);  // the exact copy, at 1
+  CHECK(hits[0].score == 1.0);
+  CHECK(hits[1].index == 2);  // the copy at 9e-5
+  CHECK(hits[2].index == 0);  // the neighbour
+  CHECK(hits[3].index == 1);
 }

@@ -40,7 +40,7 @@ struct RankedHit {
 /// up to rounding (a rotated copy comes out at 0, a mesh written out and read
 /// back at about 1e-6; a model's 75% decimation at about 0.02, two poses of
 /// one class at about 0.3): query expansion never takes such an entry as the
-/// neighbour, and ranks it by its direct score.
+/// neighbour, and ranks it at D' = d / 2, ahead of every other entry.
 inline constexpr double spectral_copy_distance = 1e-4;
 
 /// The entry of a collection nearest to a spectral query.
@@ -77,8 +77,9 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 /// ascending index): entry x is ranked by exp(-(D(q, x) + D(n, x)) / 2 / tau),
 /// which pulls up what resembles the query's best match as well as the
 /// query (docs/method.md, "Query expansion"), and an entry within
-/// spectral_copy_distance (a stored copy of the query) keeps its direct
-/// score; `terms` and `direct` stay those of the query alone.
+/// spectral_copy_distance (a stored copy of the query) is ranked at
+/// D' = d / 2: copies come first, an exact one at score 1; `terms` and
+/// `direct` stay those of the query alone.
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options = {});
 
