@@ -8,6 +8,8 @@
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
@@ -337,6 +339,10 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
       moved = moved || e["score"].get<double>() != e["direct"].get<double>();
     }
     CHECK(moved);
+    // The neighbour is the first result after the copy: D' = D(q, n) / 2, the
+    // square root of its direct score.
+    CHECK(expanded["results"][1]["score"].get<double>() ==
+          Approx(std::sqrt(expanded["results"][1]["direct"].get<double>())).epsilon(1e-12));
     // The direct score is the same whichever way the list is ranked.
     for (const auto& e : expanded["results"])
       for (const auto& p : plain["results"])
