@@ -8,14 +8,13 @@
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
-
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 #include <thread>
