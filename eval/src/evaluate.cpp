@@ -12,8 +12,6 @@
 #include <cmath>
 #include <memory>
 #include <optional>
-#include <cstdio>
-#include <cstdlib>
 
 namespace topomatch::eval {
 
@@ -56,16 +54,13 @@ std::vector<RankedHit> spectral_ablation_hits(std::span<const SpectralSignature>
     return fused_distance(spectral_terms(s[a], s[b], w[3] != 0.0), c, w);
   };
   std::vector<double> d(s.size());
-  std::optional<std::size_t> nearest;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    d[i] = distance(q, i);
-    if (d[i] > 0.0 && (!nearest || d[i] < d[*nearest])) nearest = i;
-  }
+  for (std::size_t i = 0; i < s.size(); ++i) d[i] = distance(q, i);
+  const auto nearest = options.expand ? nearest_of(d) : std::nullopt;
   std::vector<RankedHit> hits;
   hits.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double direct = std::exp(-d[i] / c.tau);
-    const double fused = options.expand && nearest && d[i] > 0.0 ? 0.5 * (d[i] + distance(*nearest, i)) : d[i];
+    const double fused = nearest ? expanded_distance(d[i], [&] { return distance(nearest->index, i); }) : d[i];
     hits.push_back(RankedHit{i, std::exp(-fused / c.tau), {}, direct});
   }
   std::sort(hits.begin(), hits.end(), [](const RankedHit& a, const RankedHit& b) {

@@ -1,6 +1,7 @@
 #include "topomatch/storage/index.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -55,33 +56,31 @@ Index::~Index() = default;
 
 namespace {
 
-/// The candidates still in the snapshot with their signatures and
-/// distances to the query, and among them the query's neighbour for query
-/// expansion (as rank_spectral picks it: the nearest beyond
-/// spectral_copy_distance, ties by ascending id).
+/// The candidates (ascending ids) still in the snapshot with their
+/// signatures and distances to the query, and among them the query's
+/// neighbour for query expansion, picked as rank_spectral picks it
+/// (nearest_of: ties by position, so by ascending id).
 struct Scored {
   std::vector<ModelId> ids;
   std::vector<const SpectralSignature*> signatures;
   std::vector<double> distances;
-  std::optional<std::size_t> nearest;
+  std::optional<SpectralNeighbour> nearest;
 };
 
 Scored scored(const SnapshotData& data, const SpectralSignature& query, std::span<const ModelId> candidates,
               const SpectralCalibration& c) {
+  assert(std::is_sorted(candidates.begin(), candidates.end()));
   Scored out;
   for (const ModelId id : candidates) {
     const auto ref = data.find(id);
     if (!ref) continue;  // removed since the prefilter saw it
     const SpectralSignature* s = ref->spectral();
     if (!s) continue;
-    const double d = spectral_distance(query, *s, c);
-    if (d > spectral_copy_distance &&
-        (!out.nearest || d < out.distances[*out.nearest] || (d == out.distances[*out.nearest] && id < out.ids[*out.nearest])))
-      out.nearest = out.ids.size();
     out.ids.push_back(id);
     out.signatures.push_back(s);
-    out.distances.push_back(d);
+    out.distances.push_back(spectral_distance(query, *s, c));
   }
+  out.nearest = nearest_of(out.distances);
   return out;
 }
 
@@ -91,7 +90,7 @@ std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignatur
                                 std::span<const ModelId> candidates, const SearchOptions& options) {
   const SpectralCalibration& c = options.rank.spectral;
   const Scored s = scored(data, query, candidates, c);
-  const SpectralSignature* neighbour = options.rank.expand && s.nearest ? s.signatures[*s.nearest] : nullptr;
+  const SpectralSignature* neighbour = options.rank.expand && s.nearest ? s.signatures[s.nearest->index] : nullptr;
   std::vector<SnapshotHit> hits;
   hits.reserve(s.ids.size());
   for (std::size_t i = 0; i < s.ids.size(); ++i) {
@@ -99,13 +98,9 @@ std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignatur
     const auto ref = data.find(s.ids[i]);
     SnapshotHit hit{s.ids[i], ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
                     scores.score};
-    if (neighbour) {
-      // As rank_spectral: a copy of the query (within spectral_copy_distance) at D' = d / 2.
-      const double d = s.distances[i];
-      hit.score = d > spectral_copy_distance
-                      ? std::exp(-0.5 * (d + spectral_distance(*neighbour, *s.signatures[i], c)) / c.tau)
-                      : std::exp(-0.5 * d / c.tau);
-    }
+    if (neighbour)
+      hit.score = std::exp(
+          -expanded_distance(s.distances[i], [&] { return spectral_distance(*neighbour, *s.signatures[i], c); }) / c.tau);
     hits.push_back(std::move(hit));
   }
   std::sort(hits.begin(), hits.end(), better_hit);
@@ -221,15 +216,18 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
       std::max(options.candidates ? options.candidates : state_->prefilter->options().candidates, options.rank.k);
   auto candidates = state_->prefilter->candidates(*query.spectral, n);
   if (candidates.empty()) return state_->snapshot.search(query, options);  // signatures of other lengths
+  std::sort(candidates.begin(), candidates.end());
   if (options.rank.expand) {
     // Expansion ranks up models near the query's neighbour that need not be
     // near the query: the neighbour's own candidates join the query's.
     const Scored s = scored(*data, *query.spectral, candidates, options.rank.spectral);
     if (s.nearest) {
-      auto more = state_->prefilter->candidates(*s.signatures[*s.nearest], n);
-      std::sort(candidates.begin(), candidates.end());
+      auto more = state_->prefilter->candidates(*s.signatures[s.nearest->index], n);
       std::erase_if(more, [&](ModelId id) { return std::binary_search(candidates.begin(), candidates.end(), id); });
+      const std::size_t had = candidates.size();
       candidates.insert(candidates.end(), more.begin(), more.end());
+      std::sort(candidates.begin() + static_cast<std::ptrdiff_t>(had), candidates.end());
+      std::inplace_merge(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(had), candidates.end());
     }
   }
   return rerank(*data, *query.spectral, candidates, options);

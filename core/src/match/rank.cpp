@@ -56,8 +56,6 @@ private:
   std::vector<RankedHit> heap_;
 };
 
-/// `score_one(i, floor)` returns the hit of entry i, or nullopt when its
-/// score is certainly below `floor`.
 /// Threads for a pass over n entries.
 unsigned threads_for(std::size_t n, const RankOptions& options) {
   if (n < parallel_threshold) return 1;
@@ -65,6 +63,8 @@ unsigned threads_for(std::size_t n, const RankOptions& options) {
   return static_cast<unsigned>(std::min<std::size_t>(threads, n / (parallel_threshold / 2) + 1));
 }
 
+/// `score_one(i, floor)` returns the hit of entry i, or nullopt when its
+/// score is certainly below `floor`.
 template <class ScoreOne>
 std::vector<RankedHit> ranked(std::size_t n, const RankOptions& options, ScoreOne score_one) {
   const std::size_t k = options.k == 0 ? n : std::min(options.k, n);
@@ -166,14 +166,13 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
   auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
     const double d = distances[i];
     if (!neighbour) return RankedHit{i, -d, {}, 0.0};
-    // Within spectral_copy_distance: the query itself, at D' = d / 2, below
-    // every other entry's D' >= D(q, x) / 2, so copies come first (an exact
-    // one at score 1), in the order of d.
-    if (d <= spectral_copy_distance) return RankedHit{i, -0.5 * d, {}, 0.0};
-    if (metric && same_lengths(query, collection[i]) &&
+    // A copy of the query, at D' = d / 2, is below every other entry's
+    // D' >= D(q, x) / 2: copies come first (an exact one at score 1), in the
+    // order of d, and are never pruned.
+    if (d > spectral_copy_distance && metric && same_lengths(query, collection[i]) &&
         -0.5 * (d + std::fabs(d - expansion.distance)) * slack < floor)
       return std::nullopt;
-    return RankedHit{i, -0.5 * (d + spectral_distance(*neighbour, collection[i], c)), {}, 0.0};
+    return RankedHit{i, -expanded_distance(d, [&] { return spectral_distance(*neighbour, collection[i], c); }), {}, 0.0};
   });
   for (RankedHit& h : hits) {
     const SpectralScores s = spectral_scores(query, collection[h.index], c);
