@@ -384,6 +384,7 @@ components:
         label: {type: string, nullable: true}
         score: {type: number, minimum: 0, maximum: 1}
         direct: {type: number, minimum: 0, maximum: 1, description: 'spectral method only: the score before query expansion'}
+        affine: {type: boolean, description: 'spectral method only: the terms are those of the two models'' affine-normalised copies (a stretched or sheared likeness)'}
         terms:
           type: object
           description: 'per-term scores: spectral {spectrum, shapedna, hks, points}; paper {saddles, maxima}; others none'

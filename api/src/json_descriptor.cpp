@@ -43,21 +43,38 @@ void to_json(nlohmann::json& j, const SpectralOptions& o) {
   j = nlohmann::json{{"coarse_vertices", o.coarse_vertices}, {"eigenpairs", o.eigenpairs}, {"point_radius", o.point_radius}};
 }
 
-void to_json(nlohmann::json& j, const SpectralDescriptor& d) {
+namespace {
+
+/// The quantiles of each of hks_distribution_times, one array per time.
+nlohmann::json quantiles_by_time(const std::vector<float>& distribution) {
   nlohmann::json quantiles = nlohmann::json::array();
   for (std::size_t t = 0; t < hks_distribution_times.size(); ++t) {
-    const auto first = d.hks_distribution.begin() + static_cast<std::ptrdiff_t>(std::min(t * hks_quantiles, d.hks_distribution.size()));
-    const auto last = d.hks_distribution.begin() +
-                      static_cast<std::ptrdiff_t>(std::min((t + 1) * hks_quantiles, d.hks_distribution.size()));
+    const auto first = distribution.begin() + static_cast<std::ptrdiff_t>(std::min(t * hks_quantiles, distribution.size()));
+    const auto last = distribution.begin() +
+                      static_cast<std::ptrdiff_t>(std::min((t + 1) * hks_quantiles, distribution.size()));
     quantiles.push_back(std::vector<float>(first, last));
   }
+  return quantiles;
+}
+
+}  // namespace
+
+void to_json(nlohmann::json& j, const SpectralDescriptor& d) {
+  // null where the mesh has no affine copy (it encloses no volume).
+  nlohmann::json affine = nullptr;
+  if (!d.affine_eigenvalues.empty())
+    affine = {{"vertices", affine_vertices},
+              {"eigenvalues", d.affine_eigenvalues},
+              {"hks_distribution",
+               {{"times", hks_distribution_times}, {"quantiles", quantiles_by_time(d.affine_hks_distribution)}}}};
   j = nlohmann::json{{"format_version", d.format_version},
                      {"options", d.options},
                      {"coarse_vertices", d.coarse_vertices},
                      {"zero_modes", d.zero_modes},
                      {"eigenvalues", d.eigenvalues},
-                     {"hks_distribution", {{"times", hks_distribution_times}, {"quantiles", std::move(quantiles)}}},
-                     {"point_hks_times", point_hks_times}};
+                     {"hks_distribution", {{"times", hks_distribution_times}, {"quantiles", quantiles_by_time(d.hks_distribution)}}},
+                     {"point_hks_times", point_hks_times},
+                     {"affine", std::move(affine)}};
 }
 
 void to_json(nlohmann::json& j, const ShapeDnaDescriptor& d) {

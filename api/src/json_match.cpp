@@ -21,9 +21,13 @@ nlohmann::json model_match_json(const ModelMatch& match) {
   return j;
 }
 
-nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct) {
+nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct,
+                           bool affine) {
   nlohmann::json j{{"score", score}};
-  if (method == Method::spectral) j["direct"] = direct;
+  if (method == Method::spectral) {
+    j["direct"] = direct;
+    j["affine"] = affine;
+  }
   auto& named = j["terms"] = nlohmann::json::object();
   const auto names = term_names(method);
   for (std::size_t i = 0; i < names.size(); ++i) named[std::string(names[i])] = terms[i];
@@ -34,6 +38,7 @@ nlohmann::json scores_json(Method method, double score, const std::array<double,
   return j;
 }
 
-nlohmann::json ranked_hit_json(const RankedHit& hit, Method method) { return scores_json(method, hit.score, hit.terms, hit.direct); }
+nlohmann::json ranked_hit_json(const RankedHit& hit, Method method) { return scores_json(method, hit.score, hit.terms, hit.direct, hit.affine);
+}
 
 }  // namespace topomatch::api

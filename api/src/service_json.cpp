@@ -43,7 +43,7 @@ json model_json(const storage::ModelRecord& record, const Descriptor& descriptor
 }
 
 json hit_json(const storage::SnapshotHit& hit, Method method) {
-  json j = scores_json(method, hit.score, hit.terms, hit.direct);
+  json j = scores_json(method, hit.score, hit.terms, hit.direct, hit.affine);
   j["id"] = hit.id;
   j["name"] = hit.name;
   j["label"] = label_json(hit.label);

@@ -18,10 +18,19 @@ namespace topomatch::eval {
 namespace {
 
 /// The four raw term distances of the spectral method (the points' only
-/// when asked: they cost a bipartite matching).
-std::array<double, 4> spectral_terms(const SpectralSignature& a, const SpectralSignature& b, bool points) {
+/// when asked: they cost a bipartite matching), of the canonical copies and,
+/// where both models have one, of the affine copies (the points the same).
+struct SpectralTerms {
+  std::array<double, 4> canonical{};
+  std::optional<std::array<double, 4>> affine;
+};
+SpectralTerms spectral_terms(const SpectralSignature& a, const SpectralSignature& b, bool points) {
   const SpectralScores s = spectral_scores(a, b);
-  return {s.terms[0], s.terms[1], s.terms[2], points ? spectral_points_match(a, b).distance : 0.0};
+  const double p = points ? spectral_points_match(a, b).distance : 0.0;
+  SpectralTerms out;
+  out.canonical = {s.terms[0], s.terms[1], s.terms[2], p};
+  if (a.has_affine() && b.has_affine()) out.affine = {s.affine_terms[0], s.affine_terms[1], s.affine_terms[2], p};
+  return out;
 }
 
 double constant_of(const SpectralCalibration& c, std::size_t term) {
@@ -42,6 +51,13 @@ double fused_distance(const std::array<double, 4>& terms, const SpectralCalibrat
     total += w[k];
   }
   return total > 0.0 ? d / total : 0.0;
+}
+
+/// The smaller of the two copies' D (the canonical one alone where a model
+/// has no affine copy), as the product ranks.
+double fused_distance(const SpectralTerms& t, const SpectralCalibration& c, const SpectralTermWeights& w) {
+  const double canonical = fused_distance(t.canonical, c, w);
+  return t.affine ? std::min(canonical, fused_distance(*t.affine, c, w)) : canonical;
 }
 
 /// Every hit of the spectral method with other weights than the product's,
@@ -98,12 +114,12 @@ double median(std::vector<double> values) {
 Calibration spectral_calibration(std::span<const LabeledModel> models, const std::vector<SpectralSignature>& s,
                                  const SpectralTermWeights& w, SpectralCalibration& constants) {
   std::array<std::vector<double>, 4> terms;
-  std::vector<std::array<double, 4>> same_class;
+  std::vector<SpectralTerms> same_class;
   for (std::size_t i = 0; i < models.size(); ++i) {
     for (std::size_t j = i + 1; j < models.size(); ++j) {
       if (models[i].source == models[j].source) continue;  // a model and its own variant
       const auto t = spectral_terms(s[i], s[j], true);
-      for (std::size_t k = 0; k < t.size(); ++k) terms[k].push_back(t[k]);
+      for (std::size_t k = 0; k < t.canonical.size(); ++k) terms[k].push_back(t.canonical[k]);
       if (models[i].label == models[j].label && models[i].variant == Variant::original &&
           models[j].variant == Variant::original)
         same_class.push_back(t);

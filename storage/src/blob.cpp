@@ -142,6 +142,7 @@ public:
   }
 
   std::size_t position() const noexcept { return pos_; }
+  bool at_end() const noexcept { return pos_ == data_.size(); }
 
   /// The decoded value, or corrupt_record when any read failed or bytes remain.
   template <class T>
@@ -409,6 +410,13 @@ std::string encode_spectral(const SpectralDescriptor& d) {
   w.count(d.point_hks.size());
   for (const auto& p : d.point_hks)
     for (float v : p) w.f32(v);
+  // Format 2 on: the affine copy's terms (possibly empty).
+  if (d.format_version >= 2) {
+    for (const auto* floats : {&d.affine_eigenvalues, &d.affine_hks_distribution}) {
+      w.count(floats->size());
+      for (float v : *floats) w.f32(v);
+    }
+  }
   return w.take();
 }
 
@@ -433,6 +441,20 @@ Expected<SpectralDescriptor> decode_spectral(std::span<const std::byte> bytes) {
   d.point_hks.resize(in.count(max_blob_points, 4 * point_floats));
   for (auto& p : d.point_hks)
     for (float& v : p) v = in.f32();
+  if (in.ok() && d.format_version >= 2) {
+    d.affine_eigenvalues.resize(in.count(max_blob_eigenvalues, 4));
+    for (float& v : d.affine_eigenvalues) {
+      v = in.f32();
+      if (in.ok() && !(v > 0.0f)) in.fail("an affine eigenvalue is not positive");
+    }
+    const std::uint32_t affine_quantiles = in.count(max_blob_eigenvalues, 4);
+    if (in.ok() && (affine_quantiles == 0) != d.affine_eigenvalues.empty())
+      in.fail("the affine eigenvalues and HKS quantiles are not both present");
+    if (in.ok() && affine_quantiles != 0 && affine_quantiles != hks_distribution_times.size() * hks_quantiles)
+      in.fail("wrong number of affine HKS quantiles");
+    d.affine_hks_distribution.resize(in.ok() ? affine_quantiles : 0);
+    for (float& v : d.affine_hks_distribution) v = in.f32();
+  }
   return in.finish(std::move(d));
 }
 
@@ -460,6 +482,12 @@ std::string encode_spectral_signature(const SpectralSignature& s) {
     w.count(indices->size());
     for (std::uint32_t v : *indices) w.u32(v);
   }
+  if (s.format_version < 2) return w.take();  // format 1's layout: nothing after the points
+  w.u32(s.format_version);
+  for (const auto* floats : {&s.affine_log_spectrum, &s.affine_eigenvalues, &s.affine_hks}) {
+    w.count(floats->size());
+    for (float v : *floats) w.f32(v);
+  }
   return w.take();
 }
 
@@ -473,6 +501,21 @@ Expected<SpectralSignature> decode_spectral_signature(std::span<const std::byte>
   for (auto* indices : {&s.maxima_points, &s.saddle_points}) {
     indices->resize(in.count(max_blob_points, 4));
     for (std::uint32_t& v : *indices) v = in.u32();
+  }
+  // Rows written for format 1 end here (storage leaves them out of the
+  // spectral method until reindex); later ones carry the format and the
+  // affine copy's vectors.
+  s.format_version = 1;
+  if (in.ok() && !in.at_end()) {
+    s.format_version = in.u32();
+    if (in.ok() && s.format_version < 2) in.fail("format " + std::to_string(s.format_version) + " in the layout of format 2");
+    for (auto* floats : {&s.affine_log_spectrum, &s.affine_eigenvalues, &s.affine_hks}) {
+      floats->resize(in.count(max_blob_eigenvalues, 4));
+      for (float& v : *floats) v = in.f32();
+    }
+    if (in.ok() && (s.affine_log_spectrum.empty() != s.affine_eigenvalues.empty() ||
+                    s.affine_log_spectrum.empty() != s.affine_hks.empty()))
+      in.fail("the affine vectors are not all present or all absent");
   }
   if (in.ok() && (s.maxima.size() != point_floats * s.maxima_points.size() ||
                   s.saddles.size() != point_floats * s.saddle_points.size()))

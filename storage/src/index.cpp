@@ -97,7 +97,7 @@ std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignatur
     const SpectralScores scores = spectral_scores(query, *s.signatures[i], c);
     const auto ref = data.find(s.ids[i]);
     SnapshotHit hit{s.ids[i], ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
-                    scores.score};
+                    scores.score, scores.affine};
     if (neighbour)
       hit.score = std::exp(
           -expanded_distance(s.distances[i], [&] { return spectral_distance(*neighbour, *s.signatures[i], c); }) / c.tau);
@@ -212,8 +212,11 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
   if (!prefiltered(options) || !query.spectral) return state_->snapshot.search(query, options);
   const auto data = state_->snapshot.data();
   if (data->missing(Method::spectral) > 0) return state_->snapshot.search(query, options);  // says to reindex
+  // At least twice k: re-ranking k from k candidates leaves the graph's
+  // approximation no room (with query expansion, recall@100 from 100
+  // candidates is 0.95 on the generated collection of the tests, 1.00 from 200).
   const std::size_t n =
-      std::max(options.candidates ? options.candidates : state_->prefilter->options().candidates, options.rank.k);
+      std::max(options.candidates ? options.candidates : state_->prefilter->options().candidates, 2 * options.rank.k);
   auto candidates = state_->prefilter->candidates(*query.spectral, n);
   if (candidates.empty()) return state_->snapshot.search(query, options);  // signatures of other lengths
   std::sort(candidates.begin(), candidates.end());

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <shared_mutex>
 #include <thread>
@@ -28,11 +29,15 @@ namespace topomatch::storage {
 namespace {
 
 constexpr std::size_t spectrum_floats = 60, shapedna_floats = 30, hks_floats = 48;
-static_assert(spectrum_floats + shapedna_floats + hks_floats == prefilter_dimensions);
+constexpr std::size_t affine_spectrum_floats = affine_eigenpairs, affine_shapedna_floats = 30;
+constexpr std::size_t canonical_floats = spectrum_floats + shapedna_floats + hks_floats;
+/// The affine copy's flag, then its blocks.
+constexpr std::size_t affine_flag = canonical_floats, affine_start = canonical_floats + 1;
+static_assert(affine_start + affine_spectrum_floats + affine_shapedna_floats + hks_floats == prefilter_dimensions);
 
 constexpr std::uint32_t meta_magic = 0x46504d54;  // "TMPF"
 /// Bump when the vector layout or the file's meaning changes.
-constexpr std::uint32_t meta_version = 1;
+constexpr std::uint32_t meta_version = 2;
 
 /// hnswlib calls the distance through a plain function pointer with a
 /// parameter block; getDataByLabel reads the block's first size_t as the
@@ -294,20 +299,47 @@ std::variant<std::unique_ptr<Graph>, std::string> read_graph(const std::filesyst
 /// Whether a signature has this build's lengths, so that it has a vector.
 bool has_prefilter_lengths(const SpectralSignature& s) noexcept {
   return s.log_spectrum.size() == spectrum_floats && s.eigenvalues.size() == shapedna_floats &&
-         s.hks.size() == hks_floats;
+         s.hks.size() == hks_floats &&
+         (!s.has_affine() || (s.affine_log_spectrum.size() == affine_spectrum_floats &&
+                              s.affine_eigenvalues.size() == affine_shapedna_floats && s.affine_hks.size() == hks_floats));
+}
+
+/// One copy's three blocks into `out`: L1 + L2 + L1 between two is 3 D of that copy.
+float* write_blocks(float* out, const std::vector<float>& log_spectrum, const std::vector<float>& eigenvalues,
+                    const std::vector<float>& hks, const SpectralCalibration& c) noexcept {
+  const double a = 1.0 / (static_cast<double>(log_spectrum.size()) * c.spectrum);
+  for (const float x : log_spectrum) *out++ = static_cast<float>(x * a);
+  for (std::size_t i = 0; i < eigenvalues.size(); ++i)
+    *out++ = static_cast<float>(eigenvalues[i] / (static_cast<double>(i + 1) * c.shapedna));
+  const double h = 1.0 / (static_cast<double>(hks.size()) * c.hks);
+  for (const float x : hks) *out++ = static_cast<float>(x * h);
+  return out;
+}
+
+/// L1 + L2 + L1 of one copy's blocks (`spectrum` floats first), given up
+/// (returning a value at least `give_up`) once the L1 parts reach it.
+float blocks_distance(const float* a, const float* b, std::size_t spectrum, std::size_t shapedna, std::size_t hks,
+                      float give_up) noexcept {
+  float l1 = 0.0f, l2 = 0.0f;
+  for (std::size_t i = spectrum + shapedna; i < spectrum + shapedna + hks; ++i) l1 += std::fabs(a[i] - b[i]);
+  if (l1 >= give_up) return l1;
+  for (std::size_t i = 0; i < spectrum; ++i) l1 += std::fabs(a[i] - b[i]);
+  if (l1 >= give_up) return l1;
+  for (std::size_t i = spectrum; i < spectrum + shapedna; ++i) {
+    const float d = a[i] - b[i];
+    l2 += d * d;
+  }
+  return l1 + std::sqrt(l2);
 }
 
 /// prefilter_vector into `v`; false when the lengths differ.
 bool prefilter_vector_into(const SpectralSignature& s, const SpectralCalibration& c, std::span<float> v) noexcept {
   if (!has_prefilter_lengths(s) || v.size() != prefilter_dimensions) return false;
-  // D = (mean|dlog| / c1 + L2((da_i)/i) / c2 + mean|dhks| / c3) / 3.
-  float* out = v.data();
-  const double a = 1.0 / (static_cast<double>(spectrum_floats) * c.spectrum);
-  for (const float x : s.log_spectrum) *out++ = static_cast<float>(x * a);
-  for (std::size_t i = 0; i < shapedna_floats; ++i)
-    *out++ = static_cast<float>(s.eigenvalues[i] / (static_cast<double>(i + 1) * c.shapedna));
-  const double h = 1.0 / (static_cast<double>(hks_floats) * c.hks);
-  for (const float x : s.hks) *out++ = static_cast<float>(x * h);
+  // D = (mean|dlog| / c1 + L2((da_i)/i) / c2 + mean|dhks| / c3) / 3, per copy.
+  float* out = write_blocks(v.data(), s.log_spectrum, s.eigenvalues, s.hks, c);
+  *out++ = s.has_affine() ? 1.0f : 0.0f;
+  if (s.has_affine()) write_blocks(out, s.affine_log_spectrum, s.affine_eigenvalues, s.affine_hks, c);
+  else std::fill(out, v.data() + v.size(), 0.0f);
   return true;
 }
 
@@ -354,14 +386,11 @@ std::optional<std::vector<float>> prefilter_vector(const SpectralSignature& s, c
 }
 
 float prefilter_distance(const float* a, const float* b) noexcept {
-  float l1 = 0.0f, l2 = 0.0f;
-  for (std::size_t i = 0; i < spectrum_floats; ++i) l1 += std::fabs(a[i] - b[i]);
-  for (std::size_t i = spectrum_floats; i < spectrum_floats + shapedna_floats; ++i) {
-    const float d = a[i] - b[i];
-    l2 += d * d;
-  }
-  for (std::size_t i = spectrum_floats + shapedna_floats; i < prefilter_dimensions; ++i) l1 += std::fabs(a[i] - b[i]);
-  return l1 + std::sqrt(l2);
+  const float canonical = blocks_distance(a, b, spectrum_floats, shapedna_floats, hks_floats,
+                                          std::numeric_limits<float>::infinity());
+  if (a[affine_flag] == 0.0f || b[affine_flag] == 0.0f) return canonical;
+  return std::min(canonical, blocks_distance(a + affine_start, b + affine_start, affine_spectrum_floats,
+                                             affine_shapedna_floats, hks_floats, canonical));
 }
 
 std::optional<std::uint64_t> prefilter_file_checksum(const std::filesystem::path& file) { return file_checksum(file); }
@@ -552,11 +581,22 @@ std::vector<ModelId> Prefilter::candidates(const SpectralSignature& query, std::
   std::vector<ModelId> out;
   if (!prefilter_vector_into(query, state_->constants, v) || n == 0) return out;
   std::shared_lock lock(state_->mutex);
-  auto found = state_->graph->searchKnn(v.data(), n);
-  out.resize(found.size());
-  for (std::size_t i = found.size(); i-- > 0;) {  // the queue pops the farthest first
-    out[i] = static_cast<ModelId>(found.top().second);
-    found.pop();
+  const auto search = [&] {
+    auto found = state_->graph->searchKnn(v.data(), n);
+    std::vector<ModelId> ids(found.size());
+    for (std::size_t i = found.size(); i-- > 0;) {  // the queue pops the farthest first
+      ids[i] = static_cast<ModelId>(found.top().second);
+      found.pop();
+    }
+    return ids;
+  };
+  out = search();
+  if (v[affine_flag] != 0.0f) {
+    v[affine_flag] = 0.0f;  // prefilter_distance: the canonical blocks alone
+    std::vector<ModelId> sorted = out;
+    std::sort(sorted.begin(), sorted.end());
+    for (const ModelId id : search())
+      if (!std::binary_search(sorted.begin(), sorted.end(), id)) out.push_back(id);
   }
   return out;
 }

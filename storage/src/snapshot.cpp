@@ -96,7 +96,7 @@ std::size_t segment_for(const SnapshotData& data, ModelId id) {
 }
 
 SnapshotHit hit_of(const SnapshotSegment& seg, std::size_t row, const RankedHit& h) {
-  return SnapshotHit{seg.ids[row], seg.names[row], seg.labels[row], h.score, h.terms, h.direct};
+  return SnapshotHit{seg.ids[row], seg.names[row], seg.labels[row], h.score, h.terms, h.direct, h.affine};
 }
 
 /// The best k of hits gathered segment by segment (k = 0: all).
@@ -227,6 +227,9 @@ std::optional<SnapshotEntry> snapshot_entry_of(const IndexRow& r) {
   };
   decode_into(e.d2, r.d2_blob, [](std::string_view b) { return decode_d2(b); });
   decode_into(e.spectral, r.spectral_blob, [](std::string_view b) { return decode_spectral_signature(b); });
+  // An older format is not compared with this build's: the model counts as
+  // without a spectral descriptor (the spectral method asks for reindex).
+  if (e.spectral && e.spectral->format_version != SpectralDescriptor::current_format_version) e.spectral.reset();
   decode_into(e.shapedna, r.shapedna_blob, [](std::string_view b) { return decode_shapedna(b); });
   if (!ok) return std::nullopt;
   e.id = r.id;

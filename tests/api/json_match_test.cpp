@@ -35,5 +35,8 @@ TEST_CASE("match_options_json and ranked_hit_json name their fields", "[api][jso
   REQUIRE(spectral.at("terms").at("spectrum") == 0.7);
   REQUIRE(spectral.at("terms").at("hks") == 0.95);
   REQUIRE_FALSE(spectral.contains("saddle_score"));
+  REQUIRE(spectral.at("affine") == false);
+  REQUIRE_FALSE(paper.contains("affine"));
+  REQUIRE(api::ranked_hit_json(RankedHit{4, 0.9, {0.7, 0.8, 0.95}, 0.9, true}, Method::spectral).at("affine") == true);
   REQUIRE(api::ranked_hit_json(RankedHit{4, 0.5, {}}, Method::d2).at("terms").empty());
 }

@@ -95,11 +95,12 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 
 /// The default method's whole extraction on one thread: the topological
 /// points, then the spectral descriptor; counters split the spectral part
-/// into the canonical simplified copy, the eigensolve and the signatures.
+/// into the canonical simplified copy, the eigensolve, the affine copy with
+/// its eigensolve, and the signatures.
 void BM_default_method_1thread(benchmark::State& state) {
   const Mesh& mesh = creature_mesh(static_cast<std::size_t>(state.range(0)));
   const SpectralOptions options;
-  double points_ms = 0, copy_ms = 0, eigen_ms = 0, spectral_ms = 0;
+  double points_ms = 0, copy_ms = 0, eigen_ms = 0, affine_ms = 0, spectral_ms = 0;
   for (auto _ : state) {
     auto start = std::chrono::steady_clock::now();
     auto topo = describe(mesh, MeshReport{}, DescriptorOptions{}, Execution{1});
@@ -121,6 +122,13 @@ void BM_default_method_1thread(benchmark::State& state) {
     auto spectrum = laplace_spectrum(*copy, so);
     if (!spectrum) throw std::runtime_error(spectrum.error().message);
     eigen_ms += ms_since(start);
+    start = std::chrono::steady_clock::now();
+    auto affine = affine_normalised(*copy, affine_vertices);
+    if (!affine) throw std::runtime_error("the creature has no affine copy");
+    so.eigenpairs = affine_eigenpairs;
+    auto affine_spectrum = laplace_spectrum(*affine, so);
+    if (!affine_spectrum) throw std::runtime_error(affine_spectrum.error().message);
+    affine_ms += ms_since(start);
     state.ResumeTiming();
   }
   const auto n = static_cast<double>(state.iterations());
@@ -128,6 +136,7 @@ void BM_default_method_1thread(benchmark::State& state) {
   state.counters["spectral_ms"] = spectral_ms / n;
   state.counters["copy_ms"] = copy_ms / n;
   state.counters["eigensolve_ms"] = eigen_ms / n;
+  state.counters["affine_ms"] = affine_ms / n;
   state.counters["vertices"] = static_cast<double>(mesh.number_of_vertices());
 }
 

@@ -89,7 +89,8 @@ void BM_rank_d2_10000(benchmark::State& state) {
 BENCHMARK(BM_rank_d2_10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// Eigenvalues growing like Weyl's law (about 4 pi i / area) with noise, HKS
-/// quantiles and point signatures of the magnitudes real models have.
+/// quantiles and point signatures of the magnitudes real models have, for
+/// both copies.
 SpectralSignature synthetic_spectral(std::mt19937_64& rng, std::size_t points) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   SpectralDescriptor s;
@@ -99,6 +100,14 @@ SpectralSignature synthetic_spectral(std::mt19937_64& rng, std::size_t points) {
   std::sort(s.eigenvalues.begin(), s.eigenvalues.end());
   for (std::size_t i = 0; i < hks_distribution_times.size() * hks_quantiles; ++i)
     s.hks_distribution.push_back(static_cast<float>(0.5 + unit(rng)));
+  // The affine copy's drawn the same way: independent of the canonical
+  // terms, so that neither copy wins most pairs (the early exit of
+  // spectral_distance spares little; real pairs are mostly nearer canonically).
+  for (std::size_t i = 0; i < affine_eigenpairs; ++i)
+    s.affine_eigenvalues.push_back(static_cast<float>(12.566 * static_cast<double>(i + 1) * (0.8 + 0.4 * unit(rng))));
+  std::sort(s.affine_eigenvalues.begin(), s.affine_eigenvalues.end());
+  for (std::size_t i = 0; i < hks_distribution_times.size() * hks_quantiles; ++i)
+    s.affine_hks_distribution.push_back(static_cast<float>(0.5 + unit(rng)));
   for (std::size_t i = 0; i < points; ++i) {
     TopoPoint p;
     p.kind = i * 5 < points * 3 ? PointKind::maximum : PointKind::saddle;

@@ -205,6 +205,10 @@ int main(int argc, char** argv) {
       ++real;
     }
   });
+  if (ids.empty()) {
+    std::cerr << "the index holds no model (" << data->corrupt.size() << " left out as corrupt)\n";
+    return 1;
+  }
   std::mt19937_64 rng(7);
   while (picked.size() < queries) picked.push_back(ids[rng() % ids.size()]);
   SearchOptions fast;

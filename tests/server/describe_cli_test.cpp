@@ -32,6 +32,12 @@ TEST_CASE("describe --json prints the points of a generated creature", "[server]
     CHECK(p.at("g_norm").get<double>() <= 1.0);
   }
   CHECK(j.at("timings_ms").contains("total"));
+  // The spectral descriptor with its affine copy's spectrum and HKS quantiles.
+  const auto& spectral = j.at("spectral");
+  CHECK(spectral.at("format_version") == 2);
+  CHECK(spectral.at("eigenvalues").size() == 60);
+  CHECK(spectral.at("affine").at("eigenvalues").size() == 30);
+  CHECK(spectral.at("affine").at("hks_distribution").at("quantiles").size() == 3);
   const std::string ply = topomatch::testing::read_file(dir / "p.ply");
   CHECK(ply.rfind("ply\nformat ascii 1.0\n", 0) == 0);
   // 4 red maxima and 2 blue saddles among the grey vertices.

@@ -130,3 +130,62 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
   REQUIRE(similar.status == 200);
   CHECK(nlohmann::json::parse(similar.body)["results"].size() == 2);
 }
+
+TEST_CASE("spectral descriptors of format 1 are not ranked until reindex makes them format 2", "[server][reindex]") {
+  TempDir dir;
+  generated_meshes(dir / "meshes", 3);
+  const auto db = dir / "models.db";
+  REQUIRE(run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes")).exit_code == 0);
+  const auto query = dir / "query.off";
+  REQUIRE(run_topomatch(dir, "generate --limbs 4 --vertices 2000 -o " + quoted(query)).exit_code == 0);
+  {
+    // What an older build stored: the same descriptors, the spectral one of
+    // format 1 (no affine copy).
+    auto store = st::Store::open(db);
+    REQUIRE(store);
+    const auto ids = store->ids();
+    REQUIRE(ids);
+    for (const st::ModelId id : *ids) {
+      auto topo = store->descriptor(id);
+      auto spectral = store->spectral(id);
+      INFO((topo ? std::string() : topo.error().message) << (spectral ? std::string() : spectral.error().message));
+      REQUIRE(topo);
+      REQUIRE(spectral);
+      st::NewModel old;
+      old.topo = *topo;
+      old.spectral = *spectral;
+      old.spectral->format_version = 1;
+      old.spectral->affine_eigenvalues.clear();
+      old.spectral->affine_hks_distribution.clear();
+      REQUIRE(store->replace_descriptors(id, old));
+    }
+  }
+  const auto before = run_topomatch(dir, "search --db " + quoted(db) + " " + quoted(query));
+  CHECK(before.err.find("no spectral descriptor of this build's format") != std::string::npos);
+  CHECK(before.err.find("run `topomatch reindex`") != std::string::npos);
+  CHECK(run_topomatch(dir, "search --method paper --db " + quoted(db) + " " + quoted(query)).exit_code == 0);
+
+  const auto run = run_topomatch(dir, "reindex --quiet --db " + quoted(db));
+  INFO(run.err);
+  CHECK(run.exit_code == 0);
+  CHECK(ingest_lines(run.out, "rebuilt").size() == 3);
+  {
+    auto store = st::Store::open(db);
+    REQUIRE(store);
+    const auto ids = store->ids();
+    REQUIRE(ids);
+    for (const st::ModelId id : *ids) {
+      const auto s = store->spectral(id);
+      INFO((s ? std::string() : s.error().message));
+      REQUIRE(s);
+      CHECK(s->format_version == 2);
+      CHECK(s->affine_eigenvalues.size() == 30);
+    }
+  }
+  const auto after = run_topomatch(dir, "search --json --db " + quoted(db) + " " + quoted(query));
+  INFO(after.err);
+  REQUIRE(after.exit_code == 0);
+  const auto j = nlohmann::json::parse(after.out);
+  REQUIRE(j.at("results").size() == 3);
+  CHECK(j.at("results")[0].contains("affine"));
+}

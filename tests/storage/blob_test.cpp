@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -411,4 +412,89 @@ TEST_CASE("spectral blobs round-trip, and non-finite or non-positive values are 
     point.point_hks[1][3] = v;
     CHECK(corrupt(point));
   }
+}
+
+TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads without it", "[storage][blob]") {
+  SpectralDescriptor d = small_spectral();
+  REQUIRE(d.format_version == 2);
+  for (int i = 1; i <= 30; ++i) d.affine_eigenvalues.push_back(0.7f * static_cast<float>(i));
+  for (std::size_t i = 0; i < hks_distribution_times.size() * hks_quantiles; ++i)
+    d.affine_hks_distribution.push_back(-3.0f + 0.02f * static_cast<float>(i));
+  auto back = decode_spectral(encode_spectral(d));
+  REQUIRE(back);
+  CHECK(back->affine_eigenvalues == d.affine_eigenvalues);
+  CHECK(back->affine_hks_distribution == d.affine_hks_distribution);
+  // A model without one (an open sheet) stores two empty arrays.
+  SpectralDescriptor none = small_spectral();
+  auto back_none = decode_spectral(encode_spectral(none));
+  REQUIRE(back_none);
+  CHECK(back_none->affine_eigenvalues.empty());
+  CHECK(encode_spectral(none).size() == encode_spectral(d).size() - 4 * (30 + 48));
+  // Format 1 blobs (written before the affine copy) end after the points.
+  SpectralDescriptor old = small_spectral();
+  old.format_version = 1;
+  const std::string old_bytes = encode_spectral(old);
+  CHECK(old_bytes.size() == encode_spectral(none).size() - 8);
+  auto back_old = decode_spectral(old_bytes);
+  REQUIRE(back_old);
+  CHECK(back_old->format_version == 1);
+  CHECK(back_old->affine_eigenvalues.empty());
+
+  const auto message = [](const SpectralDescriptor& bad) {
+    const auto decoded = decode_spectral(encode_spectral(bad));
+    REQUIRE_FALSE(decoded);
+    CHECK(decoded.error().code == ErrorCode::corrupt_record);
+    return decoded.error().message;
+  };
+  SpectralDescriptor negative = d;
+  negative.affine_eigenvalues[3] = -1.0f;
+  CHECK(message(negative).find("not positive") != std::string::npos);
+  SpectralDescriptor half = d;
+  half.affine_hks_distribution.clear();
+  CHECK(message(half).find("not both present") != std::string::npos);
+  SpectralDescriptor short_one = d;
+  short_one.affine_hks_distribution.resize(20);
+  CHECK(message(short_one).find("affine HKS quantiles") != std::string::npos);
+}
+
+TEST_CASE("spectral signature blobs: the affine vectors round-trip; rows written before them read without",
+          "[storage][blob]") {
+  SpectralSignature s;
+  for (int i = 1; i <= 60; ++i) s.log_spectrum.push_back(std::log(2.0f * static_cast<float>(i)));
+  for (int i = 1; i <= 30; ++i) s.eigenvalues.push_back(2.0f * static_cast<float>(i));
+  s.hks.assign(48, -1.5f);
+  s.maxima.assign(18, 0.25f);
+  s.maxima_points = {0, 2};
+  s.saddles.assign(9, -0.5f);
+  s.saddle_points = {1};
+  SpectralSignature with = s;
+  for (int i = 1; i <= 30; ++i) {
+    with.affine_log_spectrum.push_back(std::log(3.0f * static_cast<float>(i)));
+    with.affine_eigenvalues.push_back(3.0f * static_cast<float>(i));
+  }
+  with.affine_hks.assign(48, -2.5f);
+  auto back = decode_spectral_signature(encode_spectral_signature(with));
+  REQUIRE(back);
+  CHECK(back->affine_log_spectrum == with.affine_log_spectrum);
+  CHECK(back->affine_eigenvalues == with.affine_eigenvalues);
+  CHECK(back->affine_hks == with.affine_hks);
+  CHECK(back->maxima_points == with.maxima_points);
+  CHECK(back->format_version == 2);
+  // The layout of format 1: the same bytes without the format and the three
+  // trailing counts.
+  std::string legacy = encode_spectral_signature(s);
+  legacy.resize(legacy.size() - 16);
+  auto old = decode_spectral_signature(legacy);
+  REQUIRE(old);
+  CHECK(old->format_version == 1);
+  CHECK_FALSE(old->has_affine());
+  CHECK(old->hks == s.hks);
+  std::string claims_one = encode_spectral_signature(s);
+  claims_one[claims_one.size() - 16] = 1;  // format 1 in the layout of format 2
+  CHECK_FALSE(decode_spectral_signature(claims_one));
+  SpectralSignature partial = with;
+  partial.affine_hks.clear();
+  const auto bad = decode_spectral_signature(encode_spectral_signature(partial));
+  REQUIRE_FALSE(bad);
+  CHECK(bad.error().code == ErrorCode::corrupt_record);
 }

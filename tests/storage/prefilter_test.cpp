@@ -92,6 +92,61 @@ TEST_CASE("prefilter vector: its distance is three times the spectral method's D
   CHECK_FALSE(prefilter_vector(short_one));
 }
 
+TEST_CASE("prefilter vector: D is the nearer copy's; without an affine copy on either side, the canonical one's",
+          "[storage][prefilter]") {
+  const auto a = spectral_signature(*creature_bases()[1].spectral, creature_bases()[1].topo);
+  const auto b = spectral_signature(*creature_bases()[4].spectral, creature_bases()[4].topo);
+  REQUIRE(a.has_affine());
+  REQUIRE(b.has_affine());
+  const auto va = prefilter_vector(a), vb = prefilter_vector(b);
+  REQUIRE(va);
+  REQUIRE(vb);
+  const SpectralScores s = spectral_scores(a, b);
+  CHECK(prefilter_distance(va->data(), vb->data()) == Approx(3.0 * s.distance).epsilon(1e-4));
+  SpectralSignature plain = b;
+  plain.affine_log_spectrum.clear();
+  plain.affine_eigenvalues.clear();
+  plain.affine_hks.clear();
+  const auto vp = prefilter_vector(plain);
+  REQUIRE(vp);
+  CHECK(prefilter_distance(va->data(), vp->data()) == Approx(3.0 * s.canonical_distance).epsilon(1e-4));
+  // Only a stretched copy's affine copy is near: its D is the affine one.
+  SpectralSignature stretched = a;
+  for (float& x : stretched.log_spectrum) x += 0.3f;
+  for (float& x : stretched.eigenvalues) x *= 1.35f;
+  const auto vs = prefilter_vector(stretched);
+  REQUIRE(vs);
+  CHECK(prefilter_distance(va->data(), vs->data()) == Approx(0.0).margin(1e-6));
+}
+
+TEST_CASE("prefilter candidates: a query with an affine copy also gets the canonical search's", "[storage][prefilter]") {
+  TempDir dir;
+  const auto db = dir / "scale.db";
+  write_scale_collection(db, 60, 20);  // 1200 models
+  auto index = Index::open(db, prefilter_options());
+  REQUIRE(index);
+  REQUIRE(index->prefilter());
+  const auto data = index->snapshot();
+  for (const ModelId id : {ModelId{3}, ModelId{400}, ModelId{1111}}) {
+    const auto ref = data->find(id);
+    REQUIRE(ref);
+    const SpectralSignature q = *ref->spectral();
+    REQUIRE(q.has_affine());
+    SpectralSignature canonical = q;
+    canonical.affine_log_spectrum.clear();
+    canonical.affine_eigenvalues.clear();
+    canonical.affine_hks.clear();
+    const auto both = index->prefilter()->candidates(q, 50);
+    const auto only = index->prefilter()->candidates(canonical, 50);
+    REQUIRE(only.size() == 50);
+    CHECK(both.size() >= 50);
+    CHECK(both.size() <= 100);
+    const std::set<ModelId> got(both.begin(), both.end());
+    CHECK(got.size() == both.size());  // no id twice
+    for (const ModelId x : only) CHECK(got.count(x) == 1);
+  }
+}
+
 TEST_CASE("prefiltered search: recall@10 against the exhaustive ranking, and the same scores", "[storage][prefilter]") {
   TempDir dir;
   const auto db = dir / "scale.db";

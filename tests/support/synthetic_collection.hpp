@@ -26,6 +26,10 @@ struct Spread {
   double class_offset = 0.05;   ///< std of the smooth log-eigenvalue change of a class
   double member_offset = 0.02;  ///< of a member within its class
   double noise = 0.004;         ///< independent per-value noise
+  /// How much farther apart a class's members are in the affine copy: two
+  /// poses of a TOSCA class are about 4 times as far there (0.72 against
+  /// 0.18, docs/evaluation.md).
+  double affine_member = 4.0;
 };
 
 /// `base` moved by a class offset (seeded by class_seed) and a member offset
@@ -52,6 +56,23 @@ inline SpectralDescriptor perturbed_spectral(const SpectralDescriptor& base, std
     if ((t + 1) % hks_quantiles != 0) out.hks_distribution[t + 1] = std::max(out.hks_distribution[t + 1], out.hks_distribution[t]);
   for (auto& point : out.point_hks)
     for (auto& v : point) v = static_cast<float>(v + unit(member_rng) * spread.member_offset);
+  // The affine copy moves the same way, its members spread affine_member
+  // times as far: whitening depends on the pose (docs/method.md).
+  if (!out.affine_eigenvalues.empty()) {
+    double am[3];
+    for (auto& x : am) x = unit(member_rng) * spread.member_offset * spread.affine_member;
+    const double na = static_cast<double>(out.affine_eigenvalues.size());
+    for (std::size_t i = 0; i < out.affine_eigenvalues.size(); ++i) {
+      const double t = static_cast<double>(i) / na;
+      const double shift = (c[0] + am[0]) + (c[1] + am[1]) * t + (c[2] + am[2]) * t * t + unit(member_rng) * spread.noise;
+      out.affine_eigenvalues[i] = static_cast<float>(out.affine_eigenvalues[i] * std::exp(shift));
+    }
+    std::sort(out.affine_eigenvalues.begin(), out.affine_eigenvalues.end());
+    auto& hks = out.affine_hks_distribution;
+    for (auto& h : hks) h = static_cast<float>(h + (c[0] + am[0]) * 0.5 + unit(member_rng) * spread.noise * 4);
+    for (std::size_t t = 0; t + 1 < hks.size(); ++t)
+      if ((t + 1) % hks_quantiles != 0) hks[t + 1] = std::max(hks[t + 1], hks[t]);
+  }
   return out;
 }
 

@@ -86,7 +86,7 @@ function bar(name, value) {
 
 /// A result or a browsed model as a card with a preview. `actions` are extra
 /// elements (buttons, links) for the card's foot.
-export function card(model, { rank = null, score = null, terms = [], actions = [] } = {}) {
+export function card(model, { rank = null, score = null, terms = [], note = null, actions = [] } = {}) {
   const { box } = preview(storedMesh(model.id, previewVertices), { label: "Preview of " + model.name });
   const element = h("article", { class: "card", dataset: { id: model.id } },
     box,
@@ -95,7 +95,8 @@ export function card(model, { rank = null, score = null, terms = [], actions = [
         h("a", { href: "#/model/" + model.id }, model.name)),
       h("p", { class: "label" }, model.label ?? "no label"),
       score !== null ? h("p", { class: "score" }, h("span", { class: "visually-hidden" }, "score "), fixed(score, 3)) : null,
-      terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v))) : null),
+      terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v))) : null,
+      note ? h("p", { class: "note" }, note) : null),
     h("div", { class: "actions" }, actions));
   // Bar widths through the CSSOM: the policy forbids inline style attributes.
   for (const f of element.querySelectorAll(".term-fill")) f.style.width = Math.max(0, Math.min(1, Number(f.dataset.v))) * 100 + "%";
@@ -129,6 +130,8 @@ function results(search) {
       rank: i + 1,
       score: r.score,
       terms: termsOf(r),
+      // The spectral method's terms came from the affine-normalised copies.
+      note: r.affine === true ? "a stretched or sheared likeness: scored by the affine copies" : null,
       actions: [explain, h("a", { href: "#/similar/" + r.id }, "More like this")],
     })));
   });

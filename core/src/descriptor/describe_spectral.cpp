@@ -75,6 +75,22 @@ std::vector<float> weighted_quantiles(std::span<const double> values, std::span<
   return out;
 }
 
+/// For each of hks_distribution_times, the hks_quantiles mass-weighted
+/// quantiles of log HKS over the copy's vertices.
+std::vector<float> hks_distribution(const LaplaceSpectrum& s) {
+  const auto distribution = log_hks(s, hks_distribution_times);
+  const std::size_t n = s.vertex_count, m = hks_distribution_times.size();
+  std::vector<float> out;
+  out.reserve(m * hks_quantiles);
+  std::vector<double> column(n);
+  for (std::size_t j = 0; j < m; ++j) {
+    for (std::size_t v = 0; v < n; ++v) column[v] = distribution[v * m + j];
+    const auto q = weighted_quantiles(column, s.mass, hks_quantiles);
+    out.insert(out.end(), q.begin(), q.end());
+  }
+  return out;
+}
+
 using Item = std::pair<double, std::uint32_t>;
 
 /// Per vertex of the graph, the source (an index into `sources`) nearest to
@@ -158,13 +174,18 @@ Expected<SpectralDescriptor> spectral_of_collected(const Mesh& mesh, const Descr
   out.zero_modes = static_cast<std::uint32_t>(spectrum->zero_modes);
   for (const double lambda : spectrum->nonzero()) out.eigenvalues.push_back(static_cast<float>(std::max(lambda, smallest_eigenvalue)));
 
-  const auto distribution = log_hks(*spectrum, hks_distribution_times);
-  const std::size_t n = spectrum->vertex_count, m = hks_distribution_times.size();
-  std::vector<double> column(n);
-  for (std::size_t j = 0; j < m; ++j) {
-    for (std::size_t v = 0; v < n; ++v) column[v] = distribution[v * m + j];
-    const auto q = weighted_quantiles(column, spectrum->mass, hks_quantiles);
-    out.hks_distribution.insert(out.hks_distribution.end(), q.begin(), q.end());
+  out.hks_distribution = hks_distribution(*spectrum);
+
+  // The affine copy's terms, where it has a volume to whiten by; a solve that
+  // fails there leaves them out rather than the model.
+  if (const auto affine = affine_normalised(*coarse, affine_vertices)) {
+    SpectrumOptions affine_options = spectrum_options;
+    affine_options.eigenpairs = affine_eigenpairs;
+    if (const auto s = laplace_spectrum(*affine, affine_options); s && s->nonzero().size() == affine_eigenpairs) {
+      for (const double lambda : s->nonzero())
+        out.affine_eigenvalues.push_back(static_cast<float>(std::max(lambda, smallest_eigenvalue)));
+      out.affine_hks_distribution = hks_distribution(*s);
+    }
   }
 
   if (!topo.points.empty()) {

@@ -113,7 +113,7 @@ std::vector<RankedHit> rank_spectral_plain(const SpectralSignature& query, std::
                                            const RankOptions& options) {
   return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
     const SpectralScores s = spectral_scores(query, collection[i], options.spectral);
-    return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}, s.score};
+    return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}, s.score, s.affine};
   });
 }
 
@@ -144,7 +144,21 @@ namespace {
 /// distance is a metric only among signatures whose lengths agree.
 bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
   return a.log_spectrum.size() == b.log_spectrum.size() && a.eigenvalues.size() == b.eigenvalues.size() &&
-         a.hks.size() == b.hks.size();
+         a.hks.size() == b.hks.size() && a.affine_log_spectrum.size() == b.affine_log_spectrum.size() &&
+         a.affine_eigenvalues.size() == b.affine_eigenvalues.size() && a.affine_hks.size() == b.affine_hks.size();
+}
+
+/// A lower bound of D(n, x) from d = D(q, x), for every x whose lengths
+/// agree with q's: D(n, x) >= d - reach. D is the smaller of two metrics, one
+/// per copy, and d is at most each copy's distance from q to x, so each
+/// copy's triangle inequality gives D_f(n, x) >= d - D_f(q, n); reach is the
+/// larger of the D_f(q, n). Where n has an affine copy and q none, nothing
+/// bounds D_affine(n, x) from q: infinite reach.
+double reach_of(const SpectralSignature& query, const SpectralSignature& neighbour, const SpectralCalibration& c) {
+  if (neighbour.has_affine() && !query.has_affine()) return std::numeric_limits<double>::infinity();
+  const SpectralScores s = spectral_scores(query, neighbour, c);
+  return query.has_affine() && neighbour.has_affine() ? std::max(s.canonical_distance, s.affine_distance)
+                                                      : s.canonical_distance;
 }
 
 }  // namespace
@@ -157,11 +171,17 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
   const SpectralSignature* neighbour = expansion.neighbour;
   const bool metric = neighbour && same_lengths(query, *neighbour);
   // Ranked by -D' = -(D(q, x) + D(n, x)) / 2 first, so that the k-th best so
-  // far bounds it. Among signatures of equal lengths D is a metric (a sum of
-  // L1 and weighted L2 distances), so D(n, x) >= |D(q, x) - D(q, n)|: with n
-  // near the query the bound is tight and spares the second comparison of
-  // most entries. The bound is lowered by far more than rounding can move
-  // it. Only the hits kept get their exponentials and terms.
+  // far bounds it. Among signatures of equal lengths each copy's distance is
+  // a metric (a sum of L1 and weighted L2 distances): without affine copies
+  // D(n, x) >= |D(q, x) - D(q, n)|, with them D(n, x) >= D(q, x) - reach
+  // (reach_of). With n near the query the bound is tight and spares the
+  // second comparison of most entries. The bound is lowered by far more than
+  // rounding can move it. Only the hits kept get their exponentials and terms.
+  const bool canonical_only = neighbour && !query.has_affine() && !neighbour->has_affine();
+  const double reach = metric && !canonical_only ? reach_of(query, *neighbour, c) : 0.0;
+  const auto lower_bound = [&](double d) {
+    return canonical_only ? std::fabs(d - expansion.distance) : std::max(0.0, d - reach);
+  };
   constexpr double slack = 1.0 - 1e-9;
   auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
     const double d = distances[i];
@@ -170,7 +190,7 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
     // D' >= D(q, x) / 2: copies come first (an exact one at score 1), in the
     // order of d, and are never pruned.
     if (d > spectral_copy_distance && metric && same_lengths(query, collection[i]) &&
-        -0.5 * (d + std::fabs(d - expansion.distance)) * slack < floor)
+        -0.5 * (d + lower_bound(d)) * slack < floor)
       return std::nullopt;
     return RankedHit{i, -expanded_distance(d, [&] { return spectral_distance(*neighbour, collection[i], c); }), {}, 0.0};
   });
@@ -179,6 +199,7 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
     h.score = std::exp(h.score / c.tau);
     h.terms = {s.spectrum, s.shapedna, s.hks};
     h.direct = s.score;
+    h.affine = s.affine;
   }
   return hits;
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 namespace topomatch {
 namespace {
@@ -33,7 +34,8 @@ double l2(const float* a, const float* b) {
 
 std::size_t SpectralSignature::memory_bytes() const noexcept {
   return sizeof(*this) +
-         (log_spectrum.capacity() + eigenvalues.capacity() + hks.capacity() + maxima.capacity() + saddles.capacity()) *
+         (log_spectrum.capacity() + eigenvalues.capacity() + hks.capacity() + maxima.capacity() + saddles.capacity() +
+          affine_log_spectrum.capacity() + affine_eigenvalues.capacity() + affine_hks.capacity()) *
              sizeof(float) +
          (maxima_points.capacity() + saddle_points.capacity()) * sizeof(std::uint32_t);
 }
@@ -41,10 +43,18 @@ std::size_t SpectralSignature::memory_bytes() const noexcept {
 SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const Descriptor& topo) {
   assert(spectral.point_hks.size() == topo.points.size());
   SpectralSignature s;
+  s.format_version = spectral.format_version;
   for (const float lambda : spectral.eigenvalues) s.log_spectrum.push_back(std::log(lambda));
   const std::size_t sdna = std::min<std::size_t>(ShapeDnaDescriptor::eigenvalue_count, spectral.eigenvalues.size());
   s.eigenvalues.assign(spectral.eigenvalues.begin(), spectral.eigenvalues.begin() + static_cast<std::ptrdiff_t>(sdna));
   s.hks = spectral.hks_distribution;
+  if (!spectral.affine_eigenvalues.empty() && !spectral.affine_hks_distribution.empty()) {
+    for (const float lambda : spectral.affine_eigenvalues) s.affine_log_spectrum.push_back(std::log(lambda));
+    const std::size_t n = std::min<std::size_t>(ShapeDnaDescriptor::eigenvalue_count, spectral.affine_eigenvalues.size());
+    s.affine_eigenvalues.assign(spectral.affine_eigenvalues.begin(),
+                                spectral.affine_eigenvalues.begin() + static_cast<std::ptrdiff_t>(n));
+    s.affine_hks = spectral.affine_hks_distribution;
+  }
   const std::size_t n = std::min(spectral.point_hks.size(), topo.points.size());
   for (std::size_t i = 0; i < n; ++i) {
     const bool maximum = topo.points[i].kind == PointKind::maximum;
@@ -62,6 +72,11 @@ std::array<double, 3> raw_terms(const SpectralSignature& a, const SpectralSignat
           mean_abs_difference(a.hks, b.hks)};
 }
 
+std::array<double, 3> affine_terms(const SpectralSignature& a, const SpectralSignature& b) {
+  return {mean_abs_difference(a.affine_log_spectrum, b.affine_log_spectrum),
+          shapedna_distance(a.affine_eigenvalues, b.affine_eigenvalues), mean_abs_difference(a.affine_hks, b.affine_hks)};
+}
+
 double fused(const std::array<double, 3>& terms, const SpectralCalibration& c) {
   return (terms[0] / c.spectrum + terms[1] / c.shapedna + terms[2] / c.hks) / 3.0;
 }
@@ -69,21 +84,42 @@ double fused(const std::array<double, 3>& terms, const SpectralCalibration& c) {
 }  // namespace
 
 double spectral_distance(const SpectralSignature& a, const SpectralSignature& b, const SpectralCalibration& c) {
-  return fused(raw_terms(a, b), c);
+  const double canonical = fused(raw_terms(a, b), c);
+  if (!a.has_affine() || !b.has_affine()) return canonical;
+  // Most pairs are nearer in the canonical frame: the affine terms are
+  // added one at a time and given up once they reach it. Each partial sum
+  // is built in fused()'s order from the same quotients, so it is at most
+  // the full sum in floating point too, and the minimum comes out the same
+  // bits as spectral_scores'.
+  const double hks = mean_abs_difference(a.affine_hks, b.affine_hks) / c.hks;
+  if (hks / 3.0 >= canonical) return canonical;
+  const double spectrum = mean_abs_difference(a.affine_log_spectrum, b.affine_log_spectrum) / c.spectrum;
+  if ((spectrum + hks) / 3.0 >= canonical) return canonical;
+  const double shapedna = shapedna_distance(a.affine_eigenvalues, b.affine_eigenvalues) / c.shapedna;
+  return std::min(canonical, (spectrum + shapedna + hks) / 3.0);
 }
 
 SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignature& b,
                                const SpectralCalibration& c) {
   SpectralScores out;
   out.terms = raw_terms(a, b);
-  const double spectrum = out.terms[0] / c.spectrum;
-  const double shapedna = out.terms[1] / c.shapedna;
-  const double hks = out.terms[2] / c.hks;
-  out.distance = fused(out.terms, c);
+  out.canonical_distance = fused(out.terms, c);
+  out.affine_distance = std::numeric_limits<double>::infinity();
+  std::array<double, 3> shown = out.terms;
+  if (a.has_affine() && b.has_affine()) {
+    const auto affine = affine_terms(a, b);
+    out.affine_terms = affine;
+    out.affine_distance = fused(affine, c);
+    if (out.affine_distance < out.canonical_distance) {
+      out.affine = true;
+      shown = affine;
+    }
+  }
+  out.distance = std::min(out.canonical_distance, out.affine_distance);
   out.score = std::exp(-out.distance / c.tau);
-  out.spectrum = std::exp(-spectrum / c.tau);
-  out.shapedna = std::exp(-shapedna / c.tau);
-  out.hks = std::exp(-hks / c.tau);
+  out.spectrum = std::exp(-(shown[0] / c.spectrum) / c.tau);
+  out.shapedna = std::exp(-(shown[1] / c.shapedna) / c.tau);
+  out.hks = std::exp(-(shown[2] / c.hks) / c.tau);
   return out;
 }
 

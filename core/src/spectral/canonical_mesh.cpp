@@ -85,4 +85,56 @@ Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh, std::size_t max_vertice
   }
 }
 
+std::optional<CanonicalMesh> affine_normalised(const CanonicalMesh& canonical, std::size_t max_vertices) {
+  // Signed tetrahedra (origin, a, b, c): their volumes, first and second
+  // moments sum to the enclosed solid's, wherever the origin is.
+  double volume = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& t : canonical.triangles) {
+    const Eigen::Vector3d a(canonical.positions[t[0]].data()), b(canonical.positions[t[1]].data()),
+        c(canonical.positions[t[2]].data());
+    const double v = a.dot(b.cross(c)) / 6.0;
+    const Eigen::Vector3d s = a + b + c;
+    volume += v;
+    first += v * s / 4.0;
+    second += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  if (volume < 0.0) {  // faces oriented inwards
+    volume = -volume;
+    first = -first;
+    second = -second;
+  }
+  // The canonical copy has unit area: a unit-area sphere encloses 0.047.
+  constexpr double least_volume = 1e-3;
+  constexpr double most_anisotropy = 1e4;  // of the moments' eigenvalues: 100:1 in length
+  if (!(volume >= least_volume) || !std::isfinite(volume)) return std::nullopt;
+  const Eigen::Vector3d centre = first / volume;
+  const Eigen::Matrix3d covariance = second / volume - centre * centre.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
+  if (eig.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Vector3d variances = eig.eigenvalues();
+  if (!(variances[0] > 0.0) || !(variances[2] <= most_anisotropy * variances[0]) || !variances.allFinite())
+    return std::nullopt;
+  const Eigen::Matrix3d whiten = eig.operatorInverseSqrt();
+
+  const std::size_t n = canonical.positions.size();
+  std::vector<float> whitened(3 * n);
+  for (std::size_t v = 0; v < n; ++v) {
+    const Eigen::Vector3d y = whiten * (Eigen::Vector3d(canonical.positions[v].data()) - centre);
+    for (int k = 0; k < 3; ++k) whitened[3 * v + k] = static_cast<float>(y[k]);
+  }
+  std::vector<unsigned int> indices;
+  indices.reserve(3 * canonical.triangles.size());
+  for (const auto& t : canonical.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  SimplifiedTriangles kept = simplified_triangles(std::move(indices), whitened, n, max_vertices);
+  if (kept.triangles.empty()) return std::nullopt;
+  CanonicalMesh out;
+  out.triangles = std::move(kept.triangles);
+  out.positions.reserve(kept.source.size());
+  for (const std::uint32_t v : kept.source) out.positions.push_back({whitened[3 * v], whitened[3 * v + 1], whitened[3 * v + 2]});
+  out.source = std::move(kept.source);
+  return out;
+}
+
 }  // namespace topomatch

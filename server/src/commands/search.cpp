@@ -248,7 +248,7 @@ int search_db(const SearchArgs& args, Method method) {
   if (!hits) return refuse(args.query, hits.error());
   print_hits(args, method, hits->size(), [&](std::size_t r, nlohmann::json& hit) {
     const storage::SnapshotHit& h = (*hits)[r];
-    hit = api::scores_json(method, h.score, h.terms, h.direct);
+    hit = api::scores_json(method, h.score, h.terms, h.direct, h.affine);
     hit["id"] = h.id;
     hit["name"] = h.name;
     hit["label"] = h.label ? nlohmann::json(*h.label) : nlohmann::json(nullptr);

@@ -99,6 +99,32 @@ TEST_CASE("describe_spectral: two poses of a creature score above two creatures;
   CHECK(decimated_score > 0.95);
 }
 
+TEST_CASE("describe_spectral: a stretched copy is found by its affine copy", "[core][describe_spectral]") {
+  const Mesh m = test_creature(4, 0, 1);
+  const Described a = described(m), other = described(test_creature(6, 3, 1));
+  CHECK(a.spectral.affine_eigenvalues.size() == affine_eigenpairs);
+  CHECK(a.spectral.affine_hks_distribution.size() == hks_distribution_times.size() * hks_quantiles);
+  const double another_creature = spectral_scores(a.signature, other.signature).score;
+  const SpectralCalibration c;
+  for (const auto& stretch : {scaling_matrix(1.5, 0.75, 1.0), scaling_matrix(1.0, 1.5, 0.75)}) {
+    const Described stretched = described(transformed(m, stretch));
+    const SpectralScores s = spectral_scores(a.signature, stretched.signature);
+    const double canonical_only = std::exp(-s.canonical_distance / c.tau);
+    INFO("stretched copy " << s.score << ", by the canonical copies alone " << canonical_only << ", another creature "
+                           << another_creature);
+    // 0.96 against 0.81 and 0.90 by the canonical copies (the affine copies
+    // are simplified from differently simplified canonical ones, so not
+    // exactly equal); docs/evaluation.md measures it on TOSCA.
+    CHECK(s.affine);
+    CHECK(s.score > 0.95);
+    CHECK(s.score > canonical_only + 0.04);
+    CHECK(s.score > another_creature);
+  }
+  // A rotated copy is still found by its canonical copy, at score 1.
+  const Described turned = described(transformed(m, rotation_matrix(0, 0.7)));
+  CHECK(spectral_scores(a.signature, turned.signature).score > 0.9999);
+}
+
 TEST_CASE("describe_spectral: slivers and needles, a mesh smaller than the copy, refusals", "[core][describe_spectral]") {
   const Mesh bad = topomatch::testing::with_slivers(topomatch::testing::icosphere(3), 30, 0.5, 0.0);
   const Described d = described(bad);

@@ -294,3 +294,84 @@ TEST_CASE("rank_spectral expanded: every copy within spectral_copy_distance come
   CHECK(hits[2].index == 0);  // the neighbour
   CHECK(hits[3].index == 1);
 }
+
+namespace {
+
+/// flat_signature(hks) with an affine copy whose HKS values are all `affine`
+/// (its spectrum the same for everyone): D_affine of two is
+/// |affine_a - affine_b| / c.hks / 3.
+SpectralSignature flat_affine(float hks, float affine) {
+  SpectralSignature s = flat_signature(hks);
+  for (int i = 1; i <= 30; ++i) {
+    s.affine_log_spectrum.push_back(std::log(12.0f * static_cast<float>(i)));
+    s.affine_eigenvalues.push_back(12.0f * static_cast<float>(i));
+  }
+  s.affine_hks.assign(48, affine);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("rank_spectral expanded: with affine copies the bound still never prunes a better entry", "[core][rank]") {
+  // n is the query's neighbour by its canonical copy and far by its affine
+  // one; x is far from the query in both but an affine twin of n, so
+  // D'(x) = (D(q, x) + 0) / 2. The bound of the canonical copies alone,
+  // (D(q, x) + |D(q, x) - D(q, n)|) / 2, would put x below y, which it is not.
+  const SpectralSignature q = flat_affine(0.0f, 0.0f);
+  const SpectralSignature n = flat_affine(0.01f, 1.0f);
+  const SpectralSignature y = flat_affine(0.5f, 5.0f);
+  const SpectralSignature x = flat_affine(0.6f, 1.0f);
+  const std::vector<SpectralSignature> collection{n, y, x};
+  const SpectralCalibration c;
+  const double dqx = spectral_distance(q, x, c), dnx = spectral_distance(n, x, c), dqn = spectral_distance(q, n, c);
+  const double dy = 0.5 * (spectral_distance(q, y, c) + spectral_distance(n, y, c));
+  REQUIRE(dnx == 0.0);
+  REQUIRE(0.5 * (dqx + dnx) < dy);
+  REQUIRE(0.5 * (dqx + std::fabs(dqx - dqn)) > dy);
+  RankOptions two;
+  two.k = 2;
+  two.threads = 1;
+  const auto top = rank_spectral(q, collection, two);
+  REQUIRE(top.size() == 2);
+  CHECK(top[0].index == 0);  // n
+  CHECK(top[1].index == 2);  // x
+}
+
+TEST_CASE("rank_spectral expanded with affine copies: top k on one thread and on two equals the whole list cut",
+          "[core][rank]") {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<SpectralSignature> collection;
+  for (int i = 0; i < 5000; ++i) {
+    auto s = flat_affine(u(rng), u(rng));
+    for (float& x : s.log_spectrum) x += 0.05f * u(rng);
+    for (float& x : s.hks) x += 0.1f * u(rng);
+    for (float& x : s.affine_hks) x += 0.1f * u(rng);
+    if (i % 7 == 3) {  // some without an affine copy
+      s.affine_log_spectrum.clear();
+      s.affine_eigenvalues.clear();
+      s.affine_hks.clear();
+    }
+    collection.push_back(std::move(s));
+  }
+  for (const std::size_t q : {std::size_t{17}, std::size_t{3}}) {  // with and without an affine copy
+    const SpectralSignature query = collection[q];
+    RankOptions all;
+    all.k = 0;
+    all.threads = 1;
+    const auto whole = rank_spectral(query, collection, all);
+    require_ordered(whole);
+    CHECK(whole[0].index == q);
+    for (const unsigned threads : {1u, 2u}) {
+      RankOptions o;
+      o.k = 25;
+      o.threads = threads;
+      const auto top = rank_spectral(query, collection, o);
+      REQUIRE(top.size() == 25);
+      for (std::size_t i = 0; i < top.size(); ++i) {
+        CHECK(top[i].index == whole[i].index);
+        CHECK(top[i].score == whole[i].score);
+      }
+    }
+  }
+}

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -82,4 +83,46 @@ TEST_CASE("spectral_points_match: kinds kept apart, unmatched points cost, pairs
   CHECK(spectral_points_match(none, none).score == 1.0);
   CHECK(spectral_points_match(none, none).pairs.empty());
   CHECK(spectral_points_match(a, none).score < 1.0);
+}
+
+TEST_CASE("spectral distance with affine copies: the smaller copy's, the same bits as spectral_scores",
+          "[core][spectral_similarity]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const auto with_affine = [&](SpectralSignature s, float spread) {
+    for (int i = 1; i <= 30; ++i) {
+      const float lambda = 12.0f * static_cast<float>(i) * (1.0f + spread * u(rng));
+      s.affine_log_spectrum.push_back(std::log(lambda));
+      s.affine_eigenvalues.push_back(lambda);
+    }
+    for (int i = 0; i < 48; ++i) s.affine_hks.push_back(spread * u(rng));
+    return s;
+  };
+  const SpectralCalibration c;
+  int affine_won = 0, canonical_won = 0;
+  for (unsigned seed = 0; seed < 200; ++seed) {
+    // Affine spreads from much nearer to much farther than the canonical
+    // terms (whose HKS quantiles are uniform in [-1, 1]).
+    const float spread = 0.05f + 0.1f * static_cast<float>(seed % 20);
+    const SpectralSignature a = with_affine(synthetic(seed, 2, 1), spread);
+    const SpectralSignature b = with_affine(synthetic(seed + 1000, 3, 2), spread);
+    const SpectralScores s = spectral_scores(a, b, c);
+    CHECK(spectral_distance(a, b, c) == s.distance);
+    CHECK(s.distance == std::min(s.canonical_distance, s.affine_distance));
+    CHECK(s.affine == (s.affine_distance < s.canonical_distance));
+    CHECK(spectral_distance(b, a, c) == s.distance);
+    (s.affine ? affine_won : canonical_won) += 1;
+    // The per-term scores are the winning copy's: their geometric mean is S.
+    CHECK(std::cbrt(s.spectrum * s.shapedna * s.hks) == Approx(s.score).epsilon(1e-9));
+    // Without an affine copy on either side, the canonical copies alone.
+    SpectralSignature plain = b;
+    plain.affine_log_spectrum.clear();
+    plain.affine_eigenvalues.clear();
+    plain.affine_hks.clear();
+    CHECK(spectral_distance(a, plain, c) == s.canonical_distance);
+    CHECK_FALSE(spectral_scores(a, plain, c).affine);
+  }
+  INFO("affine " << affine_won << ", canonical " << canonical_won);
+  CHECK(affine_won > 20);
+  CHECK(canonical_won > 20);
 }

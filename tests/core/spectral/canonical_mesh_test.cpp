@@ -76,3 +76,42 @@ TEST_CASE("canonical_mesh: a moved, rotated or scaled copy simplifies to the sam
   CHECK(whole->positions.size() == m.number_of_vertices());
   CHECK(whole->triangles.size() == m.number_of_faces());
 }
+
+TEST_CASE("affine_normalised: whitened volume moments, at most the vertices asked for, none for a flat sheet",
+          "[core][canonical_mesh]") {
+  const auto c = canonical_mesh(posed_creature(1), 2000);
+  REQUIRE(c);
+  const auto a = affine_normalised(*c, 600);
+  REQUIRE(a);
+  CHECK(a->positions.size() <= 600);
+  CHECK(a->positions.size() >= 540);
+  for (const std::uint32_t v : a->source) CHECK(v < c->positions.size());
+  // The volume's centroid at the origin and its second moments the identity,
+  // up to what the simplification to 600 vertices moves.
+  double volume = 0.0, first[3] = {0, 0, 0}, second[3][3] = {};
+  for (const auto& t : a->triangles) {
+    const auto &p = a->positions[t[0]], &q = a->positions[t[1]], &r = a->positions[t[2]];
+    const double v = (p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) +
+                      p[2] * (q[0] * r[1] - q[1] * r[0])) / 6.0;
+    volume += v;
+    for (int i = 0; i < 3; ++i) {
+      const double s_i = p[i] + q[i] + r[i];
+      first[i] += v * s_i / 4.0;
+      for (int j = 0; j < 3; ++j)
+        second[i][j] += v / 20.0 * (p[i] * p[j] + q[i] * q[j] + r[i] * r[j] + s_i * (p[j] + q[j] + r[j]));
+    }
+  }
+  volume = std::fabs(volume);
+  REQUIRE(volume > 0.0);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(std::fabs(first[i] / volume) < 0.05);
+    for (int j = 0; j < 3; ++j) CHECK(std::fabs(second[i][j] / volume - (i == j ? 1.0 : 0.0)) < 0.05);
+  }
+
+  // A flat square of two triangles encloses no volume: no affine copy.
+  CanonicalMesh sheet;
+  sheet.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  sheet.triangles = {{0, 1, 2}, {0, 2, 3}};
+  sheet.source = {0, 1, 2, 3};
+  CHECK_FALSE(affine_normalised(sheet, 600));
+}

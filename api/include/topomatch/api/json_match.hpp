@@ -24,10 +24,12 @@ nlohmann::json model_match_json(const ModelMatch& match);
 /// {"score", "terms": {name: score, ...}} with the method's term names
 /// (term_names); the paper method also gives its terms as "saddle_score" and
 /// "maximum_score", the names clients knew before; the spectral method adds
-/// "direct", its score before query expansion (RankedHit::direct). The
-/// caller adds what identifies the hit (file name, model id), which ranking
-/// does not know.
-nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct);
+/// "direct", its score before query expansion (RankedHit::direct), and
+/// "affine", whether the terms are those of the models' affine copies
+/// (RankedHit::affine). The caller adds what identifies the hit (file name,
+/// model id), which ranking does not know.
+nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct,
+                           bool affine);
 
 /// scores_json of a hit.
 nlohmann::json ranked_hit_json(const RankedHit& hit, Method method);

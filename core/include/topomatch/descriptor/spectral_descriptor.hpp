@@ -21,6 +21,12 @@ inline constexpr std::size_t hks_quantiles = 16;
 inline constexpr std::array<double, 9> point_hks_times{0.02562257, 0.0441747, 0.07615958, 0.1313032, 0.2263739,
                                                       0.3902809,  0.6728654, 1.160056,   2.0};
 
+/// The affine-normalised copy (docs/method.md, "The affine copy"): the
+/// canonical copy whitened by its volume's second moments and simplified to
+/// about this many vertices, with this many non-zero eigenpairs.
+inline constexpr std::uint32_t affine_vertices = 600;
+inline constexpr std::uint32_t affine_eigenpairs = 30;
+
 struct SpectralOptions {
   /// Vertices of the simplified copy the eigenpairs are computed on (a
   /// mesh with fewer is used whole).
@@ -37,7 +43,7 @@ struct SpectralOptions {
 struct SpectralDescriptor {
   /// Bumped whenever the numbers would come out differently for the same
   /// mesh and options; storage reindexes older ones.
-  static constexpr std::uint32_t current_format_version = 1;
+  static constexpr std::uint32_t current_format_version = 2;
 
   std::uint32_t format_version = current_format_version;
   SpectralOptions options;
@@ -51,6 +57,11 @@ struct SpectralDescriptor {
   std::vector<std::array<float, point_hks_times.size()>> point_hks;
   std::uint32_t coarse_vertices = 0;  ///< vertices of the copy the eigenpairs were computed on
   std::uint32_t zero_modes = 0;       ///< its connected components
+  /// The same spectrum (affine_eigenpairs values) and HKS distribution of
+  /// the affine-normalised copy; both empty where the copy encloses no volume
+  /// to whiten by, or is too small (format 2 on; format 1 never has them).
+  std::vector<float> affine_eigenvalues;
+  std::vector<float> affine_hks_distribution;
 };
 
 /// Reuter's ShapeDNA: the first 30 non-zero eigenvalues of the cotangent

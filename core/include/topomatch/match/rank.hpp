@@ -34,6 +34,10 @@ struct RankedHit {
   /// The spectral method's score of the query alone, before expansion
   /// (equal to `score` without it); the other methods' `score`.
   double direct = 0.0;
+  /// The spectral method: the score's per-term scores are those of the two
+  /// models' affine copies, which were nearer than their canonical ones
+  /// (SpectralScores::affine): a stretched or sheared likeness.
+  bool affine = false;
 };
 
 /// Spectral fused distances at or below this are the query's own descriptor

@@ -35,6 +35,17 @@ struct SpectralSignature {
   std::vector<float> saddles;       ///< of the saddles
   std::vector<std::uint32_t> maxima_points;  ///< index into Descriptor::points of each maximum
   std::vector<std::uint32_t> saddle_points;  ///< of each saddle
+  /// The same three global terms' vectors of the affine-normalised copy
+  /// (30 log eigenvalues, the 30 eigenvalues, the HKS quantiles), or empty.
+  std::vector<float> affine_log_spectrum;
+  std::vector<float> affine_eigenvalues;
+  std::vector<float> affine_hks;
+
+  /// The SpectralDescriptor::format_version it was made from: signatures of
+  /// two formats are not compared (storage leaves older ones out until reindex).
+  std::uint32_t format_version = SpectralDescriptor::current_format_version;
+
+  bool has_affine() const noexcept { return !affine_log_spectrum.empty(); }
 
   std::size_t memory_bytes() const noexcept;
 };
@@ -50,12 +61,23 @@ struct SpectralScores {
   double spectrum = 0.0, shapedna = 0.0, hks = 0.0;  ///< per-term scores in (0, 1]
   double distance = 0.0;                             ///< D
   /// The raw term distances d_spectrum, d_shapedna, d_hks (before the
-  /// calibration constants): what a calibration takes medians of.
+  /// calibration constants) of the canonical copies: what a calibration
+  /// takes medians of.
   std::array<double, 3> terms{};
+  /// Whether the affine copies gave D (and the per-term scores): D is the
+  /// smaller of the two copies' fused distances, where both models have one.
+  bool affine = false;
+  /// D of each copy (the affine one infinite where either model lacks it).
+  double canonical_distance = 0.0, affine_distance = 0.0;
+  /// The affine copies' raw term distances (0 where either model lacks one).
+  std::array<double, 3> affine_terms{};
 };
 
-/// Symmetric; S(a, a) = 1. Signatures of different eigenvalue counts are
-/// compared over the shorter (an index of one options keeps them equal).
+/// Symmetric; S(a, a) = 1. D = min(D_canonical, D_affine), each the fused
+/// distance above over one pair of copies with the same constants, so that
+/// a stretched or sheared copy of a model is found by its affine copy.
+/// Signatures of different eigenvalue counts are compared over the shorter
+/// (an index of one options keeps them equal).
 SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignature& b,
                                const SpectralCalibration& calibration = {});
 

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace topomatch {
@@ -33,5 +34,16 @@ struct CanonicalMesh {
 /// dropped. Errors: descriptor_failed (no face of positive area).
 Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh,
                                        std::size_t max_vertices = std::numeric_limits<std::size_t>::max());
+
+/// `canonical` (from canonical_mesh) mapped by the linear map that makes the
+/// second moments of the volume it encloses the identity, centred on that
+/// volume's centroid, then simplified to about `max_vertices` vertices as
+/// canonical_mesh does; `source` indexes into canonical's vertices. The
+/// moments come from the signed tetrahedra of the faces, so for a closed
+/// surface a stretched, sheared or rotated input gives the same copy up to
+/// a rotation (the simplification aside). Empty where the faces enclose
+/// (nearly) no volume or the moments are degenerate: an open sheet, a flat
+/// shape.
+std::optional<CanonicalMesh> affine_normalised(const CanonicalMesh& canonical, std::size_t max_vertices);
 
 }  // namespace topomatch

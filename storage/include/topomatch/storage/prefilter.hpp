@@ -43,8 +43,11 @@ struct PrefilterOptions {
 
 /// The global vector of a signature: the log spectrum, the ShapeDNA
 /// eigenvalues and the HKS distribution, each block scaled so that
-/// L1 + L2 + L1 of the three blocks is 3 D (spectral_similarity.hpp).
-inline constexpr std::size_t prefilter_dimensions = 60 + 30 + 48;
+/// L1 + L2 + L1 of the three blocks is 3 D_canonical (spectral_similarity.hpp);
+/// then 1 where the signature has an affine copy (else 0) and the affine
+/// copy's three blocks, scaled the same way, so that prefilter_distance is
+/// 3 min(D_canonical, D_affine) = 3 D, as ranking compares.
+inline constexpr std::size_t prefilter_dimensions = (60 + 30 + 48) + 1 + (30 + 30 + 48);
 /// nullopt when the signature has other lengths (another build's options).
 std::optional<std::vector<float>> prefilter_vector(const SpectralSignature& s, const SpectralCalibration& c = {});
 /// 3 D between two prefilter vectors (what the graph is built on).
@@ -88,8 +91,13 @@ public:
   /// Adds or replaces a model; a signature of other lengths is left out.
   void add(ModelId id, const SpectralSignature& signature);
   void remove(ModelId id);
-  /// The `n` nearest models to the query by D, nearest first; fewer when
-  /// fewer are held. Empty when the query has other lengths.
+  /// The `n` nearest models to the query by D as the graph finds them,
+  /// nearest first; fewer when fewer are held. A query with an affine copy
+  /// is searched twice, by D and by D_canonical alone, and gets the union
+  /// (up to 2n, D's first): D, the smaller of two metrics, is none, and a
+  /// greedy walk by D can settle among models that are near only by their
+  /// affine copies and miss the query's canonical neighbours. Empty when the
+  /// query has other lengths.
   std::vector<ModelId> candidates(const SpectralSignature& query, std::size_t n) const;
 
   /// Writes the graph and its header (to temporary names, then renamed, the

@@ -153,6 +153,7 @@ struct SnapshotHit {
   double score = 0.0;             ///< the method's similarity, in [0, 1]
   std::array<double, 3> terms{};  ///< RankedHit::terms, named by term_names(method)
   double direct = 0.0;            ///< RankedHit::direct
+  bool affine = false;            ///< RankedHit::affine
 };
 
 /// Best first, ties by ascending id: the order of every ranking.
