@@ -246,21 +246,18 @@ TEST_CASE("rank_spectral expanded: signatures of other lengths are never pruned 
   CHECK(top[1].index == 2);  // x
 }
 
-TEST_CASE("rank_spectral expanded: top k on one thread and on two equals the whole list cut", "[core][rank]") {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
-  std::vector<SpectralSignature> collection;
-  for (int i = 0; i < 5000; ++i) {
-    auto s = flat_signature(u(rng));
-    for (float& x : s.log_spectrum) x += 0.05f * u(rng);
-    for (float& x : s.hks) x += 0.1f * u(rng);
-    collection.push_back(std::move(s));
-  }
-  const SpectralSignature query = collection[17];
+namespace {
+
+/// Ranking collection[q] with k = 25, on one thread and on two (pruned by
+/// the expansion's bound), gives the whole unpruned list cut at 25.
+void require_top_k_is_the_cut(const std::vector<SpectralSignature>& collection, std::size_t q) {
+  const SpectralSignature query = collection[q];
   RankOptions all;
   all.k = 0;
   all.threads = 1;
   const auto whole = rank_spectral(query, collection, all);
+  require_ordered(whole);
+  CHECK(whole[0].index == q);
   for (const unsigned threads : {1u, 2u}) {
     RankOptions o;
     o.k = 25;
@@ -272,8 +269,21 @@ TEST_CASE("rank_spectral expanded: top k on one thread and on two equals the who
       CHECK(top[i].score == whole[i].score);
     }
   }
-  require_ordered(whole);
-  CHECK(whole[0].index == 17);
+}
+
+}  // namespace
+
+TEST_CASE("rank_spectral expanded: top k on one thread and on two equals the whole list cut", "[core][rank]") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<SpectralSignature> collection;
+  for (int i = 0; i < 5000; ++i) {
+    auto s = flat_signature(u(rng));
+    for (float& x : s.log_spectrum) x += 0.05f * u(rng);
+    for (float& x : s.hks) x += 0.1f * u(rng);
+    collection.push_back(std::move(s));
+  }
+  require_top_k_is_the_cut(collection, 17);
 }
 
 TEST_CASE("rank_spectral expanded: every copy within spectral_copy_distance comes before every other entry",
@@ -354,24 +364,6 @@ TEST_CASE("rank_spectral expanded with affine copies: top k on one thread and on
     }
     collection.push_back(std::move(s));
   }
-  for (const std::size_t q : {std::size_t{17}, std::size_t{3}}) {  // with and without an affine copy
-    const SpectralSignature query = collection[q];
-    RankOptions all;
-    all.k = 0;
-    all.threads = 1;
-    const auto whole = rank_spectral(query, collection, all);
-    require_ordered(whole);
-    CHECK(whole[0].index == q);
-    for (const unsigned threads : {1u, 2u}) {
-      RankOptions o;
-      o.k = 25;
-      o.threads = threads;
-      const auto top = rank_spectral(query, collection, o);
-      REQUIRE(top.size() == 25);
-      for (std::size_t i = 0; i < top.size(); ++i) {
-        CHECK(top[i].index == whole[i].index);
-        CHECK(top[i].score == whole[i].score);
-      }
-    }
-  }
+  require_top_k_is_the_cut(collection, 17);  // a query with an affine copy
+  require_top_k_is_the_cut(collection, 3);   // and one without
 }
