@@ -149,13 +149,11 @@ bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
 }
 
 /// A lower bound of D(n, x) from d = D(q, x), for every x whose lengths
-/// agree with q's: D(n, x) >= d - reach. D is the smaller of two metrics, one
-/// per copy, and d is at most each copy's distance from q to x, so each
-/// copy's triangle inequality gives D_f(n, x) >= d - D_f(q, n); reach is the
-/// larger of the D_f(q, n). Where n has an affine copy and q none, nothing
-/// bounds D_affine(n, x) from q: infinite reach.
+/// (affine copy included) agree with q's and n's: D(n, x) >= d - reach. D is
+/// the smaller of two metrics, one per copy, and d is at most each copy's
+/// distance from q to x, so each copy's triangle inequality gives
+/// D_f(n, x) >= d - D_f(q, n); reach is the larger of the D_f(q, n).
 double reach_of(const SpectralSignature& query, const SpectralSignature& neighbour, const SpectralCalibration& c) {
-  if (neighbour.has_affine() && !query.has_affine()) return std::numeric_limits<double>::infinity();
   const SpectralScores s = spectral_scores(query, neighbour, c);
   return query.has_affine() && neighbour.has_affine() ? std::max(s.canonical_distance, s.affine_distance)
                                                       : s.canonical_distance;

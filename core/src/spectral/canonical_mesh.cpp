@@ -86,8 +86,9 @@ Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh, std::size_t max_vertice
 }
 
 std::optional<CanonicalMesh> affine_normalised(const CanonicalMesh& canonical, std::size_t max_vertices) {
-  // Signed tetrahedra (origin, a, b, c): their volumes, first and second
-  // moments sum to the enclosed solid's, wherever the origin is.
+  // Signed tetrahedra (origin, a, b, c): for a closed surface their volumes,
+  // first and second moments sum to the enclosed solid's, wherever the
+  // origin is (for an open one they depend on it).
   double volume = 0.0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
@@ -105,7 +106,7 @@ std::optional<CanonicalMesh> affine_normalised(const CanonicalMesh& canonical, s
     first = -first;
     second = -second;
   }
-  // The canonical copy has unit area: a unit-area sphere encloses 0.047.
+  // The canonical copy has unit area: a unit-area sphere encloses 0.094.
   constexpr double least_volume = 1e-3;
   constexpr double most_anisotropy = 1e4;  // of the moments' eigenvalues: 100:1 in length
   if (!(volume >= least_volume) || !std::isfinite(volume)) return std::nullopt;

@@ -41,9 +41,10 @@ Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh,
 /// canonical_mesh does; `source` indexes into canonical's vertices. The
 /// moments come from the signed tetrahedra of the faces, so for a closed
 /// surface a stretched, sheared or rotated input gives the same copy up to
-/// a rotation (the simplification aside). Empty where the faces enclose
-/// (nearly) no volume or the moments are degenerate: an open sheet, a flat
-/// shape.
+/// a rotation (the simplification aside); an open surface is whitened by
+/// moments that depend on the origin (the canonical centre). Empty where the
+/// faces enclose (nearly) no volume or the moments are degenerate: an open
+/// sheet, a flat shape.
 std::optional<CanonicalMesh> affine_normalised(const CanonicalMesh& canonical, std::size_t max_vertices);
 
 }  // namespace topomatch
