@@ -63,6 +63,14 @@ IndexOptions prefilter_options(std::size_t min_models = 0) {
   return o;
 }
 
+/// write_scale_collection into `db`, opened with a prefilter of 100 candidates.
+Index opened_scale_index(const std::filesystem::path& db, std::size_t classes, std::size_t members) {
+  write_scale_collection(db, classes, members);
+  auto index = Index::open(db, prefilter_options());
+  REQUIRE(index);
+  return std::move(*index);
+}
+
 std::vector<ModelId> hit_ids(const std::vector<SnapshotHit>& hits) {
   std::vector<ModelId> out;
   for (const auto& h : hits) out.push_back(h.id);
@@ -121,12 +129,9 @@ TEST_CASE("prefilter vector: D is the nearer copy's; without an affine copy on e
 
 TEST_CASE("prefilter candidates: a query with an affine copy also gets the canonical search's", "[storage][prefilter]") {
   TempDir dir;
-  const auto db = dir / "scale.db";
-  write_scale_collection(db, 60, 20);  // 1200 models
-  auto index = Index::open(db, prefilter_options());
-  REQUIRE(index);
-  REQUIRE(index->prefilter());
-  const auto data = index->snapshot();
+  auto index = opened_scale_index(dir / "scale.db", 60, 20);  // 1200 models
+  REQUIRE(index.prefilter());
+  const auto data = index.snapshot();
   for (const ModelId id : {ModelId{3}, ModelId{400}, ModelId{1111}}) {
     const auto ref = data->find(id);
     REQUIRE(ref);
@@ -136,8 +141,8 @@ TEST_CASE("prefilter candidates: a query with an affine copy also gets the canon
     canonical.affine_log_spectrum.clear();
     canonical.affine_eigenvalues.clear();
     canonical.affine_hks.clear();
-    const auto both = index->prefilter()->candidates(q, 50);
-    const auto only = index->prefilter()->candidates(canonical, 50);
+    const auto both = index.prefilter()->candidates(q, 50);
+    const auto only = index.prefilter()->candidates(canonical, 50);
     REQUIRE(only.size() == 50);
     CHECK(both.size() >= 50);
     CHECK(both.size() <= 100);
@@ -149,19 +154,16 @@ TEST_CASE("prefilter candidates: a query with an affine copy also gets the canon
 
 TEST_CASE("prefiltered search: recall@10 against the exhaustive ranking, and the same scores", "[storage][prefilter]") {
   TempDir dir;
-  const auto db = dir / "scale.db";
-  write_scale_collection(db, 150, 20);  // 3000 models
-  auto index = Index::open(db, prefilter_options());
-  REQUIRE(index);
-  REQUIRE(index->prefilter());
-  CHECK(index->prefilter_report().built);
-  CHECK(index->prefilter()->size() == 3000);
+  auto index = opened_scale_index(dir / "scale.db", 150, 20);  // 3000 models
+  REQUIRE(index.prefilter());
+  CHECK(index.prefilter_report().built);
+  CHECK(index.prefilter()->size() == 3000);
   double overlap = 0.0;
   const int queries = 60;
   for (int q = 0; q < queries; ++q) {
     const ModelId id = 1 + q * 47;
-    auto fast = index->search_similar(id, top_k(10, false));
-    auto exact = index->search_similar(id, top_k(10, true));
+    auto fast = index.search_similar(id, top_k(10, false));
+    auto exact = index.search_similar(id, top_k(10, true));
     REQUIRE(fast);
     REQUIRE(exact);
     REQUIRE(fast->size() == 10);
@@ -177,18 +179,15 @@ TEST_CASE("prefiltered search: recall@10 against the exhaustive ranking, and the
   const double recall = overlap / (10.0 * queries);
   INFO("recall@10 " << recall);
   CHECK(recall >= 0.99);
-  CHECK(index->prefiltered(top_k(10, false)));
-  CHECK_FALSE(index->prefiltered(top_k(10, true)));
-  CHECK_FALSE(index->prefiltered(top_k(0, false)));
+  CHECK(index.prefiltered(top_k(10, false)));
+  CHECK_FALSE(index.prefiltered(top_k(10, true)));
+  CHECK_FALSE(index.prefiltered(top_k(0, false)));
 }
 
 TEST_CASE("prefiltered search: expanded with k up to the candidate count, and not expanded, as the exhaustive one",
           "[storage][prefilter]") {
   TempDir dir;
-  const auto db = dir / "scale.db";
-  write_scale_collection(db, 150, 20);  // 3000 models
-  auto index = Index::open(db, prefilter_options());  // 100 candidates
-  REQUIRE(index);
+  auto index = opened_scale_index(dir / "scale.db", 150, 20);  // 3000 models, 100 candidates
   for (const bool expand : {true, false}) {
     for (const std::size_t k : {std::size_t{10}, std::size_t{100}}) {
       double overlap = 0.0;
@@ -197,8 +196,8 @@ TEST_CASE("prefiltered search: expanded with k up to the candidate count, and no
         const ModelId id = 7 + q * 97;
         SearchOptions fast_options = top_k(k, false), exact_options = top_k(k, true);
         fast_options.rank.expand = exact_options.rank.expand = expand;
-        auto fast = index->search_similar(id, fast_options);
-        auto exact = index->search_similar(id, exact_options);
+        auto fast = index.search_similar(id, fast_options);
+        auto exact = index.search_similar(id, exact_options);
         REQUIRE(fast);
         REQUIRE(exact);
         REQUIRE(fast->size() == k);
@@ -267,28 +266,25 @@ TEST_CASE("spectral search over several segments expands by the nearest model of
 
 TEST_CASE("prefilter: ingest then search finds it, delete then search never returns it", "[storage][prefilter]") {
   TempDir dir;
-  const auto db = dir / "live.db";
-  write_scale_collection(db, 30, 10);
-  auto index = Index::open(db, prefilter_options());
-  REQUIRE(index);
+  auto index = opened_scale_index(dir / "live.db", 30, 10);
   // A member of a new class, and its twin: each other's nearest.
   const NewModel twin_a = topomatch::testing::synthetic_scale_model(creature_bases()[1], 999, 1);
   const NewModel twin_b = topomatch::testing::synthetic_scale_model(creature_bases()[1], 999, 2);
-  auto a = index->put(twin_a);
-  auto b = index->put(twin_b);
+  auto a = index.put(twin_a);
+  auto b = index.put(twin_b);
   REQUIRE(a);
   REQUIRE(b);
-  auto hits = index->search_similar(a->record.id, top_k(5, false));
+  auto hits = index.search_similar(a->record.id, top_k(5, false));
   REQUIRE(hits);
   REQUIRE_FALSE(hits->empty());
   CHECK(hits->front().id == b->record.id);
-  REQUIRE(index->remove(b->record.id));
+  REQUIRE(index.remove(b->record.id));
   for (const ModelId q : {a->record.id, ModelId{1}, ModelId{150}}) {
-    auto after = index->search_similar(q, top_k(50, false));
+    auto after = index.search_similar(q, top_k(50, false));
     REQUIRE(after);
     for (const auto& h : *after) CHECK(h.id != b->record.id);
   }
-  CHECK(index->prefilter()->size() == 301);
+  CHECK(index.prefilter()->size() == 301);
 }
 
 TEST_CASE("prefilter file: reloaded, reconciled with the database, rebuilt when damaged", "[storage][prefilter]") {

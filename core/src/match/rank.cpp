@@ -148,17 +148,6 @@ bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
          a.affine_eigenvalues.size() == b.affine_eigenvalues.size() && a.affine_hks.size() == b.affine_hks.size();
 }
 
-/// A lower bound of D(n, x) from d = D(q, x), for every x whose lengths
-/// (affine copy included) agree with q's and n's: D(n, x) >= d - reach. D is
-/// the smaller of two metrics, one per copy, and d is at most each copy's
-/// distance from q to x, so each copy's triangle inequality gives
-/// D_f(n, x) >= d - D_f(q, n); reach is the larger of the D_f(q, n).
-double reach_of(const SpectralSignature& query, const SpectralSignature& neighbour, const SpectralCalibration& c) {
-  const SpectralScores s = spectral_scores(query, neighbour, c);
-  return query.has_affine() && neighbour.has_affine() ? std::max(s.canonical_distance, s.affine_distance)
-                                                      : s.canonical_distance;
-}
-
 }  // namespace
 
 std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralExpansion& expansion,
@@ -171,12 +160,21 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
   // Ranked by -D' = -(D(q, x) + D(n, x)) / 2 first, so that the k-th best so
   // far bounds it. Among signatures of equal lengths each copy's distance is
   // a metric (a sum of L1 and weighted L2 distances): without affine copies
-  // D(n, x) >= |D(q, x) - D(q, n)|, with them D(n, x) >= D(q, x) - reach
-  // (reach_of). With n near the query the bound is tight and spares the
-  // second comparison of most entries. The bound is lowered by far more than
-  // rounding can move it. Only the hits kept get their exponentials and terms.
-  const bool canonical_only = neighbour && !query.has_affine() && !neighbour->has_affine();
-  const double reach = metric && !canonical_only ? reach_of(query, *neighbour, c) : 0.0;
+  // D(n, x) >= |D(q, x) - D(q, n)|, with them D(n, x) >= D(q, x) - reach:
+  // the bound is used only where q, n and x have equal lengths, so all three
+  // have an affine copy or none has; D is then the smaller of two metrics,
+  // one per copy, and d is at most each copy's distance from q to x, so each
+  // copy's triangle inequality gives D_f(n, x) >= d - D_f(q, n), and reach
+  // is the larger of the D_f(q, n). With n near the query the bound is tight
+  // and spares the second comparison of most entries. The bound is lowered
+  // by far more than rounding can move it. Only the hits kept get their
+  // exponentials and terms.
+  const bool canonical_only = !query.has_affine();
+  double reach = 0.0;
+  if (metric && !canonical_only) {
+    const SpectralScores s = spectral_scores(query, *neighbour, c);
+    reach = std::max(s.canonical_distance, s.affine_distance);
+  }
   const auto lower_bound = [&](double d) {
     return canonical_only ? std::fabs(d - expansion.distance) : std::max(0.0, d - reach);
   };

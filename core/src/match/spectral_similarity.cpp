@@ -67,14 +67,19 @@ SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const D
 
 namespace {
 
-std::array<double, 3> raw_terms(const SpectralSignature& a, const SpectralSignature& b) {
+/// One copy's three vectors (the canonical or the affine one).
+struct Copy {
+  const std::vector<float>& log_spectrum;
+  const std::vector<float>& eigenvalues;
+  const std::vector<float>& hks;
+};
+Copy canonical_of(const SpectralSignature& s) { return {s.log_spectrum, s.eigenvalues, s.hks}; }
+Copy affine_of(const SpectralSignature& s) { return {s.affine_log_spectrum, s.affine_eigenvalues, s.affine_hks}; }
+
+/// The raw term distances of two copies: spectrum, ShapeDNA, HKS.
+std::array<double, 3> raw_terms(const Copy& a, const Copy& b) {
   return {mean_abs_difference(a.log_spectrum, b.log_spectrum), shapedna_distance(a.eigenvalues, b.eigenvalues),
           mean_abs_difference(a.hks, b.hks)};
-}
-
-std::array<double, 3> affine_terms(const SpectralSignature& a, const SpectralSignature& b) {
-  return {mean_abs_difference(a.affine_log_spectrum, b.affine_log_spectrum),
-          shapedna_distance(a.affine_eigenvalues, b.affine_eigenvalues), mean_abs_difference(a.affine_hks, b.affine_hks)};
 }
 
 double fused(const std::array<double, 3>& terms, const SpectralCalibration& c) {
@@ -84,7 +89,7 @@ double fused(const std::array<double, 3>& terms, const SpectralCalibration& c) {
 }  // namespace
 
 double spectral_distance(const SpectralSignature& a, const SpectralSignature& b, const SpectralCalibration& c) {
-  const double canonical = fused(raw_terms(a, b), c);
+  const double canonical = fused(raw_terms(canonical_of(a), canonical_of(b)), c);
   if (!a.has_affine() || !b.has_affine()) return canonical;
   // Most pairs are nearer in the canonical frame: the affine terms are
   // added one at a time and given up once they reach it. Each partial sum
@@ -102,12 +107,12 @@ double spectral_distance(const SpectralSignature& a, const SpectralSignature& b,
 SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignature& b,
                                const SpectralCalibration& c) {
   SpectralScores out;
-  out.terms = raw_terms(a, b);
+  out.terms = raw_terms(canonical_of(a), canonical_of(b));
   out.canonical_distance = fused(out.terms, c);
   out.affine_distance = std::numeric_limits<double>::infinity();
   std::array<double, 3> shown = out.terms;
   if (a.has_affine() && b.has_affine()) {
-    const auto affine = affine_terms(a, b);
+    const auto affine = raw_terms(affine_of(a), affine_of(b));
     out.affine_terms = affine;
     out.affine_distance = fused(affine, c);
     if (out.affine_distance < out.canonical_distance) {

@@ -11,6 +11,26 @@
 #include <string>
 
 namespace topomatch {
+namespace {
+
+/// `triangles` over `positions` (3 floats per vertex, n vertices) simplified
+/// towards `max_vertices` (simplified_triangles), with the kept vertices'
+/// positions and sources.
+CanonicalMesh simplified_copy(const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                              const std::vector<float>& positions, std::size_t n, std::size_t max_vertices) {
+  std::vector<unsigned int> indices;
+  indices.reserve(3 * triangles.size());
+  for (const auto& t : triangles) indices.insert(indices.end(), t.begin(), t.end());
+  SimplifiedTriangles kept = simplified_triangles(std::move(indices), positions, n, max_vertices);
+  CanonicalMesh out;
+  out.triangles = std::move(kept.triangles);
+  out.positions.reserve(kept.source.size());
+  for (const std::uint32_t v : kept.source) out.positions.push_back({positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]});
+  out.source = std::move(kept.source);
+  return out;
+}
+
+}  // namespace
 
 Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh, std::size_t max_vertices) {
   try {
@@ -60,24 +80,17 @@ Expected<CanonicalMesh> canonical_mesh(const Mesh& mesh, std::size_t max_vertice
       if (third[k] < 0.0) axes.col(k) = -axes.col(k);
     if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
 
-    CanonicalMesh out;
-    out.scale = 1.0 / std::sqrt(area);
+    const double scale = 1.0 / std::sqrt(area);
     // The simplifier sees floats; the frame's positions are rounded to float
     // for everyone, so that rounding noise of a rotated input stays below them.
     std::vector<float> canonical(3 * n);
     for (std::size_t v = 0; v < n; ++v) {
-      const Eigen::Vector3d y = out.scale * (axes.transpose() * (Eigen::Vector3d(p[v].data()) - centre));
+      const Eigen::Vector3d y = scale * (axes.transpose() * (Eigen::Vector3d(p[v].data()) - centre));
       for (int k = 0; k < 3; ++k) canonical[3 * v + k] = static_cast<float>(y[k]);
     }
 
-    std::vector<unsigned int> indices;
-    indices.reserve(3 * triangles.size());
-    for (const auto& t : triangles) indices.insert(indices.end(), t.begin(), t.end());
-    SimplifiedTriangles kept = simplified_triangles(std::move(indices), canonical, n, max_vertices);
-    out.triangles = std::move(kept.triangles);
-    out.positions.reserve(kept.source.size());
-    for (const std::uint32_t v : kept.source) out.positions.push_back({canonical[3 * v], canonical[3 * v + 1], canonical[3 * v + 2]});
-    out.source = std::move(kept.source);
+    CanonicalMesh out = simplified_copy(triangles, canonical, n, max_vertices);
+    out.scale = scale;
     if (out.triangles.empty()) return make_error(ErrorCode::descriptor_failed, "simplification left no face");
     return out;
   } catch (const std::exception& e) {
@@ -125,16 +138,8 @@ std::optional<CanonicalMesh> affine_normalised(const CanonicalMesh& canonical, s
     const Eigen::Vector3d y = whiten * (Eigen::Vector3d(canonical.positions[v].data()) - centre);
     for (int k = 0; k < 3; ++k) whitened[3 * v + k] = static_cast<float>(y[k]);
   }
-  std::vector<unsigned int> indices;
-  indices.reserve(3 * canonical.triangles.size());
-  for (const auto& t : canonical.triangles) indices.insert(indices.end(), t.begin(), t.end());
-  SimplifiedTriangles kept = simplified_triangles(std::move(indices), whitened, n, max_vertices);
-  if (kept.triangles.empty()) return std::nullopt;
-  CanonicalMesh out;
-  out.triangles = std::move(kept.triangles);
-  out.positions.reserve(kept.source.size());
-  for (const std::uint32_t v : kept.source) out.positions.push_back({whitened[3 * v], whitened[3 * v + 1], whitened[3 * v + 2]});
-  out.source = std::move(kept.source);
+  CanonicalMesh out = simplified_copy(canonical.triangles, whitened, n, max_vertices);
+  if (out.triangles.empty()) return std::nullopt;
   return out;
 }
 
