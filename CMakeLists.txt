@@ -41,10 +41,11 @@ find_package(Threads REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 
 add_subdirectory(core)
-# The fuzz build needs storage (blob decoders) and api (request parsing) but
+# The fuzz build needs storage (blob decoders), index and api (request parsing) but
 # not the server, whose HTTP framing is Beast's: fuzz_request takes over at the
 # api::Request the server builds from it.
 add_subdirectory(storage)
+add_subdirectory(index)
 add_subdirectory(api)
 if(NOT TOPOMATCH_FUZZ)
   add_subdirectory(eval)

@@ -8,6 +8,6 @@ find_package(spdlog REQUIRED)
 file(GLOB server_sources CONFIGURE_DEPENDS src/app/*.cpp src/commands/*.cpp src/http/*.cpp)
 add_executable(topomatch ${server_sources})
 target_include_directories(topomatch PRIVATE src)
-target_link_libraries(topomatch PRIVATE topomatch_web topomatch_api topomatch_eval topomatch_storage topomatch_geometry
+target_link_libraries(topomatch PRIVATE topomatch_web topomatch_api topomatch_eval topomatch_index topomatch_storage topomatch_geometry
                       topomatch_match Boost::system CLI11::CLI11 spdlog::spdlog Threads::Threads)
 target_precompile_headers(topomatch PRIVATE <nlohmann/json.hpp>)

@@ -8,7 +8,7 @@ if(TOPOMATCH_FUZZ)
   foreach(src ${fuzz_sources})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE topomatch_api topomatch_storage topomatch_geometry topomatch_match CGAL::CGAL)
+    target_link_libraries(${name} PRIVATE topomatch_api topomatch_index topomatch_storage topomatch_geometry topomatch_match CGAL::CGAL)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
   return()
@@ -48,6 +48,7 @@ set(suites
   "core|core/mesh core/shapes core/geodesic core/spectral core/descriptor|topomatch_geometry topomatch_match CGAL::CGAL"
   "eval|eval|topomatch_eval"
   "storage|storage|topomatch_test_sqlite topomatch_storage topomatch_geometry SQLite::SQLite3"
+  "index|index|topomatch_test_sqlite topomatch_index topomatch_geometry SQLite::SQLite3"
   "api|api|topomatch_api SQLite::SQLite3"
   "server|server|topomatch_test_sqlite topomatch_api")
 
@@ -71,7 +72,7 @@ foreach(suite ${suites})
   target_compile_definitions(tests_${name} PRIVATE CGAL_NO_DEPRECATION_WARNINGS)
   # Catch2 (and, for the geometry, CGAL) parsed once per executable rather than per file.
   if(name STREQUAL "core")
-    target_precompile_headers(tests_core PRIVATE <catch2/catch.hpp> ${PROJECT_SOURCE_DIR}/core/src/cgal_pch.hpp)
+    target_precompile_headers(tests_core PRIVATE <catch2/catch.hpp> ${PROJECT_SOURCE_DIR}/core/geometry/src/cgal_pch.hpp)
   elseif(name MATCHES "^(api|eval|server)$")
     target_precompile_headers(tests_${name} PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp>)
   else()
@@ -111,7 +112,7 @@ foreach(src ${bench_sources})
   add_executable(${name} EXCLUDE_FROM_ALL ${src})
   add_dependencies(benchmarks ${name})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${name} PRIVATE topomatch_api topomatch_storage topomatch_geometry topomatch_match
+  target_link_libraries(${name} PRIVATE topomatch_api topomatch_index topomatch_storage topomatch_geometry topomatch_match
                         CGAL::CGAL benchmark::benchmark Threads::Threads)
   target_compile_definitions(${name} PRIVATE CGAL_NO_DEPRECATION_WARNINGS TOPOMATCH_SHARED_DATA="${TOPOMATCH_SHARED_DATA}"
                                             TOPOMATCH_BINARY="$<TARGET_FILE:topomatch>")

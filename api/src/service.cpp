@@ -119,7 +119,7 @@ Expected<Upload> upload_of(const Request& request, const Target& target) {
 constexpr std::size_t max_candidates = 10000;
 
 struct SearchParams {
-  storage::SearchOptions search;
+  index::SearchOptions search;
   bool explain = false;
 };
 
@@ -191,7 +191,7 @@ RequestClass classify(std::string_view method, std::string_view target) {
   return {match->route->name, match->route->heavy};
 }
 
-Service::Service(storage::Index& index, ServiceOptions options)
+Service::Service(index::Index& index, ServiceOptions options)
     : index_(index), options_(std::move(options)), display_cache_(options_.display_cache_bytes) {
   options_.analyze.read.max_bytes = std::min(options_.analyze.read.max_bytes, options_.max_body_bytes);
   if (options_.admin_token && options_.admin_token->empty()) options_.admin_token.reset();
@@ -212,7 +212,7 @@ namespace {
 /// The handlers proper: each returns the response or the Error that becomes one.
 class Handlers {
 public:
-  Handlers(storage::Index& index, const ServiceOptions& options, Metrics& metrics, DisplayMeshCache& display_cache,
+  Handlers(index::Index& index, const ServiceOptions& options, Metrics& metrics, DisplayMeshCache& display_cache,
            const std::function<std::uint64_t()>& queue_depth)
       : index_(index), options_(options), metrics_(metrics), display_cache_(display_cache), queue_depth_(queue_depth) {}
 
@@ -279,7 +279,7 @@ private:
   /// matched to the query's) and, with `explain`, the pairs; paper: the
   /// pairs with `explain`. Positions come from the query's and the stored
   /// model's descriptors.
-  Expected<json> results_json(const std::vector<storage::SnapshotHit>& hits, const storage::QueryDescriptors& query,
+  Expected<json> results_json(const std::vector<index::SnapshotHit>& hits, const index::QueryDescriptors& query,
                               const Descriptor* query_descriptor, const SearchParams& params) {
     const Method method = params.search.method;
     json results = json::array();
@@ -325,7 +325,7 @@ private:
     if (!upload) return std::unexpected(upload.error());
     auto analysis = analyzed(*upload, analyze_options_for(params->search.method, options_.analyze), true);
     if (!analysis) return std::unexpected(analysis.error());
-    const storage::QueryDescriptors query = storage::query_descriptors(*analysis);
+    const index::QueryDescriptors query = index::query_descriptors(*analysis);
     auto hits = index_.search(query, params->search);
     if (!hits) return std::unexpected(hits.error());
     auto results = results_json(*hits, query, &analysis->topo, *params);
@@ -364,7 +364,7 @@ private:
     }
     auto hits = index_.search_similar(*id, params->search);
     if (!hits) return std::unexpected(hits.error());
-    storage::QueryDescriptors query;
+    index::QueryDescriptors query;
     query.paper = ref->signature();
     if (const auto* s = ref->spectral()) query.spectral = *s;
     std::optional<Descriptor> query_descriptor;
@@ -586,7 +586,7 @@ private:
     return response;
   }
 
-  storage::Index& index_;
+  index::Index& index_;
   const ServiceOptions& options_;
   Metrics& metrics_;
   DisplayMeshCache& display_cache_;

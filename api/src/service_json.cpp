@@ -42,7 +42,7 @@ json model_json(const storage::ModelRecord& record, const Descriptor& descriptor
   return body;
 }
 
-json hit_json(const storage::SnapshotHit& hit, Method method) {
+json hit_json(const index::SnapshotHit& hit, Method method) {
   json j = scores_json(method, hit.score, hit.terms, hit.direct, hit.affine);
   j["id"] = hit.id;
   j["name"] = hit.name;

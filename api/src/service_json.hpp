@@ -4,9 +4,9 @@
 
 #include "topomatch/descriptor/analyze.hpp"
 #include "topomatch/api/json_model_summary.hpp"
-#include "topomatch/descriptor/descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
 #include "topomatch/match/model_similarity.hpp"
-#include "topomatch/storage/snapshot.hpp"
+#include "topomatch/index/snapshot.hpp"
 #include "topomatch/storage/store.hpp"
 
 #include <nlohmann/json.hpp>
@@ -20,7 +20,7 @@ namespace topomatch::api {
 nlohmann::json model_json(const storage::ModelRecord& record, const Descriptor& descriptor,
                           const SpectralDescriptor* spectral);
 /// {id, name, label} and scores_json of the method.
-nlohmann::json hit_json(const storage::SnapshotHit& hit, Method method);
+nlohmann::json hit_json(const index::SnapshotHit& hit, Method method);
 /// The query part of a search answer: mesh report, point counts, extraction times.
 nlohmann::json query_summary_json(const Analysis& analysis);
 /// The points of a descriptor (kind, vertex, position, g_norm, curvature,

@@ -1,7 +1,7 @@
 #include "topomatch/eval/report.hpp"
 
 #include "topomatch/base/write_file.hpp"
-#include "topomatch/descriptor/descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
 
 #include <nlohmann/json.hpp>
 

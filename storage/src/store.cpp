@@ -8,7 +8,7 @@
 #include <zstd.h>
 
 #include "sqlite_handle.hpp"
-#include "topomatch/descriptor/analyze.hpp"
+#include "topomatch/model/analysis.hpp"
 #include "topomatch/base/sha256.hpp"
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/storage/blob.hpp"

@@ -44,7 +44,7 @@ const std::string& mesh_off(ShapeKind kind, int pose = 0, int limbs = 4) {
 }
 
 struct Fixture {
-  storage::Index index = *storage::Index::open(":memory:");
+  index::Index index = *index::Index::open(":memory:");
   Service service;
 
   explicit Fixture(ServiceOptions options = with_token()) : service(index, std::move(options)) {}
@@ -439,9 +439,9 @@ TEST_CASE("concurrent ingest and delete leave the snapshot holding exactly the s
 TEST_CASE("a database locked by another process answers 503 database_busy with Retry-After", "[api][service]") {
   topomatch::testing::TempDir dir;
   const auto path = dir / "models.db";
-  storage::IndexOptions options;
+  index::IndexOptions options;
   options.store.busy_timeout = std::chrono::milliseconds(50);
-  auto index = storage::Index::open(path, options);
+  auto index = index::Index::open(path, options);
   REQUIRE(index);
   Service service(*index, Fixture::with_token());
   sqlite3* other = nullptr;

@@ -17,7 +17,7 @@
 #include "topomatch/descriptor/analyze.hpp"
 #include "topomatch/mesh/write_mesh.hpp"
 #include "topomatch/shapes/generate_shape.hpp"
-#include "topomatch/storage/index.hpp"
+#include "topomatch/index/index.hpp"
 
 #include "synthetic_collection.hpp"
 

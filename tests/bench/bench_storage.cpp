@@ -6,7 +6,7 @@
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/storage/blob.hpp"
 #include "topomatch/storage/schema.hpp"
-#include "topomatch/storage/snapshot.hpp"
+#include "topomatch/index/snapshot.hpp"
 #include "topomatch/storage/store.hpp"
 
 #include <benchmark/benchmark.h>

@@ -56,13 +56,13 @@ api::ServiceOptions service_options() {
 }
 
 struct Instance {
-  storage::Index index;
+  index::Index index;
   api::Service service;
-  explicit Instance(storage::Index opened) : index(std::move(opened)), service(index, service_options()) {}
+  explicit Instance(index::Index opened) : index(std::move(opened)), service(index, service_options()) {}
 };
 
 std::unique_ptr<Instance> empty_instance() {
-  auto index = storage::Index::open(":memory:");
+  auto index = index::Index::open(":memory:");
   check(index.has_value());
   return std::make_unique<Instance>(std::move(*index));
 }

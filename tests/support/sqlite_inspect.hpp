@@ -2,7 +2,7 @@
 // own SQLite connection: checks the product has no use for.
 #pragma once
 
-#include "topomatch/descriptor/d2_descriptor.hpp"
+#include "topomatch/model/d2_descriptor.hpp"
 
 #include <cstdint>
 #include <filesystem>

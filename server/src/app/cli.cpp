@@ -259,7 +259,7 @@ void add_reindex(CLI::App& app) {
   cmd->callback([args] { exit_code() = run_reindex(*args); });
 }
 
-void add_prefilter_options(CLI::App& cmd, storage::PrefilterOptions& prefilter) {
+void add_prefilter_options(CLI::App& cmd, index::PrefilterOptions& prefilter) {
   cmd.add_flag("!--no-prefilter", prefilter.enabled,
                "Rank every model for every search instead of re-ranking the prefilter's candidates (docs/scaling.md)")
       ->envname("TOPOMATCH_PREFILTER");

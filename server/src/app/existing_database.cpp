@@ -23,13 +23,13 @@ Expected<storage::Store> existing_store(const std::filesystem::path& path, bool 
   return storage::Store::open(path, existing(read_only));
 }
 
-Expected<storage::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter) {
+Expected<index::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter) {
   if (auto ok = database_file(path); !ok) return std::unexpected(ok.error());
-  storage::IndexOptions options;
-  if (prefilter) options.prefilter = storage::PrefilterOptions{};
+  index::IndexOptions options;
+  if (prefilter) options.prefilter = index::PrefilterOptions{};
   options.store = existing(read_only);
   options.readers = 0;  // a command runs its reads one at a time: the writer connection serves them
-  return storage::Index::open(path, options);
+  return index::Index::open(path, options);
 }
 
 }  // namespace topomatch::cli

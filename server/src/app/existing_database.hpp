@@ -3,7 +3,7 @@
 #pragma once
 
 #include "topomatch/base/error.hpp"
-#include "topomatch/storage/index.hpp"
+#include "topomatch/index/index.hpp"
 #include "topomatch/storage/store.hpp"
 
 #include <filesystem>
@@ -18,6 +18,6 @@ Expected<storage::Store> existing_store(const std::filesystem::path& path, bool 
 /// that rank; with `prefilter`, the spectral prefilter too (loaded from its
 /// file, or built and saved when it can be). Errors: io_error, those of
 /// Index::open.
-Expected<storage::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter = false);
+Expected<index::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter = false);
 
 }  // namespace topomatch::cli

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "topomatch/base/execution.hpp"
-#include "topomatch/descriptor/descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
 #include "topomatch/mesh/read_options.hpp"
 
 #include <filesystem>

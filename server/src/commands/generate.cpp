@@ -2,7 +2,7 @@
 
 #include "app/refuse.hpp"
 #include "topomatch/base/write_file.hpp"
-#include "topomatch/mesh/mesh_format.hpp"
+#include "topomatch/model/mesh_format.hpp"
 #include "topomatch/shapes/write_generated_shape.hpp"
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,7 @@
 // after the descriptor format or options changed, without re-uploading.
 #pragma once
 
-#include "topomatch/descriptor/descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
 
 #include <filesystem>
 

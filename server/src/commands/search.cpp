@@ -9,7 +9,7 @@
 #include "topomatch/base/sha256.hpp"
 #include "topomatch/descriptor/analyze.hpp"
 #include "topomatch/match/rank.hpp"
-#include "topomatch/storage/snapshot.hpp"
+#include "topomatch/index/snapshot.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -101,8 +101,8 @@ private:
 };
 
 /// Ranks `query` against in-memory descriptors by `method`.
-std::vector<RankedHit> ranked(Method method, const storage::QueryDescriptors& query,
-                              const std::vector<storage::QueryDescriptors>& collection, const RankOptions& options) {
+std::vector<RankedHit> ranked(Method method, const index::QueryDescriptors& query,
+                              const std::vector<index::QueryDescriptors>& collection, const RankOptions& options) {
   const auto column = [&](auto member) {
     std::vector<std::decay_t<decltype(*(collection.front().*member))>> values;
     for (const auto& c : collection) values.push_back(*(c.*member));
@@ -110,12 +110,12 @@ std::vector<RankedHit> ranked(Method method, const storage::QueryDescriptors& qu
   };
   if (collection.empty()) return {};
   switch (method) {
-    case Method::spectral: return rank_spectral(*query.spectral, column(&storage::QueryDescriptors::spectral), options);
-    case Method::shapedna: return rank_shapedna(*query.shapedna, column(&storage::QueryDescriptors::shapedna), options);
-    case Method::d2: return rank_d2(*query.d2, column(&storage::QueryDescriptors::d2), options);
+    case Method::spectral: return rank_spectral(*query.spectral, column(&index::QueryDescriptors::spectral), options);
+    case Method::shapedna: return rank_shapedna(*query.shapedna, column(&index::QueryDescriptors::shapedna), options);
+    case Method::d2: return rank_d2(*query.d2, column(&index::QueryDescriptors::d2), options);
     case Method::paper: break;
   }
-  return rank(*query.paper, column(&storage::QueryDescriptors::paper), options);
+  return rank(*query.paper, column(&index::QueryDescriptors::paper), options);
 }
 
 /// The ranking as a table (rank, score, the method's terms, what each hit
@@ -190,8 +190,8 @@ int search_files(const SearchArgs& args, Method method) {
 
   // Refused collection files are reported and left out; the search goes on.
   std::vector<std::size_t> file_of;
-  storage::QueryDescriptors query_forms = storage::query_descriptors(*query);
-  std::vector<storage::QueryDescriptors> collection;
+  index::QueryDescriptors query_forms = index::query_descriptors(*query);
+  std::vector<index::QueryDescriptors> collection;
   nlohmann::json skipped = nlohmann::json::array();
   for (std::size_t i = 0; i < analyses.size(); ++i) {
     if (!analyses[i]) {
@@ -202,7 +202,7 @@ int search_files(const SearchArgs& args, Method method) {
       continue;
     }
     file_of.push_back(i);
-    collection.push_back(storage::query_descriptors(*analyses[i]));
+    collection.push_back(index::query_descriptors(*analyses[i]));
   }
   RankOptions rank_options;
   rank_options.k = args.k;
@@ -237,24 +237,24 @@ int search_db(const SearchArgs& args, Method method) {
   auto query = analyze_file(args.query, analyze_options_for(method, analyze_options));
   if (!query) return refuse(args.query, query.error());
 
-  storage::SearchOptions options;
+  index::SearchOptions options;
   options.method = method;
   options.rank.k = args.k;
   options.rank.expand = !args.no_expansion;
   options.rank.match = args.match;
   options.exact = args.exact;
   options.candidates = args.candidates;
-  auto hits = index->search(storage::query_descriptors(*query), options);
+  auto hits = index->search(index::query_descriptors(*query), options);
   if (!hits) return refuse(args.query, hits.error());
   print_hits(args, method, hits->size(), [&](std::size_t r, nlohmann::json& hit) {
-    const storage::SnapshotHit& h = (*hits)[r];
+    const index::SnapshotHit& h = (*hits)[r];
     hit = api::scores_json(method, h.score, h.terms, h.direct, h.affine);
     hit["id"] = h.id;
     hit["name"] = h.name;
     hit["label"] = h.label ? nlohmann::json(*h.label) : nlohmann::json(nullptr);
   }, [&](std::size_t r) { return (*hits)[r].score; }, [&](std::size_t r) { return (*hits)[r].terms; },
      [&](std::size_t r) {
-       const storage::SnapshotHit& h = (*hits)[r];
+       const index::SnapshotHit& h = (*hits)[r];
        return std::to_string(h.id) + "  " + h.label.value_or("-") + "  " + h.name;
      },
      [&](nlohmann::json& j) {

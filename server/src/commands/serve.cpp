@@ -4,7 +4,7 @@
 #include "http/http_server.hpp"
 #include "http/worker_pool.hpp"
 #include "topomatch/base/read_file.hpp"
-#include "topomatch/storage/index.hpp"
+#include "topomatch/index/index.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -41,7 +41,7 @@ Expected<std::string> token_from_file(const std::filesystem::path& path) {
 /// A thread that applies other processes' changes to `index` every `period`
 /// (Index::follow) until stopped; none for a period of 0. Errors are logged
 /// at most once a minute.
-std::jthread follow_database(storage::Index& index, std::chrono::milliseconds period) {
+std::jthread follow_database(index::Index& index, std::chrono::milliseconds period) {
   if (period.count() <= 0) return {};
   return std::jthread([&index, period](std::stop_token stop) {
     std::mutex m;
@@ -73,7 +73,7 @@ std::jthread follow_database(storage::Index& index, std::chrono::milliseconds pe
 }
 
 /// The start-up lines about what opening the index did.
-void log_opening(const storage::Index& index, const std::filesystem::path& db, double seconds) {
+void log_opening(const index::Index& index, const std::filesystem::path& db, double seconds) {
   if (const auto* prefilter = index.prefilter()) {
     const auto& r = index.prefilter_report();
     if (r.built)
@@ -109,9 +109,9 @@ int run_serve(ServeArgs args) {
   }
 
   const auto opening = std::chrono::steady_clock::now();
-  storage::IndexOptions index_options;
+  index::IndexOptions index_options;
   index_options.prefilter = args.prefilter;
-  auto index = storage::Index::open(args.db, index_options);
+  auto index = index::Index::open(args.db, index_options);
   if (!index) {
     spdlog::error("cannot open {}: {}", args.db.string(), index.error().message);
     return 1;

@@ -4,7 +4,7 @@
 
 #include "http/serve_config.hpp"
 #include "topomatch/api/service.hpp"
-#include "topomatch/storage/prefilter.hpp"
+#include "topomatch/index/prefilter.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -16,7 +16,7 @@ struct ServeArgs {
   std::filesystem::path admin_token_file;  ///< empty: admin endpoints disabled
   http::ServeConfig config;
   api::ServiceOptions service;
-  storage::PrefilterOptions prefilter;
+  index::PrefilterOptions prefilter;
   /// How often the snapshot follows what other processes changed in the
   /// database (Index::follow); 0 = never.
   std::chrono::milliseconds follow{1000};

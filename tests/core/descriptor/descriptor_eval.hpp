@@ -2,7 +2,7 @@
 // way Table 3 of the paper counts them: captured, incorrect, missing, redundant.
 #pragma once
 
-#include "topomatch/descriptor/descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
 #include "topomatch/geodesic/dijkstra_distance.hpp"
 #include "topomatch/shapes/generate_shape.hpp"
 

@@ -1,4 +1,4 @@
-#include "topomatch/mesh/mesh_report.hpp"
+#include "topomatch/model/mesh_report.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -2,8 +2,8 @@
 // answers so that every surface names the fields the same way.
 #pragma once
 
-#include "topomatch/descriptor/descriptor.hpp"
-#include "topomatch/descriptor/spectral_descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
+#include "topomatch/model/spectral_descriptor.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

@@ -2,7 +2,7 @@
 // output, the HTTP API and the evaluation's metrics.json.
 #pragma once
 
-#include "topomatch/descriptor/method.hpp"
+#include "topomatch/model/method.hpp"
 #include "topomatch/match/rank.hpp"
 #include "topomatch/match/model_similarity.hpp"
 

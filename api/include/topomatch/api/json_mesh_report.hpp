@@ -2,7 +2,7 @@
 // the HTTP answers so that every surface names the fields the same way.
 #pragma once
 
-#include "topomatch/mesh/mesh_report.hpp"
+#include "topomatch/model/mesh_report.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

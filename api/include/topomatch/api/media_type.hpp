@@ -2,7 +2,7 @@
 // (Content-Type, Content-Disposition), parsed without trusting them.
 #pragma once
 
-#include "topomatch/mesh/mesh_report.hpp"
+#include "topomatch/model/mesh_report.hpp"
 
 #include <optional>
 #include <string>

@@ -10,7 +10,7 @@
 #include "topomatch/api/routes.hpp"
 #include "topomatch/api/static_assets.hpp"
 #include "topomatch/base/execution.hpp"
-#include "topomatch/storage/index.hpp"
+#include "topomatch/index/index.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -70,7 +70,7 @@ RequestClass classify(std::string_view method, std::string_view target);
 class Service {
 public:
   /// `index` must outlive the Service. Both are thread-safe.
-  Service(storage::Index& index, ServiceOptions options);
+  Service(index::Index& index, ServiceOptions options);
 
   /// The response to `request`. Never throws: a failure inside becomes an
   /// error response (500 internal_error for bugs).
@@ -85,7 +85,7 @@ public:
 private:
   Response dispatch(const Request& request);
 
-  storage::Index& index_;
+  index::Index& index_;
   ServiceOptions options_;
   Metrics metrics_;
   DisplayMeshCache display_cache_;

@@ -7,7 +7,7 @@
 #include "topomatch/eval/features.hpp"
 #include "topomatch/eval/retrieval_metrics.hpp"
 #include "topomatch/eval/variants.hpp"
-#include "topomatch/descriptor/method.hpp"
+#include "topomatch/model/method.hpp"
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
 

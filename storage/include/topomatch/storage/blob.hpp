@@ -11,12 +11,12 @@
 // allocation.
 #pragma once
 
-#include "topomatch/descriptor/d2_descriptor.hpp"
-#include "topomatch/descriptor/spectral_descriptor.hpp"
+#include "topomatch/model/d2_descriptor.hpp"
+#include "topomatch/model/spectral_descriptor.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
-#include "topomatch/descriptor/descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
 #include "topomatch/base/error.hpp"
-#include "topomatch/mesh/mesh_report.hpp"
+#include "topomatch/model/mesh_report.hpp"
 #include "topomatch/match/model_similarity.hpp"
 
 #include <cstddef>

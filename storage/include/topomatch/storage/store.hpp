@@ -18,12 +18,12 @@
 // Nothing here throws.
 #pragma once
 
-#include "topomatch/descriptor/d2_descriptor.hpp"
-#include "topomatch/descriptor/descriptor.hpp"
-#include "topomatch/descriptor/spectral_descriptor.hpp"
-#include "topomatch/descriptor/method.hpp"
+#include "topomatch/model/d2_descriptor.hpp"
+#include "topomatch/model/descriptor.hpp"
+#include "topomatch/model/spectral_descriptor.hpp"
+#include "topomatch/model/method.hpp"
 #include "topomatch/base/error.hpp"
-#include "topomatch/mesh/mesh_report.hpp"
+#include "topomatch/model/mesh_report.hpp"
 
 #include <chrono>
 #include <cstddef>

@@ -1,0 +1,102 @@
+// Comparing two models by the spectral method (docs/method.md, "The spectral
+// method"): three global terms fused into the ranking score, and the
+// topological points matched on their heat kernel signatures to explain it.
+#pragma once
+
+#include "topomatch/model/descriptor.hpp"
+#include "topomatch/model/spectral_descriptor.hpp"
+#include "topomatch/match/model_similarity.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace topomatch {
+
+/// The constants that turn term distances into scores. Each c is the median
+/// of its term over the pairs of the training set (TOSCA), tau puts the mean
+/// score of two poses of one class at 0.95 there (docs/evaluation.md).
+struct SpectralCalibration {
+  double spectrum = 0.10549;  ///< c of the log-spectrum term
+  double shapedna = 7.8095;   ///< c of the ShapeDNA term
+  double hks = 0.16289;       ///< c of the heat-kernel-signature distribution term
+  double tau = 3.4443;
+  double points = 0.49616;    ///< c of the points term (shown, not ranked)
+  double unmatched = 0.30;    ///< the cost of a point left without a partner
+};
+
+/// Matching-ready form of a SpectralDescriptor and its Descriptor's points.
+struct SpectralSignature {
+  std::vector<float> log_spectrum;  ///< ln lambda_1 .. ln lambda_K
+  std::vector<float> eigenvalues;   ///< lambda_1 .. lambda_30, for the ShapeDNA term
+  std::vector<float> hks;           ///< the log-HKS quantiles
+  std::vector<float> maxima;        ///< point signatures of the local maximum points, 9 floats each
+  std::vector<float> saddles;       ///< of the saddles
+  std::vector<std::uint32_t> maxima_points;  ///< index into Descriptor::points of each maximum
+  std::vector<std::uint32_t> saddle_points;  ///< of each saddle
+  /// The same three global terms' vectors of the affine-normalised copy
+  /// (30 log eigenvalues, the 30 eigenvalues, the HKS quantiles), or empty.
+  std::vector<float> affine_log_spectrum;
+  std::vector<float> affine_eigenvalues;
+  std::vector<float> affine_hks;
+
+  /// The SpectralDescriptor::format_version it was made from: signatures of
+  /// two formats are not compared (storage leaves older ones out until reindex).
+  std::uint32_t format_version = SpectralDescriptor::current_format_version;
+
+  bool has_affine() const noexcept { return !affine_log_spectrum.empty(); }
+
+  std::size_t memory_bytes() const noexcept;
+};
+
+/// Precondition: `spectral` was made with `topo`'s points (asserted).
+SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const Descriptor& topo);
+
+/// The global terms: each distance, and the score S = exp(-D / tau) with
+/// D = (d_spectrum / c_spectrum + d_shapedna / c_shapedna + d_hks / c_hks) / 3;
+/// per-term scores exp(-(d / c) / tau), so that S is their geometric mean.
+struct SpectralScores {
+  double score = 0.0;
+  double spectrum = 0.0, shapedna = 0.0, hks = 0.0;  ///< per-term scores in (0, 1]
+  double distance = 0.0;                             ///< D
+  /// The raw term distances d_spectrum, d_shapedna, d_hks (before the
+  /// calibration constants) of the canonical copies: what a calibration
+  /// takes medians of.
+  std::array<double, 3> terms{};
+  /// Whether the affine copies gave D (and the per-term scores): D is the
+  /// smaller of the two copies' fused distances, where both models have one.
+  bool affine = false;
+  /// D of each copy (the affine one infinite where either model lacks it).
+  double canonical_distance = 0.0, affine_distance = 0.0;
+  /// The affine copies' raw term distances (0 where either model lacks one).
+  std::array<double, 3> affine_terms{};
+};
+
+/// Symmetric; S(a, a) = 1. D = min(D_canonical, D_affine), each the fused
+/// distance above over one pair of copies with the same constants, so that
+/// a stretched or sheared copy of a model is found by its affine copy.
+/// Signatures of different eigenvalue counts are compared over the shorter
+/// (an index of one options keeps them equal).
+SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignature& b,
+                               const SpectralCalibration& calibration = {});
+
+/// spectral_scores(a, b, calibration).distance, the same bits, without the
+/// exponentials: what ranking compares.
+double spectral_distance(const SpectralSignature& a, const SpectralSignature& b,
+                         const SpectralCalibration& calibration = {});
+
+/// The points of two models matched kind by kind at least total cost (the
+/// L2 distance of their signatures); `score` is exp(-(d / c_points) / tau)
+/// with d the mean cost per point of the larger set, a point without a
+/// partner costing `unmatched`. Pairs index into the two Descriptors' points;
+/// `similarity` is exp(-(cost / c_points) / tau).
+struct PointsMatch {
+  double score = 0.0;
+  double distance = 0.0;  ///< d, the mean cost per point of the larger set
+  std::vector<PointMatch> pairs;
+};
+PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,
+                                  const SpectralCalibration& calibration = {});
+
+}  // namespace topomatch
