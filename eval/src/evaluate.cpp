@@ -60,40 +60,20 @@ double fused_distance(const SpectralTerms& t, const SpectralCalibration& c, cons
   return t.affine ? std::min(canonical, fused_distance(*t.affine, c, w)) : canonical;
 }
 
-/// Every hit of the spectral method with other weights than the product's,
-/// best first, ties by index (as rank_spectral orders them, expanded as it
-/// expands).
-std::vector<RankedHit> spectral_ablation_hits(std::span<const SpectralSignature> s, std::size_t q,
-                                              const RankOptions& options, const SpectralTermWeights& w) {
-  const SpectralCalibration& c = options.spectral;
-  const auto distance = [&](std::size_t a, std::size_t b) {
-    return fused_distance(spectral_terms(s[a], s[b], w[3] != 0.0), c, w);
-  };
-  std::vector<double> d(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) d[i] = distance(q, i);
-  const auto nearest = options.expand ? nearest_of(d) : std::nullopt;
-  std::vector<RankedHit> hits;
-  hits.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double direct = std::exp(-d[i] / c.tau);
-    const double fused = nearest ? expanded_distance(d[i], [&] { return distance(nearest->index, i); }) : d[i];
-    hits.push_back(RankedHit{i, std::exp(-fused / c.tau), {}, direct});
-  }
-  std::sort(hits.begin(), hits.end(), [](const RankedHit& a, const RankedHit& b) {
-    return a.score > b.score || (a.score == b.score && a.index < b.index);
-  });
-  return hits;
-}
-
 /// Every hit of `models[q]` against all models, best first, by the method.
 std::vector<RankedHit> ranked_all(Method method, std::size_t q, const RankOptions& options, const SpectralTermWeights& w,
                                   const std::vector<Signature>& signatures, const std::vector<SpectralSignature>& spectral,
                                   const std::vector<ShapeDnaDescriptor>& shapedna, const std::vector<D2Descriptor>& d2) {
   switch (method) {
     case Method::paper: return rank(signatures[q], signatures, options);
-    case Method::spectral:
+    case Method::spectral: {
       if (w == product_weights) return rank_spectral(spectral[q], spectral, options);
-      return spectral_ablation_hits(spectral, q, options, w);
+      RankOptions ablation = options;
+      ablation.spectral_metric = [&](const SpectralSignature& a, const SpectralSignature& b) {
+        return fused_distance(spectral_terms(a, b, w[3] != 0.0), options.spectral, w);
+      };
+      return rank_spectral(spectral[q], spectral, ablation);
+    }
     case Method::shapedna: return rank_shapedna(shapedna[q], shapedna, options);
     case Method::d2: return rank_d2(d2[q], d2, options);
   }

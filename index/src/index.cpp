@@ -56,55 +56,38 @@ Index::~Index() = default;
 
 namespace {
 
-/// The candidates (ascending ids) still in the snapshot with their
-/// signatures and distances to the query, and among them the query's
-/// neighbour for query expansion, picked as rank_spectral picks it
-/// (nearest_of: ties by position, so by ascending id).
-struct Scored {
-  std::vector<ModelId> ids;
-  std::vector<const SpectralSignature*> signatures;
-  std::vector<double> distances;
-  std::optional<SpectralNeighbour> nearest;
+/// The prefilter's candidates (ascending ids) still in the snapshot, as a
+/// collection to rank and the model of each of its positions.
+struct Candidates {
+  SpectralCollection signatures;
+  std::vector<SnapshotRef> refs;
 };
 
-Scored scored(const SnapshotData& data, const SpectralSignature& query, std::span<const ModelId> candidates,
-              const SpectralCalibration& c) {
-  assert(std::is_sorted(candidates.begin(), candidates.end()));
-  Scored out;
-  for (const ModelId id : candidates) {
+Candidates candidates_in(const SnapshotData& data, std::span<const ModelId> ids) {
+  assert(std::is_sorted(ids.begin(), ids.end()));
+  Candidates out;
+  out.signatures.reserve(ids.size());
+  out.refs.reserve(ids.size());
+  for (const ModelId id : ids) {
     const auto ref = data.find(id);
-    if (!ref) continue;  // removed since the prefilter saw it
-    const SpectralSignature* s = ref->spectral();
-    if (!s) continue;
-    out.ids.push_back(id);
-    out.signatures.push_back(s);
-    out.distances.push_back(spectral_distance(query, *s, c));
+    if (!ref || !ref->spectral()) continue;  // removed since the prefilter saw it
+    out.signatures.push_back(*ref->spectral());
+    out.refs.push_back(*ref);
   }
-  out.nearest = nearest_of(out.distances);
   return out;
 }
 
-/// The exact ranking of `candidates` by the spectral method, best first,
-/// expanded (RankOptions::expand) by the nearest candidate.
-std::vector<SnapshotHit> rerank(const SnapshotData& data, const SpectralSignature& query,
-                                std::span<const ModelId> candidates, const SearchOptions& options) {
-  const SpectralCalibration& c = options.rank.spectral;
-  const Scored s = scored(data, query, candidates, c);
-  const SpectralSignature* neighbour = options.rank.expand && s.nearest ? s.signatures[s.nearest->index] : nullptr;
+/// The exact ranking of the candidates by the spectral method, best first,
+/// as the whole snapshot is ranked (rank_spectral, expanded by the nearest
+/// candidate).
+std::vector<SnapshotHit> rerank(const Candidates& candidates, const SpectralSignature& query,
+                                const SearchOptions& options) {
   std::vector<SnapshotHit> hits;
-  hits.reserve(s.ids.size());
-  for (std::size_t i = 0; i < s.ids.size(); ++i) {
-    const SpectralScores scores = spectral_scores(query, *s.signatures[i], c);
-    const auto ref = data.find(s.ids[i]);
-    SnapshotHit hit{s.ids[i], ref->name(), ref->label(), scores.score, {scores.spectrum, scores.shapedna, scores.hks},
-                    scores.score, scores.affine};
-    if (neighbour)
-      hit.score = std::exp(
-          -expanded_distance(s.distances[i], [&] { return spectral_distance(*neighbour, *s.signatures[i], c); }) / c.tau);
-    hits.push_back(std::move(hit));
+  for (const RankedHit& h : rank_spectral(query, candidates.signatures, options.rank)) {
+    const SnapshotRef& ref = candidates.refs[h.index];
+    hits.push_back(SnapshotHit{ref.id(), ref.name(), ref.label(), h.score, h.terms, h.direct, h.affine});
   }
   std::sort(hits.begin(), hits.end(), better_hit);
-  if (options.rank.k != 0 && hits.size() > options.rank.k) hits.resize(options.rank.k);
   return hits;
 }
 
@@ -223,9 +206,9 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
   if (options.rank.expand) {
     // Expansion ranks up models near the query's neighbour that need not be
     // near the query: the neighbour's own candidates join the query's.
-    const Scored s = scored(*data, *query.spectral, candidates, options.rank.spectral);
-    if (s.nearest) {
-      auto more = state_->prefilter->candidates(*s.signatures[s.nearest->index], n);
+    const Candidates first = candidates_in(*data, candidates);
+    if (const auto nearest = spectral_neighbour(*query.spectral, first.signatures, options.rank)) {
+      auto more = state_->prefilter->candidates(first.signatures[nearest->index], n);
       std::erase_if(more, [&](ModelId id) { return std::binary_search(candidates.begin(), candidates.end(), id); });
       const std::size_t had = candidates.size();
       candidates.insert(candidates.end(), more.begin(), more.end());
@@ -233,7 +216,7 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
       std::inplace_merge(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(had), candidates.end());
     }
   }
-  return rerank(*data, *query.spectral, candidates, options);
+  return rerank(candidates_in(*data, candidates), *query.spectral, options);
 }
 
 Expected<std::vector<SnapshotHit>> Index::search_similar(ModelId id, const SearchOptions& options) const {

@@ -556,27 +556,18 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& quer
                                                         }));
       if (data->missing(method) + other > 0)
         return make_error(ErrorCode::conflict, need_reindex(method, data->missing(method) + other, data->size()));
-      if (!rank_options.expand) {
-        for (const auto& seg : data->segments)
-          for (const RankedHit& h : rank_spectral(*query.spectral, seg->spectral.values, rank_options))
-            hits.push_back(hit_of(*seg, seg->spectral.rows[h.index], h));
-        return best_of(std::move(hits), rank_options.k);
-      }
-      // The expansion's neighbour is the nearest over every segment (ties:
-      // the first segment's).
-      std::vector<std::vector<double>> distances;
-      SpectralExpansion expansion;
+      // One ranking over every segment, so that the expansion's neighbour is
+      // the nearest of the whole collection.
+      SpectralCollection collection;
+      std::vector<SnapshotRef> refs;
+      collection.reserve(data->with_spectral);
+      refs.reserve(data->with_spectral);
       for (const auto& seg : data->segments) {
-        distances.push_back(spectral_distances(*query.spectral, seg->spectral.values, rank_options));
-        if (const auto n = nearest_of(distances.back()); n && (!expansion.neighbour || n->distance < expansion.distance))
-          expansion = {&seg->spectral.values[n->index], n->distance};
+        collection.append(seg->spectral.values);
+        for (const std::uint32_t row : seg->spectral.rows) refs.push_back(SnapshotRef{seg.get(), row});
       }
-      for (std::size_t s = 0; s < data->segments.size(); ++s) {
-        const auto& seg = data->segments[s];
-        for (const RankedHit& h :
-             rank_spectral_expanded(*query.spectral, expansion, distances[s], seg->spectral.values, rank_options))
-          hits.push_back(hit_of(*seg, seg->spectral.rows[h.index], h));
-      }
+      for (const RankedHit& h : rank_spectral(*query.spectral, collection, rank_options))
+        hits.push_back(hit_of(*refs[h.index].segment, refs[h.index].row, h));
       return best_of(std::move(hits), rank_options.k);
     }
     case Method::shapedna: {

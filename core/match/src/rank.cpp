@@ -109,23 +109,36 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
   });
 }
 
-std::vector<RankedHit> rank_spectral_plain(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+namespace {
+
+/// D(a, b) as the options rank: their metric, or the product's D.
+double metric_distance(const SpectralSignature& a, const SpectralSignature& b, const RankOptions& options) {
+  return options.spectral_metric ? options.spectral_metric(a, b) : spectral_distance(a, b, options.spectral);
+}
+
+std::vector<RankedHit> rank_spectral_plain(const SpectralSignature& query, const SpectralCollection& collection,
                                            const RankOptions& options) {
+  const double tau = options.spectral.tau;
   return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
+    if (options.spectral_metric) {
+      const double score = std::exp(-options.spectral_metric(query, collection[i]) / tau);
+      return RankedHit{i, score, {}, score};
+    }
     const SpectralScores s = spectral_scores(query, collection[i], options.spectral);
     return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}, s.score, s.affine};
   });
 }
 
-std::vector<double> spectral_distances(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+/// D(query, x) for every entry, on both cores for large collections.
+std::vector<double> spectral_distances(const SpectralSignature& query, const SpectralCollection& collection,
                                        const RankOptions& options) {
-  std::vector<double> out(collection.size());
   const std::size_t n = collection.size();
+  std::vector<double> out(n);
   const unsigned threads = threads_for(n, options);
   const std::size_t chunk = (n + threads - 1) / threads;
   run_on_threads(threads, [&](unsigned t) {
     for (std::size_t i = std::min(n, t * chunk); i < std::min(n, (t + 1) * chunk); ++i)
-      out[i] = spectral_distance(query, collection[i], options.spectral);
+      out[i] = metric_distance(query, collection[i], options);
   });
   return out;
 }
@@ -138,8 +151,6 @@ std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances) {
   return best;
 }
 
-namespace {
-
 /// The three global terms compare vectors of these lengths; the fused
 /// distance is a metric only among signatures whose lengths agree.
 bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
@@ -148,36 +159,48 @@ bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
          a.affine_eigenvalues.size() == b.affine_eigenvalues.size() && a.affine_hks.size() == b.affine_hks.size();
 }
 
-}  // namespace
+/// The product's D' >= this for an entry at D(q, x) = d, where q, its
+/// neighbour n and x have equal lengths. Among such signatures each copy's
+/// distance is a metric (a sum of L1 and weighted L2 distances): without
+/// affine copies D(n, x) >= |d - D(q, n)|; with them D is the smaller of two
+/// metrics, one per copy, and d is at most each copy's distance from q to x,
+/// so each copy's triangle inequality gives D_f(n, x) >= d - D_f(q, n), and
+/// `reach` is the larger of the D_f(q, n). With n near the query the bound is
+/// tight and spares the second comparison of most entries.
+class ExpansionBound {
+public:
+  ExpansionBound(const SpectralSignature& query, const SpectralSignature& neighbour, double distance,
+                 const SpectralCalibration& c)
+      : canonical_only_(!query.has_affine()), distance_(distance) {
+    if (!canonical_only_) {
+      const SpectralScores s = spectral_scores(query, neighbour, c);
+      reach_ = std::max(s.canonical_distance, s.affine_distance);
+    }
+  }
+  double operator()(double d) const {
+    const double to_neighbour = canonical_only_ ? std::fabs(d - distance_) : std::max(0.0, d - reach_);
+    return 0.5 * (d + to_neighbour);
+  }
 
-std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralExpansion& expansion,
-                                              std::span<const double> distances,
-                                              std::span<const SpectralSignature> collection, const RankOptions& options) {
+private:
+  bool canonical_only_;
+  double distance_;
+  double reach_ = 0.0;
+};
+
+/// Ranked by -D' first, so that the k-th best so far bounds the rest (the
+/// product's D only, ExpansionBound); then the hits kept get their
+/// exponentials, terms and direct scores.
+std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const std::optional<SpectralNeighbour>& n,
+                                              std::span<const double> distances, const SpectralCollection& collection,
+                                              const RankOptions& options) {
   assert(distances.size() == collection.size());
   const SpectralCalibration& c = options.spectral;
-  const SpectralSignature* neighbour = expansion.neighbour;
-  const bool metric = neighbour && same_lengths(query, *neighbour);
-  // Ranked by -D' = -(D(q, x) + D(n, x)) / 2 first, so that the k-th best so
-  // far bounds it. Among signatures of equal lengths each copy's distance is
-  // a metric (a sum of L1 and weighted L2 distances): without affine copies
-  // D(n, x) >= |D(q, x) - D(q, n)|, with them D(n, x) >= D(q, x) - reach:
-  // the bound is used only where q, n and x have equal lengths, so all three
-  // have an affine copy or none has; D is then the smaller of two metrics,
-  // one per copy, and d is at most each copy's distance from q to x, so each
-  // copy's triangle inequality gives D_f(n, x) >= d - D_f(q, n), and reach
-  // is the larger of the D_f(q, n). With n near the query the bound is tight
-  // and spares the second comparison of most entries. The bound is lowered
-  // by far more than rounding can move it. Only the hits kept get their
-  // exponentials and terms.
-  const bool canonical_only = !query.has_affine();
-  double reach = 0.0;
-  if (metric && !canonical_only) {
-    const SpectralScores s = spectral_scores(query, *neighbour, c);
-    reach = std::max(s.canonical_distance, s.affine_distance);
-  }
-  const auto lower_bound = [&](double d) {
-    return canonical_only ? std::fabs(d - expansion.distance) : std::max(0.0, d - reach);
-  };
+  const SpectralSignature* neighbour = n ? &collection[n->index] : nullptr;
+  const bool prune = neighbour && !options.spectral_metric && same_lengths(query, *neighbour);
+  const std::optional<ExpansionBound> bound =
+      prune ? std::optional<ExpansionBound>(std::in_place, query, *neighbour, n->distance, c) : std::nullopt;
+  // Lowered by far more than rounding can move it.
   constexpr double slack = 1.0 - 1e-9;
   auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
     const double d = distances[i];
@@ -185,14 +208,18 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
     // A copy of the query, at D' = d / 2, is below every other entry's
     // D' >= D(q, x) / 2: copies come first (an exact one at score 1), in the
     // order of d, and are never pruned.
-    if (d > spectral_copy_distance && metric && same_lengths(query, collection[i]) &&
-        -0.5 * (d + lower_bound(d)) * slack < floor)
+    if (bound && d > spectral_copy_distance && same_lengths(query, collection[i]) && -(*bound)(d) * slack < floor)
       return std::nullopt;
-    return RankedHit{i, -expanded_distance(d, [&] { return spectral_distance(*neighbour, collection[i], c); }), {}, 0.0};
+    return RankedHit{
+        i, -expanded_distance(d, [&] { return metric_distance(*neighbour, collection[i], options); }), {}, 0.0};
   });
   for (RankedHit& h : hits) {
-    const SpectralScores s = spectral_scores(query, collection[h.index], c);
     h.score = std::exp(h.score / c.tau);
+    if (options.spectral_metric) {
+      h.direct = std::exp(-distances[h.index] / c.tau);
+      continue;
+    }
+    const SpectralScores s = spectral_scores(query, collection[h.index], c);
     h.terms = {s.spectrum, s.shapedna, s.hks};
     h.direct = s.score;
     h.affine = s.affine;
@@ -200,13 +227,23 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
   return hits;
 }
 
-std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+}  // namespace
+
+std::optional<SpectralNeighbour> spectral_neighbour(const SpectralSignature& query, const SpectralCollection& collection,
+                                                    const RankOptions& options) {
+  return nearest_of(spectral_distances(query, collection, options));
+}
+
+std::vector<RankedHit> rank_spectral(const SpectralSignature& query, const SpectralCollection& collection,
                                      const RankOptions& options) {
   if (!options.expand) return rank_spectral_plain(query, collection, options);
   const auto distances = spectral_distances(query, collection, options);
-  SpectralExpansion expansion;
-  if (const auto n = nearest_of(distances)) expansion = {&collection[n->index], n->distance};
-  return rank_spectral_expanded(query, expansion, distances, collection, options);
+  return rank_spectral_expanded(query, nearest_of(distances), distances, collection, options);
+}
+
+std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
+                                     const RankOptions& options) {
+  return rank_spectral(query, SpectralCollection(collection), options);
 }
 
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,

@@ -145,7 +145,7 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
   const SpectralCalibration& c = o.spectral;
   const auto distance = [&](const SpectralSignature& a, const SpectralSignature& b) { return spectral_scores(a, b, c).distance; };
 
-  const auto n = nearest_of(spectral_distances(q, collection, o));
+  const auto n = spectral_neighbour(q, SpectralCollection(collection), o);
   REQUIRE(n);
   CHECK(n->index == 1);  // the copy (index 3) is at distance 0 and skipped
   CHECK(n->distance == Approx(distance(q, collection[1])));
@@ -174,10 +174,12 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
   CHECK(plain[2].index == 0);  // x1 before x2 by the query alone
   CHECK(plain[3].index == 2);
   for (const RankedHit& h : plain) CHECK(h.score == h.direct);
-  // In its two passes (as storage ranks several spans), the same.
+  // Over a collection in two parts (as the index ranks its segments), the same.
   o.expand = true;
-  const auto with = rank_spectral_expanded(q, SpectralExpansion{&collection[1], n->distance},
-                                           spectral_distances(q, collection, o), collection, o);
+  SpectralCollection parts;
+  parts.append(std::span(collection).first(2));
+  parts.append(std::span(collection).subspan(2));
+  const auto with = rank_spectral(q, parts, o);
   REQUIRE(with.size() == expanded.size());
   for (std::size_t i = 0; i < with.size(); ++i) {
     CHECK(with[i].index == expanded[i].index);
@@ -195,7 +197,7 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
 
   // Nothing but copies of the query: no neighbour, every score the direct one.
   const std::vector<SpectralSignature> copies{flat_signature(0.0f), flat_signature(0.0f)};
-  CHECK_FALSE(nearest_of(spectral_distances(q, copies, o)));
+  CHECK_FALSE(spectral_neighbour(q, SpectralCollection(copies), o));
   for (const RankedHit& h : rank_spectral(q, copies, o)) CHECK(h.score == 1.0);
 
   // A near copy (a mesh written out and read back differs by rounding) is
@@ -206,7 +208,7 @@ TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy k
   REQUIRE(tiny > 0.0);
   REQUIRE(tiny <= spectral_copy_distance);
   const auto with_near = rank_spectral(q, near, o);
-  REQUIRE(nearest_of(spectral_distances(q, near, o))->index == 1);
+  REQUIRE(spectral_neighbour(q, SpectralCollection(near), o)->index == 1);
   CHECK(with_near[0].index == 3);
   CHECK(with_near[0].score == Approx(std::exp(-0.5 * tiny / c.tau)).epsilon(1e-15));
   CHECK(with_near[0].score > with_near[0].direct);

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -23,6 +24,12 @@ struct RankOptions {
   /// Spectral method: rank by the distance averaged with the query's nearest
   /// entry's (query expansion, rank_spectral).
   bool expand = true;
+  /// Spectral method: the distance ranked by. Empty: the product's D
+  /// (spectral_distance with `spectral`), whose triangle inequality prunes the
+  /// expanded ranking and whose hits carry per-term scores. Another distance
+  /// (eval's term ablations) ranks every entry by it and its hits carry no
+  /// terms; `direct` is then exp(-d / tau) of that distance.
+  std::function<double(const SpectralSignature&, const SpectralSignature&)> spectral_metric;
 };
 
 struct RankedHit {
@@ -55,18 +62,34 @@ double expanded_distance(double d, ToNeighbour&& to_neighbour) {
   return d <= spectral_copy_distance ? 0.5 * d : 0.5 * (d + to_neighbour());
 }
 
-/// The entry of a collection nearest to a spectral query.
-struct SpectralNeighbour {
-  std::size_t index = 0;
-  double distance = 0.0;  ///< SpectralScores::distance
+/// The entries a spectral ranking runs over, by position: one span, a
+/// snapshot's segments one after another, or a prefilter's candidates. Holds
+/// pointers only: the signatures must outlive it.
+class SpectralCollection {
+public:
+  SpectralCollection() = default;
+  explicit SpectralCollection(std::span<const SpectralSignature> entries) { append(entries); }
+  void reserve(std::size_t n) { entries_.reserve(n); }
+  void append(std::span<const SpectralSignature> entries) {
+    for (const SpectralSignature& e : entries) entries_.push_back(&e);
+  }
+  void push_back(const SpectralSignature& entry) { entries_.push_back(&entry); }
+  std::size_t size() const noexcept { return entries_.size(); }
+  const SpectralSignature& operator[](std::size_t i) const noexcept { return *entries_[i]; }
+
+private:
+  std::vector<const SpectralSignature*> entries_;
 };
 
-/// What a spectral ranking is expanded with: the query's neighbour and its
-/// distance to the query (none: the query's own order).
-struct SpectralExpansion {
-  const SpectralSignature* neighbour = nullptr;
-  double distance = 0.0;
+/// The entry of a collection nearest to a spectral query beyond
+/// spectral_copy_distance, ties by ascending position: what a ranking is
+/// expanded with (none where every entry is a copy of the query).
+struct SpectralNeighbour {
+  std::size_t index = 0;
+  double distance = 0.0;  ///< D(query, entry), by options.spectral_metric when set
 };
+std::optional<SpectralNeighbour> spectral_neighbour(const SpectralSignature& query, const SpectralCollection& collection,
+                                                    const RankOptions& options = {});
 
 /// The k most similar entries of `collection`, best first; equal scores are
 /// ordered by ascending index. Returns no Error: the only failure is running
@@ -83,29 +106,20 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
                                const RankOptions& options = {});
 
 /// The same with the spectral method's global score (spectral_scores; the
-/// points are matched only for the hits shown, spectral_points_match).
-/// With options.expand the query is expanded by its nearest entry n
-/// (nearest_of: the nearest beyond spectral_copy_distance, ties by
-/// ascending index): entry x is ranked by exp(-(D(q, x) + D(n, x)) / 2 / tau),
-/// which pulls up what resembles the query's best match as well as the
-/// query (docs/method.md, "Query expansion"), and an entry within
-/// spectral_copy_distance (a stored copy of the query) is ranked at
-/// D' = d / 2: copies come first, an exact one at score 1; `terms` and
-/// `direct` stay those of the query alone.
+/// points are matched only for the hits shown, spectral_points_match): the
+/// one spectral ranking, which the CLI, eval and the index (over all its
+/// segments, or over the prefilter's candidates) all call.
+/// With options.expand the query is expanded by its nearest entry n (the
+/// nearest beyond spectral_copy_distance, ties by ascending position): entry
+/// x is ranked by exp(-(D(q, x) + D(n, x)) / 2 / tau), which pulls up what
+/// resembles the query's best match as well as the query (docs/method.md,
+/// "Query expansion"), and an entry within spectral_copy_distance (a stored
+/// copy of the query) is ranked at D' = d / 2: copies come first, an exact
+/// one at score 1; `terms` and `direct` stay those of the query alone.
+std::vector<RankedHit> rank_spectral(const SpectralSignature& query, const SpectralCollection& collection,
+                                     const RankOptions& options = {});
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options = {});
-
-/// rank_spectral in its two passes, for collections held in several spans
-/// (storage's segments): D(query, x) for every entry; the nearest of them
-/// beyond spectral_copy_distance (nearest_of, over all spans' distances);
-/// and the expanded ranking of each span with that neighbour and the span's
-/// distances (precondition: one distance per entry, asserted).
-std::vector<double> spectral_distances(const SpectralSignature& query, std::span<const SpectralSignature> collection,
-                                       const RankOptions& options);
-std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances);
-std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const SpectralExpansion& expansion,
-                                              std::span<const double> distances,
-                                              std::span<const SpectralSignature> collection, const RankOptions& options);
 
 /// The same with the ShapeDNA baseline (shapedna_similarity; no terms).
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,
