@@ -28,8 +28,9 @@
 namespace topomatch::index {
 namespace {
 
-constexpr std::size_t spectrum_floats = 60, shapedna_floats = 30, hks_floats = 48;
-constexpr std::size_t affine_spectrum_floats = affine_eigenpairs, affine_shapedna_floats = 30;
+constexpr std::size_t spectrum_floats = default_eigenpairs, shapedna_floats = shapedna_term_eigenvalues,
+                      hks_floats = hks_distribution_floats;
+constexpr std::size_t affine_spectrum_floats = affine_eigenpairs, affine_shapedna_floats = shapedna_term_eigenvalues;
 constexpr std::size_t canonical_floats = spectrum_floats + shapedna_floats + hks_floats;
 /// The affine copy's flag, then its blocks.
 constexpr std::size_t affine_flag = canonical_floats, affine_start = canonical_floats + 1;

@@ -45,12 +45,12 @@ SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const D
   SpectralSignature s;
   s.format_version = spectral.format_version;
   for (const float lambda : spectral.eigenvalues) s.log_spectrum.push_back(std::log(lambda));
-  const std::size_t sdna = std::min<std::size_t>(ShapeDnaDescriptor::eigenvalue_count, spectral.eigenvalues.size());
+  const std::size_t sdna = std::min<std::size_t>(shapedna_term_eigenvalues, spectral.eigenvalues.size());
   s.eigenvalues.assign(spectral.eigenvalues.begin(), spectral.eigenvalues.begin() + static_cast<std::ptrdiff_t>(sdna));
   s.hks = spectral.hks_distribution;
   if (!spectral.affine_eigenvalues.empty() && !spectral.affine_hks_distribution.empty()) {
     for (const float lambda : spectral.affine_eigenvalues) s.affine_log_spectrum.push_back(std::log(lambda));
-    const std::size_t n = std::min<std::size_t>(ShapeDnaDescriptor::eigenvalue_count, spectral.affine_eigenvalues.size());
+    const std::size_t n = std::min<std::size_t>(shapedna_term_eigenvalues, spectral.affine_eigenvalues.size());
     s.affine_eigenvalues.assign(spectral.affine_eigenvalues.begin(),
                                 spectral.affine_eigenvalues.begin() + static_cast<std::ptrdiff_t>(n));
     s.affine_hks = spectral.affine_hks_distribution;

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "topomatch/base/error.hpp"
+#include "topomatch/model/spectral_descriptor.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
 #include "topomatch/index/store_types.hpp"
 
@@ -47,7 +48,9 @@ struct PrefilterOptions {
 /// then 1 where the signature has an affine copy (else 0) and the affine
 /// copy's three blocks, scaled the same way, so that prefilter_distance is
 /// 3 min(D_canonical, D_affine) = 3 D, as ranking compares.
-inline constexpr std::size_t prefilter_dimensions = (60 + 30 + 48) + 1 + (30 + 30 + 48);
+inline constexpr std::size_t prefilter_dimensions =
+    (default_eigenpairs + shapedna_term_eigenvalues + hks_distribution_floats) + 1 +
+    (affine_eigenpairs + shapedna_term_eigenvalues + hks_distribution_floats);
 /// nullopt when the signature has other lengths (another build's options).
 std::optional<std::vector<float>> prefilter_vector(const SpectralSignature& s, const SpectralCalibration& c = {});
 /// 3 D between two prefilter vectors (what the graph is built on).

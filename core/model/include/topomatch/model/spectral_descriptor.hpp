@@ -27,13 +27,24 @@ inline constexpr std::array<double, 9> point_hks_times{0.02562257, 0.0441747, 0.
 inline constexpr std::uint32_t affine_vertices = 600;
 inline constexpr std::uint32_t affine_eigenpairs = 30;
 
+/// The lengths of the three global terms' vectors as the default options
+/// make them (SpectralSignature, match/spectral_similarity.hpp): the
+/// log-spectrum term compares `default_eigenpairs` values, the ShapeDNA term
+/// the first `shapedna_term_eigenvalues` eigenvalues, the HKS term
+/// `hks_distribution_floats` quantiles; the affine copy's the same with
+/// affine_eigenpairs. Fixed-width layouts (the prefilter's vectors) use these.
+inline constexpr std::uint32_t default_eigenpairs = 60;
+inline constexpr std::size_t shapedna_term_eigenvalues = 30;
+inline constexpr std::size_t hks_distribution_floats = hks_distribution_times.size() * hks_quantiles;
+static_assert(affine_eigenpairs >= shapedna_term_eigenvalues);
+
 struct SpectralOptions {
   /// Vertices of the simplified copy the eigenpairs are computed on (a
   /// mesh with fewer is used whole).
   std::uint32_t coarse_vertices = 2000;
   /// Non-zero eigenvalues kept: the log-spectrum term compares all of them,
   /// the ShapeDNA term the first 30.
-  std::uint32_t eigenpairs = 60;
+  std::uint32_t eigenpairs = default_eigenpairs;
   /// Radius of a point's ball, as a fraction of sqrt(area).
   double point_radius = 0.1;
 
@@ -68,7 +79,7 @@ struct SpectralDescriptor {
 /// Laplacian with lumped mass on the whole unit-area mesh.
 struct ShapeDnaDescriptor {
   static constexpr std::uint32_t current_format_version = 1;
-  static constexpr std::size_t eigenvalue_count = 30;
+  static constexpr std::size_t eigenvalue_count = shapedna_term_eigenvalues;
 
   std::uint32_t format_version = current_format_version;
   std::vector<float> eigenvalues;  ///< ascending, at most eigenvalue_count
