@@ -1,5 +1,6 @@
 #include "topomatch/descriptor/describe_spectral.hpp"
 
+#include "topomatch/geodesic/dijkstra_distance.hpp"
 #include "topomatch/geodesic/mesh_graph.hpp"
 #include "topomatch/mesh/mesh.hpp"
 #include "topomatch/spectral/canonical_mesh.hpp"
@@ -10,7 +11,6 @@
 #include <exception>
 #include <limits>
 #include <numeric>
-#include <queue>
 #include <string>
 #include <utility>
 
@@ -91,34 +91,19 @@ std::vector<float> hks_distribution(const LaplaceSpectrum& s) {
   return out;
 }
 
-using Item = std::pair<double, std::uint32_t>;
-
 /// Per vertex of the graph, the source (an index into `sources`) nearest to
 /// it along edges.
 std::vector<std::uint32_t> nearest_source(const MeshGraph& g, std::span<const std::uint32_t> sources) {
   std::vector<double> dist(g.vertex_count(), infinite);
   std::vector<std::uint32_t> owner(g.vertex_count(), 0);
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  std::vector<DijkstraEntry> seeds;
   for (std::uint32_t s = 0; s < sources.size(); ++s) {
     dist[sources[s]] = 0.0;
     owner[sources[s]] = s;
-    heap.emplace(0.0, sources[s]);
+    seeds.emplace_back(0.0, sources[s]);
   }
-  while (!heap.empty()) {
-    const auto [d, v] = heap.top();
-    heap.pop();
-    if (d > dist[v]) continue;
-    const auto ring = g.ring(v);
-    const auto lengths = g.ring_lengths(v);
-    for (std::size_t k = 0; k < ring.size(); ++k) {
-      const double nd = d + lengths[k];
-      if (nd < dist[ring[k]]) {
-        dist[ring[k]] = nd;
-        owner[ring[k]] = owner[v];
-        heap.emplace(nd, ring[k]);
-      }
-    }
-  }
+  edge_dijkstra(g, dist, seeds, admit_all, [&](std::uint32_t v, std::uint32_t u) { owner[u] = owner[v]; },
+                ignore_settled);
   return owner;
 }
 
@@ -128,26 +113,15 @@ std::vector<std::uint32_t> ball(const MeshGraph& g, std::uint32_t centre, double
   for (const std::uint32_t v : touched) dist[v] = infinite;
   touched.clear();
   std::vector<std::uint32_t> inside;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   dist[centre] = 0.0;
   touched.push_back(centre);
-  heap.emplace(0.0, centre);
-  while (!heap.empty()) {
-    const auto [d, v] = heap.top();
-    heap.pop();
-    if (d > dist[v]) continue;
-    inside.push_back(v);
-    const auto ring = g.ring(v);
-    const auto lengths = g.ring_lengths(v);
-    for (std::size_t k = 0; k < ring.size(); ++k) {
-      const double nd = d + lengths[k];
-      if (nd < radius && nd < dist[ring[k]]) {
-        if (dist[ring[k]] == infinite) touched.push_back(ring[k]);
-        dist[ring[k]] = nd;
-        heap.emplace(nd, ring[k]);
-      }
-    }
-  }
+  const DijkstraEntry seed{0.0, centre};
+  edge_dijkstra(
+      g, dist, std::span(&seed, 1), [&](std::uint32_t, double d) { return d < radius; },
+      [&](std::uint32_t, std::uint32_t u) {
+        if (dist[u] == infinite) touched.push_back(u);
+      },
+      [&](std::uint32_t v, double) { inside.push_back(v); });
   return inside;
 }
 

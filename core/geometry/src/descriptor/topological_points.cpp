@@ -4,6 +4,7 @@
 #include "topomatch/descriptor/topological_points.hpp"
 
 #include "topomatch/descriptor/curvature_distribution.hpp"
+#include "topomatch/geodesic/dijkstra_distance.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -85,28 +86,19 @@ struct LocalDistances {
     for (std::uint32_t v : touched) dist[v] = infinite;
     touched.clear();
     settled.clear();
-    using Item = std::pair<double, std::uint32_t>;
-    std::vector<Item> heap;
-    auto reach = [&](std::uint32_t v, double d) {
-      if (d > limit || d >= dist[v]) return;
+    std::vector<DijkstraEntry> entries;
+    for (const auto& [v, d] : seeds) {
+      if (d > limit || d >= dist[v]) continue;
       if (dist[v] == infinite) touched.push_back(v);
       dist[v] = d;
-      heap.emplace_back(d, v);
-      std::push_heap(heap.begin(), heap.end(), std::greater<>());
-    };
-    for (const auto& [v, d] : seeds) reach(v, d);
-    while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-      const auto [d, v] = heap.back();
-      heap.pop_back();
-      if (d > dist[v]) continue;
-      settled.push_back(v);
-      const auto ring = graph.ring(v);
-      const auto lengths = graph.ring_lengths(v);
-      for (std::size_t k = 0; k < ring.size(); ++k) {
-        if (allowed(ring[k])) reach(ring[k], d + lengths[k]);
-      }
+      entries.emplace_back(d, v);
     }
+    edge_dijkstra(
+        graph, dist, entries, [&](std::uint32_t u, double d) { return allowed(u) && !(d > limit); },
+        [&](std::uint32_t, std::uint32_t u) {
+          if (dist[u] == infinite) touched.push_back(u);
+        },
+        [&](std::uint32_t v, double) { settled.push_back(v); });
   }
 };
 
