@@ -1,13 +1,12 @@
-// The SQLite model index of store.hpp. Schema text: schema.hpp.
+// The SQLite model index of store.hpp: models, their descriptors and meshes.
+// The schema and its migrations: schema.hpp, migrate.cpp.
 // Durability: WAL with synchronous=FULL, so a put() that returned has reached
 // the disk; a process killed at any moment leaves either the whole model or
 // nothing (SQLite's atomic commit), which the crash test of
 // tests/server/ingest_cli_test.cpp checks by killing `topomatch ingest`.
-#include "topomatch/storage/store.hpp"
+#include "store_impl.hpp"
 
-#include <zstd.h>
-
-#include "sqlite_handle.hpp"
+#include "mesh_codec.hpp"
 #include "topomatch/model/analysis.hpp"
 #include "topomatch/base/sha256.hpp"
 #include "topomatch/match/model_similarity.hpp"
@@ -24,23 +23,10 @@
 
 namespace topomatch::storage {
 
-using detail::execute;
-using detail::sqlite_error;
-using detail::Statement;
-using detail::StatementUse;
-using detail::Transaction;
+using detail::compressed;
+using detail::decompressed;
 
 namespace {
-
-/// Stored mesh bytes are zstd frames at level 3: 2.4-2.6x smaller on the
-/// shared sets' 5k-vertex OFF files (docs/scaling.md).
-std::string compressed(std::string_view bytes) {
-  std::string out(ZSTD_compressBound(bytes.size()), '\0');
-  const std::size_t n = ZSTD_compress(out.data(), out.size(), bytes.data(), bytes.size(), 3);
-  if (ZSTD_isError(n)) return {};  // cannot happen with a bound-sized buffer
-  out.resize(n);
-  return out;
-}
 
 /// The IndexRow of the scan statements' current row (id, name, label and
 /// the four ranking blobs, in that order); views into the statement.
@@ -55,18 +41,6 @@ IndexRow index_row_of(StatementUse& use) {
   if (!use.is_null(6)) r.shapedna_blob = use.blob(6);
   return r;
 }
-
-/// nullopt for anything that is not one whole zstd frame of known size.
-std::optional<std::string> decompressed(std::string_view frame) {
-  const unsigned long long size = ZSTD_getFrameContentSize(frame.data(), frame.size());
-  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > (std::uint64_t{1} << 32))
-    return std::nullopt;
-  std::string out(static_cast<std::size_t>(size), '\0');
-  const std::size_t n = ZSTD_decompress(out.data(), out.size(), frame.data(), frame.size());
-  if (ZSTD_isError(n) || n != out.size()) return std::nullopt;
-  return out;
-}
-
 
 std::optional<MeshFormat> format_from_column(std::string_view text) noexcept { return mesh_format_from_name(text); }
 
@@ -110,199 +84,6 @@ NewModel new_model(std::string name, std::string mesh_bytes, const Analysis& ana
   return m;
 }
 
-struct Store::Impl {
-  sqlite3* db = nullptr;
-  std::filesystem::path path;
-  StoreOptions options;
-  std::mutex mutex;
-  std::filesystem::path reserve;  ///< the reserve file; empty: none (":memory:", read-only, reserve_bytes 0)
-
-  Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
-      count_all, count_label, count_named, select_labels, delete_model, select_mesh, model_exists, select_descriptor,
-      descriptor_infos, delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change,
-      data_version;
-
-  ~Impl() { sqlite3_close_v2(db); }
-
-  Expected<void> prepare_all() {
-    struct Item {
-      Statement* stmt;
-      std::string_view sql;
-    };
-    const Item items[] = {
-        {&find_sha, "SELECT id FROM models WHERE sha256 = ?1"},
-        {&insert_model,
-         "INSERT INTO models(name, label, metadata, format, sha256, vertices, faces, report) "
-         "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"},
-        {&insert_descriptor,
-         "INSERT OR REPLACE INTO descriptors(model_id, method, format_version, blob) VALUES(?1, ?2, ?3, ?4)"},
-        {&insert_mesh, "INSERT OR REPLACE INTO meshes(model_id, bytes, codec) VALUES(?1, ?2, ?3)"},
-        {&select_model,
-         "SELECT id, name, label, format, sha256, vertices, faces, created, "
-         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id), metadata, report FROM models WHERE id = ?1"},
-        {&list_all,
-         "SELECT id, name, label, format, sha256, vertices, faces, created, "
-         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models "
-         "WHERE id > ?4 AND (?5 IS NULL OR instr(lower(name), lower(?5)) > 0) ORDER BY id LIMIT ?1 OFFSET ?2"},
-        {&list_label,
-         "SELECT id, name, label, format, sha256, vertices, faces, created, "
-         "EXISTS(SELECT 1 FROM meshes WHERE model_id = models.id) FROM models WHERE label = ?3 AND id > ?4 "
-         "AND (?5 IS NULL OR instr(lower(name), lower(?5)) > 0) ORDER BY id LIMIT ?1 OFFSET ?2"},
-        {&count_all, "SELECT count(*) FROM models"},
-        {&count_label,
-         "SELECT count(*) FROM models WHERE label = ?1 AND (?2 IS NULL OR instr(lower(name), lower(?2)) > 0)"},
-        {&count_named, "SELECT count(*) FROM models WHERE instr(lower(name), lower(?1)) > 0"},
-        {&select_labels, "SELECT label, count(*) FROM models GROUP BY label ORDER BY label IS NULL, label"},
-        {&delete_model, "DELETE FROM models WHERE id = ?1"},
-        {&select_mesh, "SELECT bytes, codec FROM meshes WHERE model_id = ?1"},
-        {&model_exists, "SELECT 1 FROM models WHERE id = ?1"},
-        {&select_descriptor, "SELECT blob FROM descriptors WHERE model_id = ?1 AND method = ?2"},
-        {&descriptor_infos,
-         "SELECT method, format_version, length(blob) FROM descriptors WHERE model_id = ?1 ORDER BY method"},
-        {&delete_descriptors, "DELETE FROM descriptors WHERE model_id = ?1"},
-        {&insert_ranking,
-         "INSERT OR REPLACE INTO ranking(model_id, format_version, signature, d2, spectral, shapedna) "
-         "VALUES(?1, ?2, ?3, ?4, ?5, ?6)"},
-        {&select_ids, "SELECT id FROM models ORDER BY id"},
-        {&scan,
-         "SELECT m.id, m.name, m.label, r.signature, r.d2, r.spectral, r.shapedna FROM models AS m "
-         "LEFT JOIN ranking AS r ON r.model_id = m.id ORDER BY m.id"},
-        {&scan_one,
-         "SELECT m.id, m.name, m.label, r.signature, r.d2, r.spectral, r.shapedna FROM models AS m "
-         "LEFT JOIN ranking AS r ON r.model_id = m.id WHERE m.id = ?1"},
-        {&select_changes, "SELECT seq, model_id, op FROM changes WHERE seq > ?1 ORDER BY seq LIMIT ?2"},
-        // The last number handed out, even when its entry is gone (AUTOINCREMENT
-        // never reuses one): what a follower starts after.
-        {&last_change, "SELECT coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'changes'), 0)"},
-        {&data_version, "PRAGMA data_version"},
-    };
-    for (const Item& item : items) {
-      auto s = Statement::prepare(db, item.sql);
-      if (!s) return std::unexpected(s.error());
-      *item.stmt = std::move(*s);
-    }
-    return {};
-  }
-
-  Expected<int> user_version() {
-    auto s = Statement::prepare(db, "PRAGMA user_version");
-    if (!s) return std::unexpected(s.error());
-    StatementUse use(*s);
-    if (use.step() != SQLITE_ROW) return sqlite_error(db, "user_version");
-    return static_cast<int>(use.int64(0));
-  }
-
-  Expected<bool> exists(ModelId id) {
-    StatementUse use(model_exists);
-    use.bind(1, id);
-    const int rc = use.step();
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    return sqlite_error(db, "model lookup");
-  }
-
-  /// A read transaction in which model `id` exists (not_found otherwise), so
-  /// that the reads which follow see that model whole or not at all.
-  Expected<Transaction> begin_read_of(ModelId id) {
-    auto tx = Transaction::begin(db, false);
-    if (!tx) return std::unexpected(tx.error());
-    auto found = exists(id);
-    if (!found) return std::unexpected(found.error());
-    if (!*found) return make_error(ErrorCode::not_found, "no model with id " + std::to_string(id));
-    return tx;
-  }
-
-  Expected<void> write_descriptor(ModelId id, std::string_view method, std::uint32_t version, std::string_view blob) {
-    StatementUse use(insert_descriptor);
-    use.bind(1, id);
-    use.bind(2, method);
-    use.bind(3, static_cast<std::int64_t>(version));
-    use.bind_blob(4, blob);
-    if (use.step() != SQLITE_DONE) return sqlite_error(db, "insert descriptor");
-    return {};
-  }
-
-  /// The snapshot's row: the paper method's signature (derived from `topo`)
-  /// and the blobs of the other methods' ranking forms.
-  struct RankingRow {
-    std::uint32_t version = 0;
-    std::string signature;
-    std::optional<std::string> d2, spectral, shapedna;
-  };
-  Expected<void> write_ranking(ModelId id, const RankingRow& row) {
-    StatementUse use(insert_ranking);
-    use.bind(1, id);
-    use.bind(2, static_cast<std::int64_t>(row.version));
-    use.bind_blob(3, row.signature);
-    if (row.d2) use.bind_blob(4, *row.d2);
-    if (row.spectral) use.bind_blob(5, *row.spectral);
-    if (row.shapedna) use.bind_blob(6, *row.shapedna);
-    if (use.step() != SQLITE_DONE) return sqlite_error(db, "insert ranking row");
-    return {};
-  }
-
-  /// Writes one descriptor row after checking that its blob reads back: a
-  /// NaN from extraction or a point with the wrong band count is refused at
-  /// write instead of stored as a corrupt record.
-  template <class T, class Decode>
-  Expected<std::string> checked_write(ModelId id, Method method, const T& value, const std::string& blob, Decode decode) {
-    if (auto back = decode(blob); !back) {
-      return make_error(ErrorCode::descriptor_failed,
-                        std::string(descriptor_key(method)) + " descriptor is invalid: " + back.error().message);
-    }
-    if (auto ok = write_descriptor(id, descriptor_key(method), value.format_version, blob); !ok)
-      return std::unexpected(ok.error());
-    return blob;
-  }
-
-  /// Store::put's work inside a write transaction the caller holds.
-  Expected<PutResult> put_locked(const NewModel& model);
-
-  Expected<void> write_descriptors(ModelId id, const NewModel& m) {
-    RankingRow row;
-    row.version = m.topo.format_version;
-    const auto topo = checked_write(id, Method::paper, m.topo, encode_descriptor(m.topo),
-                                    [](const std::string& b) { return decode_descriptor(b); });
-    if (!topo) return std::unexpected(topo.error());
-    row.signature = encode_signature(signature(m.topo));
-    if (m.d2) {
-      auto blob = checked_write(id, Method::d2, *m.d2, encode_d2(*m.d2), [](const std::string& b) { return decode_d2(b); });
-      if (!blob) return std::unexpected(blob.error());
-      row.d2 = std::move(*blob);
-    }
-    if (m.spectral) {
-      if (m.spectral->point_hks.size() != m.topo.points.size())
-        return make_error(ErrorCode::descriptor_failed, "spectral descriptor has a signature for another point count");
-      auto blob = checked_write(id, Method::spectral, *m.spectral, encode_spectral(*m.spectral),
-                                [](const std::string& b) { return decode_spectral(b); });
-      if (!blob) return std::unexpected(blob.error());
-      row.spectral = encode_spectral_signature(spectral_signature(*m.spectral, m.topo));
-    }
-    if (m.shapedna) {
-      auto blob = checked_write(id, Method::shapedna, *m.shapedna, encode_shapedna(*m.shapedna),
-                                [](const std::string& b) { return decode_shapedna(b); });
-      if (!blob) return std::unexpected(blob.error());
-      row.shapedna = std::move(*blob);
-    }
-    return write_ranking(id, row);
-  }
-
-  /// The blob of one descriptor row; nullopt when the row is missing.
-  Expected<std::optional<std::string>> descriptor_blob(ModelId id, std::string_view method) {
-    StatementUse use(select_descriptor);
-    use.bind(1, id);
-    use.bind(2, method);
-    const int rc = use.step();
-    if (rc == SQLITE_ROW) return std::string(use.blob(0));
-    if (rc != SQLITE_DONE) return sqlite_error(db, "select descriptor");
-    return std::nullopt;
-  }
-
-  Expected<void> create_or_migrate();
-  /// v1, v2 or v3 to v4 inside the caller's transaction.
-  Expected<void> migrate_to_v4(int version);
-};
-
 namespace {
 
 ModelSummary summary_from(const StatementUse& use) {
@@ -320,89 +101,6 @@ ModelSummary summary_from(const StatementUse& use) {
 }
 
 }  // namespace
-
-Expected<void> Store::Impl::create_or_migrate() {
-  auto version = user_version();
-  if (!version) return std::unexpected(version.error());
-  if (*version == schema_version) return {};
-  if (*version > schema_version) {
-    return make_error(ErrorCode::database_error, "database schema version " + std::to_string(*version) +
-                                                     " is newer than this build's " + std::to_string(schema_version));
-  }
-  if (options.read_only) {
-    return make_error(ErrorCode::database_error, "database schema version " + std::to_string(*version) +
-                                                     " needs a migration; open it once read-write");
-  }
-  auto tx = Transaction::begin(db, true);
-  if (!tx) return std::unexpected(tx.error());
-  // Another process may have migrated between the check and the lock.
-  version = user_version();
-  if (!version) return std::unexpected(version.error());
-  if (*version == schema_version) return tx->commit();
-  if (*version == 0) {
-    for (const auto sql : {schema::v3, schema::v4_meshes_codec, schema::v4_additions, schema::v5_change_log_bound})
-      if (auto ok = execute(db, std::string(sql).c_str()); !ok) return ok;
-    return tx->commit();
-  }
-  if (*version < 5) {
-    if (*version < 4)
-      if (auto ok = migrate_to_v4(*version); !ok) return ok;
-    if (auto ok = execute(db, std::string(schema::v5_change_log_bound).c_str()); !ok) return ok;
-    return tx->commit();
-  }
-  return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(*version));
-}
-
-Expected<void> Store::Impl::migrate_to_v4(int version) {
-  const auto v3_to_v4 = [this]() -> Expected<void> {
-    for (const auto sql : {schema::v4_meshes_codec, schema::v4_additions})
-      if (auto ok = execute(db, std::string(sql).c_str()); !ok) return ok;
-    return {};
-  };
-  if (version == 1) {
-    if (auto ok = execute(db, std::string(schema::migrate_v1_to_v2).c_str()); !ok) return ok;
-    // v2 ranks from the `ranking` table: derive it for every v1 model. A v1
-    // topo blob that fails validation gets no ranking row: that model is
-    // reported as corrupt when read, rather than failing the whole migration.
-    auto rows = Statement::prepare(db,
-                                   "SELECT t.model_id, t.format_version, t.blob, d.blob FROM descriptors AS t "
-                                   "LEFT JOIN descriptors AS d ON d.model_id = t.model_id AND d.method = 'd2' "
-                                   "WHERE t.method = 'topo'");
-    if (!rows) return std::unexpected(rows.error());
-    struct Pending {
-      ModelId id;
-      std::uint32_t version;
-      std::string signature;
-      std::optional<std::string> d2;
-    };
-    std::vector<Pending> pending;
-    {
-      StatementUse use(*rows);
-      int rc;
-      while ((rc = use.step()) == SQLITE_ROW) {
-        auto topo = decode_descriptor(use.blob(2));
-        if (!topo) continue;
-        std::optional<std::string> d2;
-        if (!use.is_null(3)) d2 = std::string(use.blob(3));
-        pending.push_back({use.int64(0), static_cast<std::uint32_t>(use.int64(1)), encode_signature(signature(*topo)),
-                           std::move(d2)});
-      }
-      if (rc != SQLITE_DONE) return sqlite_error(db, "migrate v1");
-    }
-    if (auto ok = execute(db, std::string(schema::migrate_v2_to_v3).c_str()); !ok) return ok;
-    if (auto ok = v3_to_v4(); !ok) return ok;
-    if (auto ok = prepare_all(); !ok) return ok;
-    for (Pending& p : pending) {
-      RankingRow row{p.version, std::move(p.signature), std::move(p.d2), std::nullopt, std::nullopt};
-      if (auto ok = write_ranking(p.id, row); !ok) return ok;
-    }
-    return {};
-  }
-  if (version == 2)
-    if (auto ok = execute(db, std::string(schema::migrate_v2_to_v3).c_str()); !ok) return ok;
-  if (version == 2 || version == 3) return v3_to_v4();
-  return make_error(ErrorCode::database_error, "unknown database schema version " + std::to_string(version));
-}
 
 Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Store::Store(Store&&) noexcept = default;
@@ -738,105 +436,6 @@ Expected<void> Store::replace_descriptors(ModelId id, const NewModel& model) {
   }
   if (auto ok = s.write_descriptors(id, model); !ok) return ok;
   return tx->commit();
-}
-
-Expected<std::optional<CollectionOptions>> Store::collection_options() {
-  std::lock_guard lock(impl_->mutex);
-  // Only the heads, counted by the schema's triggers: a large collection's
-  // blobs are never read here.
-  static_assert(descriptor_options_head_bytes == 38 && spectral_options_head_bytes == 28,
-                "the descriptor_heads triggers (schema.hpp) cut heads of these lengths");
-  auto s = Statement::prepare(impl_->db,
-                              "SELECT head, models, first_model, format_version FROM descriptor_heads "
-                              "WHERE method = 'topo'");
-  if (!s) return std::unexpected(s.error());
-  struct Group {
-    DescriptorOptions options;
-    std::uint64_t models = 0;
-    ModelId first = 0;
-  };
-  std::vector<Group> groups;
-  std::uint64_t outdated = 0;
-  StatementUse use(*s);
-  int rc;
-  while ((rc = use.step()) == SQLITE_ROW) {
-    // An unreadable head is a corrupt model, reported when it is read.
-    auto options = decode_descriptor_options(use.blob(0));
-    if (!options) continue;
-    const auto models = static_cast<std::uint64_t>(use.int64(1));
-    const ModelId first = use.int64(2);
-    if (use.int64(3) < static_cast<std::int64_t>(Descriptor::current_format_version)) outdated += models;
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.options == *options; });
-    if (it == groups.end()) {
-      groups.push_back({*options, models, first});
-    } else {
-      it->models += models;
-      it->first = std::min(it->first, first);
-    }
-  }
-  if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "collection options");
-  if (groups.empty()) return std::optional<CollectionOptions>();
-  const auto best = std::min_element(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
-    return a.models != b.models ? a.models > b.models : a.first < b.first;
-  });
-  CollectionOptions out;
-  out.options = best->options;
-  out.models = best->models;
-  for (const Group& g : groups) out.others += g.models;
-  out.others -= best->models;
-  out.outdated = outdated;
-
-  // The spectral descriptors the same way, and what lacks one.
-  auto spectral = Statement::prepare(impl_->db,
-                                     "SELECT head, models, first_model, format_version FROM descriptor_heads "
-                                     "WHERE method = 'spectral'");
-  if (!spectral) return std::unexpected(spectral.error());
-  struct SpectralGroup {
-    SpectralOptions options;
-    std::uint64_t models = 0;
-    ModelId first = 0;
-  };
-  std::vector<SpectralGroup> spectral_groups;
-  std::uint64_t with_spectral = 0;
-  {
-    StatementUse sg(*spectral);
-    while ((rc = sg.step()) == SQLITE_ROW) {
-      const auto models = static_cast<std::uint64_t>(sg.int64(1));
-      with_spectral += models;
-      auto options = decode_spectral_options(sg.blob(0));
-      if (!options) continue;
-      if (sg.int64(3) < static_cast<std::int64_t>(SpectralDescriptor::current_format_version)) out.spectral_outdated += models;
-      auto it = std::find_if(spectral_groups.begin(), spectral_groups.end(),
-                             [&](const SpectralGroup& g) { return g.options == *options; });
-      if (it == spectral_groups.end()) {
-        spectral_groups.push_back({*options, models, sg.int64(2)});
-      } else {
-        it->models += models;
-        it->first = std::min(it->first, sg.int64(2));
-      }
-    }
-    if (rc != SQLITE_DONE) return sqlite_error(impl_->db, "collection spectral options");
-  }
-  if (!spectral_groups.empty()) {
-    const auto most = std::min_element(spectral_groups.begin(), spectral_groups.end(),
-                                       [](const SpectralGroup& a, const SpectralGroup& b) {
-                                         return a.models != b.models ? a.models > b.models : a.first < b.first;
-                                       });
-    out.spectral = most->options;
-    for (const SpectralGroup& g : spectral_groups)
-      if (&g != &*most) out.spectral_others += g.models;
-  }
-  auto counts = Statement::prepare(impl_->db,
-                                   "SELECT (SELECT count(*) FROM models), "
-                                   "(SELECT count(*) FROM descriptors WHERE method = 'shapedna')");
-  if (!counts) return std::unexpected(counts.error());
-  StatementUse cu(*counts);
-  if (cu.step() != SQLITE_ROW) return sqlite_error(impl_->db, "collection counts");
-  const auto models = static_cast<std::uint64_t>(cu.int64(0));
-  out.spectral_missing = models > with_spectral ? models - with_spectral : 0;
-  const auto with_shapedna = static_cast<std::uint64_t>(cu.int64(1));
-  out.shapedna_missing = models > with_shapedna ? models - with_shapedna : 0;
-  return std::optional<CollectionOptions>(out);
 }
 
 Expected<std::vector<ModelId>> Store::ids() {

@@ -41,7 +41,7 @@ TEST_CASE("stored meshes are zstd-compressed and read back byte for byte", "[sto
 TEST_CASE("a version 3 database migrates to the current one: raw meshes still read, the change log starts", "[storage][store][migration]") {
   topomatch::testing::TempDir dir;
   const auto db = dir / "v3.db";
-  topomatch::testing::exec_sql(db, std::string(schema::v3));
+  topomatch::testing::exec_sql(db, schema::sql_up_to(3));
   topomatch::testing::exec_sql(
       db, "INSERT INTO models(name, format, sha256, vertices, faces, report) VALUES('old.off', 'off', 'ab', 1, 1, x'00');"
           "INSERT INTO meshes(model_id, bytes) VALUES(1, 'OFF raw bytes');");
@@ -63,8 +63,7 @@ TEST_CASE("a version 3 database migrates to the current one: raw meshes still re
 TEST_CASE("the change log keeps its last entries, and a version 4 database's long log is cut on migration", "[storage][store][migration]") {
   topomatch::testing::TempDir dir;
   const auto db = dir / "v4.db";
-  topomatch::testing::exec_sql(db, std::string(schema::v3) + std::string(schema::v4_meshes_codec) +
-                                       std::string(schema::v4_additions));
+  topomatch::testing::exec_sql(db, schema::sql_up_to(4));
   const long long kept = schema::change_log_kept;
   // A v4 log that grew past the bound (v4 had none).
   topomatch::testing::exec_sql(db, "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < " +
