@@ -36,6 +36,97 @@ unsigned worker_count(unsigned requested, std::size_t vertices) {
   return std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
 }
 
+/// What the per-point pass leaves besides the points: G of each point, the
+/// sum of distances from all points per vertex, and (approximate G-sum mode)
+/// the range the min-G path search found, with its time.
+struct PointFields {
+  std::vector<double> g_of;
+  std::vector<double> point_distance_sum;
+  std::optional<GSumRange> range;
+  double search_ms = 0.0;
+};
+
+/// Per topological point one distance field gives both G(t) and V(t); the
+/// points are shared out over the threads, one of which first runs the
+/// sequential min-G path search (approximate mode). Fills `points`.
+PointFields point_fields(const MeshGraph& graph, const DijkstraDistance& solver, const Diameter& dia,
+                         std::span<const CriticalPoint> critical, std::span<const double> curvature,
+                         const DescriptorOptions& options, const Execution& execution, unsigned threads,
+                         std::vector<TopoPoint>& points) {
+  const std::size_t n_points = critical.size();
+  PointFields out;
+  out.g_of.assign(n_points, 0.0);
+  points.resize(n_points);
+  std::atomic<std::size_t> next{0};
+  std::mutex merge;
+  auto work = [&] {
+    std::vector<double> scratch(graph.vertex_count());
+    std::vector<double> sum(graph.vertex_count(), 0.0);
+    for (std::size_t i; (i = next.fetch_add(1)) < n_points;) {
+      // Points left undone once the budget is gone fail the caller's check.
+      if (execution.budget && execution.budget->exceeded()) break;
+      const std::uint32_t v = critical[i].vertex;
+      std::span<const double> d;
+      if (v == dia.source) {
+        d = dia.source_distances;
+      } else if (v == dia.target) {
+        d = dia.target_distances;
+      } else {
+        solver.distances(v, scratch);
+        d = scratch;
+      }
+      TopoPoint& p = points[i];
+      p.kind = critical[i].kind;
+      p.vertex = v;
+      p.position = graph.positions[v];
+      p.curvature = curvature_distribution(d, curvature, options.bands);
+      out.g_of[i] = geodesic_sum(d, graph.areas);
+      for (std::size_t q = 0; q < sum.size(); ++q) sum[q] += d[q];
+    }
+    const std::lock_guard lock(merge);
+    if (out.point_distance_sum.empty()) {
+      out.point_distance_sum = std::move(sum);
+    } else {
+      for (std::size_t q = 0; q < sum.size(); ++q) out.point_distance_sum[q] += sum[q];
+    }
+  };
+  // The min-G search is sequential: one thread (the caller's when it is
+  // alone) runs it, then helps with the points.
+  const bool exact = options.g_sum == GSumMode::exact;
+  const unsigned search_thread = threads > 1 ? 1 : 0;
+  run_on_threads(threads, [&](unsigned t) {
+    if (!exact && t == search_thread) {
+      const auto ts = Clock::now();
+      out.range = approximate_gsum_range(graph, solver, dia.path, {});
+      out.search_ms = ms_since(ts);
+    }
+    work();
+  });
+  return out;
+}
+
+/// The path search's G range widened by what the points show: max G lies at
+/// protrusion tips, i.e. at topological points, and a point may also beat
+/// the search for the minimum. The centre of G can lie off the diameter path
+/// (a cat's belly under a path along its back): the vertex nearest to all
+/// topological points on average is a second guess that costs one more sum.
+GSumRange widened_by_points(GSumRange range, const PointFields& fields, std::span<const CriticalPoint> critical,
+                            const MeshGraph& graph, const DijkstraDistance& solver) {
+  for (std::size_t i = 0; i < critical.size(); ++i) {
+    const double g = fields.g_of[i];
+    if (g > range.g_max) range.g_max = g, range.argmax = critical[i].vertex;
+    if (g < range.g_min) range.g_min = g, range.argmin = critical[i].vertex;
+  }
+  const auto& sum = fields.point_distance_sum;
+  if (!sum.empty()) {
+    const auto centre = static_cast<std::uint32_t>(std::min_element(sum.begin(), sum.end()) - sum.begin());
+    const double g = geodesic_sum(solver.distances(centre), graph.areas);
+    ++range.evaluations;
+    if (g < range.g_min) range.g_min = g, range.argmin = centre;
+  }
+  return range;
+}
+
 Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& report, const DescriptorOptions& options,
                                         const Execution& execution) {
   if (mesh.number_of_vertices() < 4 || mesh.number_of_faces() < 4) {
@@ -80,94 +171,27 @@ Expected<Descriptor> describe_collected(const Mesh& mesh, const MeshReport& repo
   stage("sweep", t0);
   if (auto ok = budget_left("sweep"); !ok) return std::unexpected(ok.error());
 
-  // Per point: one distance field gives both G(t) and V(t).
   t0 = Clock::now();
-  const std::size_t n_points = critical.size();
-  std::vector<double> g_of(n_points, 0.0);
-  out.points.resize(n_points);
-  std::optional<GSumRange> range;
-  std::vector<double> point_distance_sum;  // per vertex: sum of distances to the points
-  double search_ms = 0.0;
   const bool exact = options.g_sum == GSumMode::exact;
   const unsigned threads = worker_count(execution.threads, graph.vertex_count());
-  {
-    std::atomic<std::size_t> next{0};
-    std::mutex merge;
-    auto work = [&] {
-      std::vector<double> scratch(graph.vertex_count());
-      std::vector<double> sum(graph.vertex_count(), 0.0);
-      for (std::size_t i; (i = next.fetch_add(1)) < n_points;) {
-        // Points left undone once the budget is gone fail the call below.
-        if (execution.budget && execution.budget->exceeded()) break;
-        const std::uint32_t v = critical[i].vertex;
-        std::span<const double> d;
-        if (v == dia.source) {
-          d = dia.source_distances;
-        } else if (v == dia.target) {
-          d = dia.target_distances;
-        } else {
-          solver.distances(v, scratch);
-          d = scratch;
-        }
-        TopoPoint& p = out.points[i];
-        p.kind = critical[i].kind;
-        p.vertex = v;
-        p.position = graph.positions[v];
-        p.curvature = curvature_distribution(d, curvature, options.bands);
-        g_of[i] = geodesic_sum(d, graph.areas);
-        for (std::size_t q = 0; q < sum.size(); ++q) sum[q] += d[q];
-      }
-      const std::lock_guard lock(merge);
-      if (point_distance_sum.empty()) {
-        point_distance_sum = std::move(sum);
-      } else {
-        for (std::size_t q = 0; q < sum.size(); ++q) point_distance_sum[q] += sum[q];
-      }
-    };
-    // The min-G search is sequential: one thread (the caller's when it is
-    // alone) runs it, then helps with the points.
-    const unsigned search_thread = threads > 1 ? 1 : 0;
-    run_on_threads(threads, [&](unsigned t) {
-      if (!exact && t == search_thread) {
-        const auto ts = Clock::now();
-        range = approximate_gsum_range(graph, solver, dia.path, {});
-        search_ms = ms_since(ts);
-      }
-      work();
-    });
-  }
+  PointFields fields = point_fields(graph, solver, dia, critical, curvature, options, execution, threads, out.points);
   stage("points", t0);
   if (auto ok = budget_left("points"); !ok) return std::unexpected(ok.error());
+  std::optional<GSumRange> range;
   if (exact) {
     t0 = Clock::now();
     range = exact_gsum_range(graph, solver, threads);
     stage("gsum_exact", t0);
     if (auto ok = budget_left("gsum_exact"); !ok) return std::unexpected(ok.error());
   } else {
-    // Max G lies at protrusion tips, i.e. at topological points; a point may
-    // also beat the path search for the minimum.
-    for (std::size_t i = 0; i < n_points; ++i) {
-      if (g_of[i] > range->g_max) range->g_max = g_of[i], range->argmax = critical[i].vertex;
-      if (g_of[i] < range->g_min) range->g_min = g_of[i], range->argmin = critical[i].vertex;
-    }
-    // The centre of G can lie off the diameter path (a cat's belly under a
-    // path along its back). The vertex nearest to all topological points on
-    // average is a second guess that costs one more sum.
-    if (!point_distance_sum.empty()) {
-      const auto centre = static_cast<std::uint32_t>(
-          std::min_element(point_distance_sum.begin(), point_distance_sum.end()) - point_distance_sum.begin());
-      const auto tc = Clock::now();
-      const double g = geodesic_sum(solver.distances(centre), graph.areas);
-      ++range->evaluations;
-      if (g < range->g_min) range->g_min = g, range->argmin = centre;
-      search_ms += ms_since(tc);
-    }
-    out.timings.push_back({"gsum_search", search_ms});
+    const auto ts = Clock::now();
+    range = widened_by_points(*fields.range, fields, critical, graph, solver);
+    out.timings.push_back({"gsum_search", fields.search_ms + ms_since(ts)});
   }
   out.g_min = range->g_min;
   out.g_max = range->g_max;
   out.g_evaluations = range->evaluations;
-  for (std::size_t i = 0; i < n_points; ++i) out.points[i].g_norm = g_norm(g_of[i], *range);
+  for (std::size_t i = 0; i < out.points.size(); ++i) out.points[i].g_norm = g_norm(fields.g_of[i], *range);
   stage("total", t_total);
   return out;
 }
