@@ -330,19 +330,10 @@ void simplify(Points& points, Polygons& triangles, std::size_t vertices) {
   for (const auto& t : kept.triangles) triangles.push_back({t[0], t[1], t[2]});
 }
 
-Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t input_bytes, const ReadOptions& options) {
-  LoadedMesh loaded;
-  MeshReport& report = loaded.report;
-  report.format = soup.format;
-  report.binary = soup.binary;
-  report.input_bytes = input_bytes;
-  report.input_vertices = soup.points.size();
-  report.input_faces = soup.polygons.size() + soup.short_polygons_dropped;
-  report.degenerate_faces_removed = soup.short_polygons_dropped;
-  report.warnings = std::move(soup.warnings);
-
-  // Squared lengths and cross products of larger coordinates overflow to
-  // infinity, and no scanned or modelled object needs them.
+/// The soup's points as CGAL points. Squared lengths and cross products of
+/// larger coordinates than 1e50 overflow to infinity, and no scanned or
+/// modelled object needs them: refused.
+Expected<Points> checked_points(const detail::PolygonSoup& soup) {
   constexpr double max_coordinate = 1e50;
   Points points;
   points.reserve(soup.points.size());
@@ -352,11 +343,13 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
                         "vertex " + std::to_string(points.size()) + " has a coordinate beyond 1e50");
     points.emplace_back(p[0], p[1], p[2]);
   }
-  soup.points = {};
-  Polygons polygons = std::move(soup.polygons);
-  if (polygons.empty())
-    return make_error(ErrorCode::too_few_faces, "the file holds no faces (" + std::to_string(points.size()) + " vertices)");
+  return points;
+}
 
+/// Seam duplicates merged, collapsed and degenerate faces dropped, polygons
+/// triangulated, duplicate triangles and unused points dropped; counted in
+/// `report`.
+Expected<void> triangulated_soup(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options) {
   report.duplicate_vertices_merged = merge_seam_duplicates(points, polygons);
   report.degenerate_faces_removed += drop_collapsed_polygons(polygons);
 
@@ -386,26 +379,33 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     const std::uint64_t kept = points.size() + report.duplicate_vertices_merged;
     report.isolated_vertices_removed = report.input_vertices > kept ? report.input_vertices - kept : 0;
   }
-  if (auto ok = check_budget(options.budget, "triangulating"); !ok) return std::unexpected(ok.error());
-  if (options.simplify_above > 0 && points.size() > options.simplify_above) {
-    // Before the costly repairs, which then run on the smaller soup.
-    const std::size_t before = points.size();
-    simplify(points, polygons, options.simplify_above);
-    // Edge collapse cannot shrink a soup of separate faces (every edge is a
-    // border): refuse it rather than repair hundreds of thousands of pieces.
-    if (points.size() > 2 * options.simplify_above)
-      return make_error(ErrorCode::mesh_too_large,
-                        std::to_string(before) + " vertices could be simplified only to " +
-                            std::to_string(points.size()) + ", over twice the limit of " +
-                            std::to_string(options.simplify_above) +
-                            " (are the faces separate pieces rather than one surface?)");
-    report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
-                              " vertices before repair and extraction (the reader's simplify_above limit)");
-    if (auto ok = check_budget(options.budget, "simplifying"); !ok) return std::unexpected(ok.error());
-  }
+  return {};
+}
 
-  // Most files are already consistently oriented manifolds; orienting is the
-  // costliest step, so it runs only when the soup is not one.
+/// Above options.simplify_above vertices, the soup simplified towards it
+/// before the costly repairs, which then run on the smaller soup.
+Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options) {
+  if (options.simplify_above == 0 || points.size() <= options.simplify_above) return {};
+  const std::size_t before = points.size();
+  simplify(points, polygons, options.simplify_above);
+  // Edge collapse cannot shrink a soup of separate faces (every edge is a
+  // border): refuse it rather than repair hundreds of thousands of pieces.
+  if (points.size() > 2 * options.simplify_above)
+    return make_error(ErrorCode::mesh_too_large,
+                      std::to_string(before) + " vertices could be simplified only to " +
+                          std::to_string(points.size()) + ", over twice the limit of " +
+                          std::to_string(options.simplify_above) +
+                          " (are the faces separate pieces rather than one surface?)");
+  report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
+                            " vertices before repair and extraction (the reader's simplify_above limit)");
+  if (auto ok = check_budget(options.budget, "simplifying"); !ok) return std::unexpected(ok.error());
+  return {};
+}
+
+/// Most files are already consistently oriented manifolds; orienting (which
+/// splits non-manifold vertices) is the costliest step, so it runs only when
+/// the soup is not one. Whether it already was one.
+Expected<bool> oriented_soup(Points& points, Polygons& polygons, MeshReport& report) {
   const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
   if (!oriented_manifold) {
     const Points points_before = points;
@@ -421,25 +421,61 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
       return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
   }
+  return oriented_manifold;
+}
+
+/// With several connected components, the largest by area only (or an
+/// error, without options.keep_largest_component); counted in `report`.
+Expected<void> largest_component_only(Points& points, Polygons& polygons, MeshReport& report,
+                                      const ReadOptions& options) {
+  auto [component, component_count] = triangle_components(points.size(), polygons);
+  if (component_count <= 1) return {};
+  if (!options.keep_largest_component)
+    return make_error(ErrorCode::unrepairable_mesh,
+                      std::to_string(component_count) + " connected components (keep_largest_component is off)");
+  std::vector<double> area(component_count, 0.0);
+  for (std::size_t f = 0; f < polygons.size(); ++f) area[component[f]] += triangle_area(points, polygons[f]);
+  const auto largest = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
+  report.components_dropped = static_cast<std::uint32_t>(component_count - 1);
+  report.dropped_area = std::accumulate(area.begin(), area.end(), 0.0) - area[largest];
+  Polygons kept;
+  kept.reserve(polygons.size());
+  for (std::size_t f = 0; f < polygons.size(); ++f)
+    if (component[f] == largest) kept.push_back(std::move(polygons[f]));
+  polygons = std::move(kept);
+  drop_unused_points(points, polygons);
+  return {};
+}
+
+Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t input_bytes, const ReadOptions& options) {
+  LoadedMesh loaded;
+  MeshReport& report = loaded.report;
+  report.format = soup.format;
+  report.binary = soup.binary;
+  report.input_bytes = input_bytes;
+  report.input_vertices = soup.points.size();
+  report.input_faces = soup.polygons.size() + soup.short_polygons_dropped;
+  report.degenerate_faces_removed = soup.short_polygons_dropped;
+  report.warnings = std::move(soup.warnings);
+
+  auto checked = checked_points(soup);
+  if (!checked) return std::unexpected(checked.error());
+  Points points = std::move(*checked);
+  soup.points = {};
+  Polygons polygons = std::move(soup.polygons);
+  if (polygons.empty())
+    return make_error(ErrorCode::too_few_faces, "the file holds no faces (" + std::to_string(points.size()) + " vertices)");
+
+  if (auto ok = triangulated_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_budget(options.budget, "triangulating"); !ok) return std::unexpected(ok.error());
+  if (auto ok = simplified_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
+
+  const auto oriented = oriented_soup(points, polygons, report);
+  if (!oriented) return std::unexpected(oriented.error());
+  const bool oriented_manifold = *oriented;
   if (auto ok = check_budget(options.budget, "orienting the faces"); !ok) return std::unexpected(ok.error());
 
-  auto [component, component_count] = triangle_components(points.size(), polygons);
-  if (component_count > 1) {
-    if (!options.keep_largest_component)
-      return make_error(ErrorCode::unrepairable_mesh,
-                        std::to_string(component_count) + " connected components (keep_largest_component is off)");
-    std::vector<double> area(component_count, 0.0);
-    for (std::size_t f = 0; f < polygons.size(); ++f) area[component[f]] += triangle_area(points, polygons[f]);
-    const auto largest = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
-    report.components_dropped = static_cast<std::uint32_t>(component_count - 1);
-    report.dropped_area = std::accumulate(area.begin(), area.end(), 0.0) - area[largest];
-    Polygons kept;
-    kept.reserve(polygons.size());
-    for (std::size_t f = 0; f < polygons.size(); ++f)
-      if (component[f] == largest) kept.push_back(std::move(polygons[f]));
-    polygons = std::move(kept);
-    drop_unused_points(points, polygons);
-  }
+  if (auto ok = largest_component_only(points, polygons, report, options); !ok) return std::unexpected(ok.error());
 
   PMP::polygon_soup_to_polygon_mesh(points, polygons, loaded.mesh);
   Mesh& mesh = loaded.mesh;
