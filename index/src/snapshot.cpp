@@ -12,6 +12,7 @@
 #include <deque>
 #include <exception>
 #include <thread>
+#include <utility>
 
 namespace topomatch::index {
 namespace {
@@ -310,102 +311,133 @@ Snapshot& Snapshot::operator=(Snapshot&& other) noexcept {
   return *this;
 }
 
+namespace {
+
+/// One batch of rows decoded: its segment (none when every row failed),
+/// the ids that failed validation, and whether the ids came ascending.
+struct DecodedBatch {
+  std::shared_ptr<const SnapshotSegment> segment;
+  std::vector<ModelId> corrupt;
+  bool ordered = true;
+};
+
+DecodedBatch decoded_batch(const RawRows& rows) {
+  DecodedBatch out;
+  std::vector<SnapshotEntry> entries;
+  entries.reserve(rows.rows.size());
+  ModelId last = 0;
+  for (const RawRow& raw : rows.rows) {
+    auto e = snapshot_entry_of(rows.view(raw));
+    if (!e) {
+      out.corrupt.push_back(raw.id);
+      continue;
+    }
+    out.ordered = out.ordered && e->id > last;
+    last = e->id;
+    entries.push_back(std::move(*e));
+  }
+  if (!entries.empty()) out.segment = segment_of(entries, 0, entries.size());
+  return out;
+}
+
+/// Decoder threads fed batches of rows by one producer (the scan), at most
+/// two per thread in flight, which bounds the rows held; the results come
+/// back in batch order. Whatever happens, the threads stop and are joined
+/// when it is destroyed.
+class BatchDecoder {
+public:
+  explicit BatchDecoder(unsigned threads) : limit_(2 * threads) {
+    for (unsigned t = 0; t < threads; ++t) pool_.emplace_back([this] { run(); });
+  }
+  ~BatchDecoder() { stop(); }
+  BatchDecoder(const BatchDecoder&) = delete;
+  BatchDecoder& operator=(const BatchDecoder&) = delete;
+
+  void add(RawRows rows) {
+    std::unique_lock lock(mutex_);
+    wake_scan_.wait(lock, [&] { return queue_.size() < limit_; });
+    decoded_.emplace_back();
+    queue_.emplace_back(batches_++, std::move(rows));
+    lock.unlock();
+    wake_decoder_.notify_one();
+  }
+
+  /// Every batch decoded, in the order added; rethrows the first failure of
+  /// a decoder thread.
+  std::deque<DecodedBatch> finish() {
+    stop();
+    if (failure_) std::rethrow_exception(failure_);
+    return std::move(decoded_);
+  }
+
+private:
+  void run() {
+    for (;;) {
+      std::pair<std::size_t, RawRows> job;
+      {
+        std::unique_lock lock(mutex_);
+        wake_decoder_.wait(lock, [&] { return !queue_.empty() || scanned_; });
+        if (queue_.empty()) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      wake_scan_.notify_one();
+      DecodedBatch out;
+      try {
+        out = decoded_batch(job.second);
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!failure_) failure_ = std::current_exception();
+      }
+      std::lock_guard lock(mutex_);
+      decoded_[job.first] = std::move(out);
+    }
+  }
+
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      scanned_ = true;
+    }
+    wake_decoder_.notify_all();
+    pool_.clear();  // joins
+  }
+
+  std::size_t limit_;
+  std::mutex mutex_;
+  std::condition_variable wake_decoder_, wake_scan_;
+  std::deque<std::pair<std::size_t, RawRows>> queue_;  ///< batch number, rows
+  std::deque<DecodedBatch> decoded_;                  ///< by batch number; elements never move
+  std::size_t batches_ = 0;
+  bool scanned_ = false;
+  std::exception_ptr failure_;
+  std::vector<std::jthread> pool_;  ///< last: joined before the rest is destroyed
+};
+
+}  // namespace
+
 Expected<Snapshot> Snapshot::load(Store& store) {
   // Rows come in id order. The scan copies one segment's worth of rows at a
   // time out of SQLite (a memcpy each) and hands the batch to decoder
   // threads, which build its segment: decoding and its allocations are most
   // of a load, and SQLite's part is a small one.
-  const unsigned decoders = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-  struct Decoded {
-    std::shared_ptr<const SnapshotSegment> segment;
-    std::vector<ModelId> corrupt;
-    bool ordered = true;
-  };
-  std::mutex mutex;
-  std::condition_variable wake_decoder, wake_scan;
-  std::deque<std::pair<std::size_t, RawRows>> queue;  // batch number, rows
-  std::deque<Decoded> decoded;                       // by batch number; elements never move
-  bool scanned = false;
-  std::exception_ptr failure;
-  const auto decode = [&] {
-    for (;;) {
-      std::pair<std::size_t, RawRows> job;
-      {
-        std::unique_lock lock(mutex);
-        wake_decoder.wait(lock, [&] { return !queue.empty() || scanned; });
-        if (queue.empty()) return;
-        job = std::move(queue.front());
-        queue.pop_front();
-      }
-      wake_scan.notify_one();
-      Decoded out;
-      try {
-        std::vector<SnapshotEntry> entries;
-        entries.reserve(job.second.rows.size());
-        ModelId last = 0;
-        for (const RawRow& raw : job.second.rows) {
-          auto e = snapshot_entry_of(job.second.view(raw));
-          if (!e) {
-            out.corrupt.push_back(raw.id);
-            continue;
-          }
-          out.ordered = out.ordered && e->id > last;
-          last = e->id;
-          entries.push_back(std::move(*e));
-        }
-        if (!entries.empty()) out.segment = segment_of(entries, 0, entries.size());
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-      }
-      std::lock_guard lock(mutex);
-      decoded[job.first] = std::move(out);
-    }
-  };
-  const auto finish = [&] {
-    {
-      std::lock_guard lock(mutex);
-      scanned = true;
-    }
-    wake_decoder.notify_all();
-  };
-  std::vector<std::jthread> pool;
-  // Whatever leaves this function, the decoders stop and are joined first.
-  struct Joined {
-    decltype(finish)& f;
-    std::vector<std::jthread>& pool;
-    ~Joined() {
-      f();
-      pool.clear();
-    }
-  } joined{finish, pool};
-  for (unsigned t = 0; t < decoders; ++t) pool.emplace_back(decode);
-
-  std::size_t batches = 0;
-  RawRows pending;
-  const auto hand_over = [&] {
-    std::unique_lock lock(mutex);
-    wake_scan.wait(lock, [&] { return queue.size() < 2 * decoders; });  // bounds the rows in flight
-    decoded.emplace_back();
-    queue.emplace_back(batches++, std::move(pending));
-    lock.unlock();
-    wake_decoder.notify_one();
-    pending = RawRows{};
-  };
-  auto rows = store.scan_index([&](const IndexRow& r) {
-    pending.add(r);
-    if (pending.rows.size() == snapshot_segment_models) hand_over();
-  });
-  if (rows && !pending.rows.empty()) hand_over();
-  finish();
-  pool.clear();  // joins
-  if (failure) std::rethrow_exception(failure);
-  if (!rows) return std::unexpected(rows.error());
+  std::deque<DecodedBatch> decoded;
+  {
+    BatchDecoder decoder(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+    RawRows pending;
+    auto rows = store.scan_index([&](const IndexRow& r) {
+      pending.add(r);
+      if (pending.rows.size() == snapshot_segment_models) decoder.add(std::exchange(pending, RawRows{}));
+    });
+    if (rows && !pending.rows.empty()) decoder.add(std::move(pending));
+    decoded = decoder.finish();
+    if (!rows) return std::unexpected(rows.error());
+  }
 
   std::vector<std::shared_ptr<const SnapshotSegment>> segments;
   std::vector<ModelId> corrupt;
   bool ordered = true;
-  for (Decoded& d : decoded) {
+  for (DecodedBatch& d : decoded) {
     ordered = ordered && d.ordered;
     if (d.segment) {
       ordered = ordered && (segments.empty() || segments.back()->ids.back() < d.segment->ids.front());
