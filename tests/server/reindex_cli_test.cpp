@@ -5,6 +5,8 @@
 #include "topomatch/storage/store.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 using namespace topomatch::testing;
@@ -114,6 +116,7 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
   CHECK(run.exit_code == 0);
   std::vector<std::string> rebuilt;
   for (const auto& line : ingest_lines(run.out, "rebuilt")) rebuilt.push_back(line[1]);
+  std::sort(rebuilt.begin(), rebuilt.end());  // lines come in completion order
   CHECK(rebuilt == std::vector<std::string>{"2", "3"});
   {
     auto store = st::Store::open(db);
