@@ -85,12 +85,10 @@ void log_opening(const index::Index& index, const std::filesystem::path& db, dou
   spdlog::info("opened {} in {:.1f} s (snapshot {:.1f} s)", db.string(), seconds, index.snapshot_seconds());
 }
 
-}  // namespace
-
-int run_serve(ServeArgs args) {
-  spdlog::set_default_logger(spdlog::stderr_color_mt("topomatch"));
-  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
-  const http::ServeConfig& config = args.config;
+/// The defaults that depend on the machine (workers, connection limit), the
+/// page's assets and the admin token; false (logged) when the token file
+/// cannot be read.
+bool settle(ServeArgs& args) {
   if (args.config.workers == 0) args.config.workers = std::max(1u, std::thread::hardware_concurrency());
   if (args.config.max_connections == 0) {
     rlimit limit{};
@@ -103,10 +101,55 @@ int run_serve(ServeArgs args) {
     auto token = token_from_file(args.admin_token_file);
     if (!token) {
       spdlog::error("{}", token.error().message);
-      return 1;
+      return false;
     }
     options.admin_token = std::move(*token);
   }
+  return true;
+}
+
+/// Runs the server until SIGINT or SIGTERM: then it stops accepting, closes
+/// idle connections, and returns when the last request in flight is
+/// answered or the shutdown timeout ends it.
+void run_until_signalled(boost::asio::io_context& io, http::HttpServer& server, const http::ServeConfig& config) {
+  std::mutex done_mutex;
+  std::condition_variable done_cv;
+  bool done = false;
+  std::thread watchdog;
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& ec, int signal) {
+    if (ec) return;
+    spdlog::info("signal {}: finishing requests in flight, then exiting", signal);
+    server.stop();
+    watchdog = std::thread([&] {
+      std::unique_lock lock(done_mutex);
+      if (!done_cv.wait_for(lock, config.shutdown_timeout, [&] { return done; })) {
+        spdlog::warn("shutdown timeout: {} connections still open, exiting anyway", server.open_sessions());
+        io.stop();
+      }
+    });
+  });
+
+  std::vector<std::thread> io_threads;
+  for (unsigned i = 1; i < config.io_threads; ++i) io_threads.emplace_back([&] { io.run(); });
+  io.run();
+  for (auto& thread : io_threads) thread.join();
+  {
+    std::lock_guard lock(done_mutex);
+    done = true;
+  }
+  done_cv.notify_all();
+  if (watchdog.joinable()) watchdog.join();
+}
+
+}  // namespace
+
+int run_serve(ServeArgs args) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("topomatch"));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v");
+  const http::ServeConfig& config = args.config;
+  if (!settle(args)) return 1;
+  api::ServiceOptions& options = args.service;
 
   const auto opening = std::chrono::steady_clock::now();
   index::IndexOptions index_options;
@@ -143,36 +186,7 @@ int run_serve(ServeArgs args) {
                endpoint->address().to_string(), endpoint->port(), index->size(), args.db.string(), config.io_threads,
                config.workers, config.queue_capacity, server.max_connections());
 
-  // Shutdown: stop accepting and close idle connections; run() returns when
-  // the last request in flight is answered, or the watchdog ends it.
-  std::mutex done_mutex;
-  std::condition_variable done_cv;
-  bool done = false;
-  std::thread watchdog;
-  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code& ec, int signal) {
-    if (ec) return;
-    spdlog::info("signal {}: finishing requests in flight, then exiting", signal);
-    server.stop();
-    watchdog = std::thread([&] {
-      std::unique_lock lock(done_mutex);
-      if (!done_cv.wait_for(lock, config.shutdown_timeout, [&] { return done; })) {
-        spdlog::warn("shutdown timeout: {} connections still open, exiting anyway", server.open_sessions());
-        io.stop();
-      }
-    });
-  });
-
-  std::vector<std::thread> io_threads;
-  for (unsigned i = 1; i < config.io_threads; ++i) io_threads.emplace_back([&] { io.run(); });
-  io.run();
-  for (auto& thread : io_threads) thread.join();
-  {
-    std::lock_guard lock(done_mutex);
-    done = true;
-  }
-  done_cv.notify_all();
-  if (watchdog.joinable()) watchdog.join();
+  run_until_signalled(io, server, config);
   pool.stop();
   follower = {};  // joined before the index it follows is saved and closed
   if (auto saved = index->save_prefilter(); !saved) spdlog::warn("{}", saved.error().message);

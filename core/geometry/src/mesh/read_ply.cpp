@@ -224,6 +224,50 @@ Expected<std::size_t> ply_index(double value, std::size_t vertex_count, const st
   return static_cast<std::size_t>(value);
 }
 
+/// Every element's declared count against the data bytes: each entry takes
+/// at least minimum_element_bytes, so a count the file cannot hold is
+/// refused before anything is reserved.
+Expected<void> check_declared_sizes(const PlyHeader& header, std::uint64_t remaining) {
+  std::uint64_t minimum_total = 0;
+  for (const PlyElement& e : header.elements) {
+    const std::uint64_t each = minimum_element_bytes(e, header.encoding);
+    if (each > 0 && e.count > (remaining + 1) / each)
+      return make_error(ErrorCode::parse_error, "PLY element '" + e.name + "' declares " + std::to_string(e.count) +
+                                                    " entries, more than the " + std::to_string(remaining) +
+                                                    " data bytes can hold");
+    minimum_total += each * e.count;
+  }
+  if (minimum_total > remaining + 1)
+    return make_error(ErrorCode::parse_error, "PLY header declares more data than the file holds");
+  return {};
+}
+
+/// One list property of entry `i` of `element`: its length (bounded by the
+/// data left), then its items, appended to `polygon` as vertex indices when
+/// it is the face list (nullptr: read and skipped).
+Expected<void> read_list(PlyValues& values, const PlyProperty& p, PlyEncoding encoding, const std::string& element,
+                         std::uint64_t i, std::vector<std::size_t>* polygon) {
+  auto count = values.next(p.count_type);
+  if (!count) return std::unexpected(count.error());
+  const std::uint64_t item_bytes = encoding == PlyEncoding::ascii ? 2 : ply_size(p.type);
+  if (*count < 0 || *count != std::floor(*count) || *count > static_cast<double>(values.remaining() / item_bytes + 1))
+    return make_error(ErrorCode::parse_error, values.where() + element + " " + std::to_string(i) + ": list length " +
+                                                  std::to_string(*count) + " is negative or longer than the remaining data");
+  const auto n = static_cast<std::size_t>(*count);
+  if (polygon) polygon->reserve(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    auto item = values.next(p.type);
+    if (!item) return std::unexpected(item.error());
+    if (!polygon) continue;
+    // Indices are range-checked once every vertex is known.
+    if (*item != std::floor(*item) || *item < 0 || *item > 4294967295.0)
+      return make_error(ErrorCode::index_out_of_range, values.where() + "face " + std::to_string(i) + ": vertex index " +
+                                                           std::to_string(*item) + " is not a valid index");
+    polygon->push_back(static_cast<std::size_t>(*item));
+  }
+  return {};
+}
+
 }  // namespace
 
 Expected<PolygonSoup> ply_soup(std::string_view bytes, const ReadOptions& options) {
@@ -248,17 +292,7 @@ Expected<PolygonSoup> ply_soup(std::string_view bytes, const ReadOptions& option
 
   // Faces may in principle precede vertices: indices are checked at the end.
   std::size_t declared_vertices = static_cast<std::size_t>(vertex_element->count);
-  std::uint64_t minimum_total = 0;
-  for (const PlyElement& e : header->elements) {
-    const std::uint64_t each = minimum_element_bytes(e, header->encoding);
-    if (each > 0 && e.count > (values.remaining() + 1) / each)
-      return make_error(ErrorCode::parse_error, "PLY element '" + e.name + "' declares " + std::to_string(e.count) +
-                                                    " entries, more than the " + std::to_string(values.remaining()) +
-                                                    " data bytes can hold");
-    minimum_total += each * e.count;
-  }
-  if (minimum_total > values.remaining() + 1)
-    return make_error(ErrorCode::parse_error, "PLY header declares more data than the file holds");
+  if (auto ok = check_declared_sizes(*header, values.remaining()); !ok) return std::unexpected(ok.error());
 
   for (const PlyElement& element : header->elements) {
     const bool is_vertex = &element == vertex_element;
@@ -289,28 +323,9 @@ Expected<PolygonSoup> ply_soup(std::string_view bytes, const ReadOptions& option
       for (std::size_t k = 0; k < element.properties.size(); ++k) {
         const PlyProperty& p = element.properties[k];
         if (p.is_list) {
-          auto count = values.next(p.count_type);
-          if (!count) return std::unexpected(count.error());
-          const std::uint64_t item_bytes = header->encoding == PlyEncoding::ascii ? 2 : ply_size(p.type);
-          if (*count < 0 || *count != std::floor(*count) ||
-              *count > static_cast<double>(values.remaining() / item_bytes + 1))
-            return make_error(ErrorCode::parse_error, values.where() + element.name + " " + std::to_string(i) +
-                                                          ": list length " + std::to_string(*count) +
-                                                          " is negative or longer than the remaining data");
           const bool keep = is_face && static_cast<int>(k) == indices;
-          const auto n = static_cast<std::size_t>(*count);
-          if (keep) polygon.reserve(n);
-          for (std::size_t j = 0; j < n; ++j) {
-            auto item = values.next(p.type);
-            if (!item) return std::unexpected(item.error());
-            if (!keep) continue;
-            // Indices are range-checked once every vertex is known.
-            if (*item != std::floor(*item) || *item < 0 || *item > 4294967295.0)
-              return make_error(ErrorCode::index_out_of_range, values.where() + "face " + std::to_string(i) +
-                                                                   ": vertex index " + std::to_string(*item) +
-                                                                   " is not a valid index");
-            polygon.push_back(static_cast<std::size_t>(*item));
-          }
+          if (auto ok = read_list(values, p, header->encoding, element.name, i, keep ? &polygon : nullptr); !ok)
+            return std::unexpected(ok.error());
         } else {
           auto value = values.next(p.type);
           if (!value) return std::unexpected(value.error());

@@ -253,6 +253,9 @@ std::string missing_tip(const Mesh& mesh, const ShapeSpec& spec, double toleranc
   return {};
 }
 
+// One function on purpose: the marching of the field, the repair of the
+// result and the tip check are one sequence over the same grid and mesh,
+// read top to bottom.
 Expected<GeneratedShape> meshed_shape(const ShapeSpec& spec, const ShapeOptions& options) {
   const double target = static_cast<double>(options.target_vertices);
   // A Delaunay-ball radius of one tube radius already gives every tube the

@@ -79,6 +79,9 @@ double IntrinsicTriangulation::area() const {
   return total;
 }
 
+// One function on purpose: the edge-flip loop and its queue, the mollification
+// that precedes it and the lengths it updates are one algorithm (Sharp and
+// Crane's Delaunay flips); its helpers above are the per-edge steps.
 IntrinsicTriangulation intrinsic_triangulation(const CanonicalMesh& mesh, const IntrinsicOptions& options) {
   IntrinsicTriangulation t;
   t.vertex_count = mesh.positions.size();

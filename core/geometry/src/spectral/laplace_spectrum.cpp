@@ -78,6 +78,10 @@ constexpr std::size_t dense_below = 400;
 
 }  // namespace
 
+// One function on purpose: assembling the cotangent Laplacian, the shift-invert
+// Lanczos solve and the zero-mode bookkeeping share the same matrices and
+// sizes, and each stage reads only once; split, they would pass a dozen
+// arguments between them.
 Expected<LaplaceSpectrum> laplace_spectrum(const CanonicalMesh& mesh, const SpectrumOptions& options) {
   if (options.eigenpairs == 0) return make_error(ErrorCode::bad_parameter, "eigenpairs must be at least 1");
   if (!(options.shift < 0.0)) return make_error(ErrorCode::bad_parameter, "the shift must be negative");
