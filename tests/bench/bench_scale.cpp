@@ -34,6 +34,7 @@
 
 using namespace topomatch;
 using namespace topomatch::storage;
+using namespace topomatch::index;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 

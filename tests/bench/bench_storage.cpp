@@ -21,6 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace st = topomatch::storage;
+namespace ix = topomatch::index;
 using namespace topomatch;
 
 /// A descriptor of `points` points (12 maxima : 8 saddles at 20) with random
@@ -140,7 +141,7 @@ void BM_snapshot_load(benchmark::State& state) {
       state.SkipWithError(store.error().message.c_str());
       return;
     }
-    auto snap = st::Snapshot::load(*store);
+    auto snap = ix::Snapshot::load(*store);
     if (!snap) {
       state.SkipWithError(snap.error().message.c_str());
       return;
@@ -160,14 +161,14 @@ BENCHMARK(BM_snapshot_load)->Arg(100'000)->Unit(benchmark::kMillisecond)->Iterat
 void BM_snapshot_memory(benchmark::State& state) {
   const int points = static_cast<int>(state.range(0));
   std::mt19937 rng(2);
-  std::vector<st::SnapshotEntry> entries;
+  std::vector<ix::SnapshotEntry> entries;
   for (st::ModelId id = 1; id <= 2000; ++id) {
     entries.push_back({id, "model_" + std::to_string(id) + ".off", "class_" + std::to_string(id % 50),
                        signature(random_descriptor(rng, points)), random_d2(rng)});
   }
   std::size_t bytes = 0;
   for (auto _ : state) {
-    st::Snapshot snap;
+    ix::Snapshot snap;
     snap.insert(entries);
     bytes = snap.data()->memory_bytes();
   }
