@@ -31,6 +31,13 @@ void to_json(nlohmann::json& j, const MeshReport& report) {
              {"non_manifold_vertices_split", report.non_manifold_vertices_split},
              {"polygons_triangulated", report.polygons_triangulated},
              {"reoriented", report.reoriented}}},
+           {"surface",
+            {{"described", report.wrapped_parts > 0 ? (report.refined_from > 0 ? "wrapped, refined" : "wrapped")
+                                                   : (report.refined_from > 0 ? "refined" : "as read")},
+             {"wrapped_parts", report.wrapped_parts},
+             {"wrap_alpha", report.wrap_alpha},
+             {"wrap_offset", report.wrap_offset},
+             {"refined_from", report.refined_from}}},
            {"warnings", report.warnings}};
 }
 

@@ -40,7 +40,9 @@ struct EntryFiles {
 EntryFiles entry_files(const fs::path& dir, std::string_view bytes, Variant variant, const AnalyzeOptions& o) {
   const auto hash = [](const std::string& text) { return sha256_hex(as_bytes(text)); };
   const std::string base = executable_fingerprint() + '|' + sha256_hex(as_bytes(bytes)) + '|' +
-                           std::string(to_string(variant)) + "|read" + std::to_string(o.read.keep_largest_component);
+                           std::string(to_string(variant)) + "|read" + std::to_string(o.read.keep_largest_component) +
+                           std::to_string(o.read.wrap_parts) + "|refine" + std::to_string(o.refine_below) + "," +
+                           std::to_string(o.refine_vertices);
   // Each descriptor's format version and options, as its stored blob begins.
   Descriptor topo_head;
   topo_head.options = o.descriptor;

@@ -90,8 +90,11 @@ nlohmann::json metrics_json(const EvalSettings& settings, const EvalRun& run) {
   const SpectralOptions& so = settings.features.analyze.spectral;
   j["spectral_options"] = {{"coarse_vertices", so.coarse_vertices}, {"eigenpairs", so.eigenpairs},
                            {"point_radius", so.point_radius}};
+  const SurfaceCounts surfaces = surface_counts(run);
   j["extraction"] = {{"models_extracted", extracted},
                      {"models_cached", run.cached},
+                     {"models_wrapped", surfaces.wrapped},
+                     {"models_refined", surfaces.refined},
                      {"mean_extract_ms", extracted ? extract_ms / static_cast<double>(extracted) : 0.0},
                      {"mean_points", (maxima + saddles) / n_kept},
                      {"mean_maxima", maxima / n_kept},
@@ -210,6 +213,15 @@ Expected<void> write_report(const std::filesystem::path& out, const EvalSettings
     if (auto ok = write_file(out / name, text); !ok) return ok;
   }
   return {};
+}
+
+SurfaceCounts surface_counts(const EvalRun& run) {
+  SurfaceCounts out;
+  for (const LabeledModel& m : run.models) {
+    out.wrapped += m.features->topo.mesh.wrapped_parts > 0 ? 1 : 0;
+    out.refined += m.features->topo.mesh.refined_from > 0 ? 1 : 0;
+  }
+  return out;
 }
 
 }  // namespace topomatch::eval

@@ -170,6 +170,25 @@ private:
 
 std::span<const std::byte> as_bytes(std::string_view s) noexcept { return std::as_bytes(std::span(s.data(), s.size())); }
 
+/// The fields of how the surface described was made (wrap, refinement):
+/// in descriptor blobs of format 3 on, and at the end of a report blob
+/// written since (an older one ends before them).
+constexpr std::uint32_t surface_fields_since = 3;
+
+void write_surface(Writer& w, const MeshReport& r) {
+  w.u32(r.wrapped_parts);
+  w.f64(r.wrap_alpha);
+  w.f64(r.wrap_offset);
+  w.u64(r.refined_from);
+}
+
+void read_surface(Reader& in, MeshReport& r) {
+  r.wrapped_parts = in.u32();
+  r.wrap_alpha = in.f64();
+  r.wrap_offset = in.f64();
+  r.refined_from = in.u64();
+}
+
 void write_report(Writer& w, const MeshReport& r) {
   w.u8(static_cast<std::uint8_t>(r.format));
   w.boolean(r.binary);
@@ -263,6 +282,7 @@ std::string encode_descriptor(const Descriptor& d) {
   w.u32(d.format_version);
   write_options(w, d.options);
   write_report(w, d.mesh);
+  if (d.format_version >= surface_fields_since) write_surface(w, d.mesh);
   w.f64(d.diameter);
   w.f64(d.g_min);
   w.f64(d.g_max);
@@ -291,6 +311,7 @@ Expected<Descriptor> decode_descriptor(std::span<const std::byte> bytes) {
   d.options = read_options(in);
   const auto bands = static_cast<std::uint32_t>(d.options.bands);
   d.mesh = read_report(in);
+  if (d.format_version >= surface_fields_since) read_surface(in, d.mesh);
   d.diameter = in.f64();
   d.g_min = in.f64();
   d.g_max = in.f64();
@@ -551,12 +572,14 @@ Expected<ShapeDnaDescriptor> decode_shapedna(std::string_view bytes) { return de
 std::string encode_mesh_report(const MeshReport& report) {
   Writer w(report_magic);
   write_report(w, report);
+  write_surface(w, report);
   return w.take();
 }
 
 Expected<MeshReport> decode_mesh_report(std::span<const std::byte> bytes) {
   Reader in(bytes, report_magic, "mesh report");
   MeshReport r = read_report(in);
+  if (in.ok() && !in.at_end()) read_surface(in, r);
   return in.finish(std::move(r));
 }
 

@@ -211,8 +211,12 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
       return v;
     };
     auto model = json::parse(f.call("GET", "/api/v1/models/" + std::to_string(a0)).body);
-    CHECK(u32(whole.body, 12) == model["vertices"].get<std::uint32_t>());  // the source mesh's counts
-    CHECK(u32(whole.body, 4) == model["vertices"].get<std::uint32_t>());   // under the default limit: whole
+    // The source mesh's counts: the file as read, not the refined surface the
+    // descriptors are computed on.
+    const auto refined_from = model["mesh"]["surface"]["refined_from"].get<std::uint32_t>();
+    const auto as_read = refined_from > 0 ? refined_from : model["vertices"].get<std::uint32_t>();
+    CHECK(u32(whole.body, 12) == as_read);
+    CHECK(u32(whole.body, 4) == as_read);  // under the default limit: whole
     auto small = f.call("GET", path + "?max_vertices=300");
     REQUIRE(small.status == 200);
     CHECK(u32(small.body, 4) <= 330);
@@ -638,10 +642,23 @@ TEST_CASE("a query over query_simplify_vertices is simplified, answered, and say
   CHECK(body["results"][0]["score"].get<double>() > body["results"][1]["score"].get<double>());
 }
 
-TEST_CASE("a query too small for the spectral method is a 422 naming the query, not a call to reindex", "[api][service]") {
-  Fixture f(Fixture::with_token());
-  REQUIRE(f.admin("POST", "/api/v1/admin/models?name=torus", mesh_off(ShapeKind::torus)).status == 201);
+TEST_CASE("a 6-vertex query is refined and ranked; unrefined it is a 422 naming the query", "[api][service]") {
   const std::string tiny(topomatch::testing::octahedron_off);  // 6 vertices: 5 eigenvalues, not 60
+  {
+    Fixture f(Fixture::with_token());
+    REQUIRE(f.admin("POST", "/api/v1/admin/models?name=torus", mesh_off(ShapeKind::torus)).status == 201);
+    const auto found = f.call("POST", "/api/v1/search", tiny);
+    REQUIRE(found.status == 200);
+    const auto surface = json::parse(found.body)["query"]["mesh"]["surface"];
+    CHECK(surface["refined_from"] == 6);
+    CHECK(surface["described"] == "refined");
+    CHECK(f.admin("POST", "/api/v1/admin/models?name=tiny", tiny).status == 201);
+    CHECK(f.call("POST", "/api/v1/search", mesh_off(ShapeKind::torus)).status == 200);
+  }
+  ServiceOptions unrefined = Fixture::with_token();
+  unrefined.analyze.refine_below = 0;
+  Fixture f(unrefined);
+  REQUIRE(f.admin("POST", "/api/v1/admin/models?name=torus", mesh_off(ShapeKind::torus)).status == 201);
   const auto refused = f.call("POST", "/api/v1/search", tiny);
   CHECK(refused.status == 422);
   CHECK(error_code(refused) == "descriptor_failed");

@@ -1,4 +1,5 @@
 #include "cli_run.hpp"
+#include "topomatch/model/spectral_descriptor.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -34,7 +35,7 @@ TEST_CASE("describe --json prints the points of a generated creature", "[server]
   CHECK(j.at("timings_ms").contains("total"));
   // The spectral descriptor with its affine copy's spectrum and HKS quantiles.
   const auto& spectral = j.at("spectral");
-  CHECK(spectral.at("format_version") == 2);
+  CHECK(spectral.at("format_version") == topomatch::SpectralDescriptor::current_format_version);
   CHECK(spectral.at("eigenvalues").size() == 60);
   CHECK(spectral.at("affine").at("eigenvalues").size() == 30);
   CHECK(spectral.at("affine").at("hks_distribution").at("quantiles").size() == 3);

@@ -134,7 +134,7 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
   CHECK(nlohmann::json::parse(similar.body)["results"].size() == 2);
 }
 
-TEST_CASE("spectral descriptors of format 1 are not ranked until reindex makes them format 2", "[server][reindex]") {
+TEST_CASE("spectral descriptors of format 1 are not ranked until reindex makes them current", "[server][reindex]") {
   TempDir dir;
   generated_meshes(dir / "meshes", 3);
   const auto db = dir / "models.db";
@@ -181,7 +181,7 @@ TEST_CASE("spectral descriptors of format 1 are not ranked until reindex makes t
       const auto s = store->spectral(id);
       INFO((s ? std::string() : s.error().message));
       REQUIRE(s);
-      CHECK(s->format_version == 2);
+      CHECK(s->format_version == SpectralDescriptor::current_format_version);
       CHECK(s->affine_eigenvalues.size() == 30);
     }
   }

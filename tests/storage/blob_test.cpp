@@ -38,6 +38,10 @@ void check_same(const MeshReport& a, const MeshReport& b) {
   CHECK(a.non_manifold_vertices_split == b.non_manifold_vertices_split);
   CHECK(a.polygons_triangulated == b.polygons_triangulated);
   CHECK(a.reoriented == b.reoriented);
+  CHECK(a.wrapped_parts == b.wrapped_parts);
+  CHECK(a.wrap_alpha == b.wrap_alpha);
+  CHECK(a.wrap_offset == b.wrap_offset);
+  CHECK(a.refined_from == b.refined_from);
   CHECK(a.warnings == b.warnings);
 }
 
@@ -65,6 +69,10 @@ MeshReport full_report() {
   r.non_manifold_vertices_split = 7;
   r.polygons_triangulated = 8;
   r.reoriented = true;
+  r.wrapped_parts = 3;
+  r.wrap_alpha = 0.125;
+  r.wrap_offset = 0.03125;
+  r.refined_from = 34;
   r.warnings = {"first", std::string(300, 'w')};
   return r;
 }
@@ -264,6 +272,10 @@ TEST_CASE("every field of the stored structs survives encode and decode", "[stor
   CHECK(r.non_manifold_vertices_split != empty_report.non_manifold_vertices_split);
   CHECK(r.polygons_triangulated != empty_report.polygons_triangulated);
   CHECK(r.reoriented != empty_report.reoriented);
+  CHECK(r.wrapped_parts != empty_report.wrapped_parts);
+  CHECK(r.wrap_alpha != empty_report.wrap_alpha);
+  CHECK(r.wrap_offset != empty_report.wrap_offset);
+  CHECK(r.refined_from != empty_report.refined_from);
   CHECK(r.warnings != empty_report.warnings);
 
   Descriptor d;
@@ -347,8 +359,8 @@ TEST_CASE("every field of the stored structs survives encode and decode", "[stor
 // this fails, add the field to storage/src/blob.cpp and to the round-trip test
 // above, then update the sizes here.
 TEST_CASE("the stored structs have the sizes the blob encoders were written for", "[storage][blob]") {
-  CHECK(sizeof(Descriptor) == 344);
-  CHECK(sizeof(MeshReport) == 224);
+  CHECK(sizeof(Descriptor) == 368);
+  CHECK(sizeof(MeshReport) == 248);
   CHECK(sizeof(DescriptorOptions) == 32);
   CHECK(sizeof(TopoPoint) == 64);
   CHECK(sizeof(StageTiming) == 40);
@@ -416,7 +428,7 @@ TEST_CASE("spectral blobs round-trip, and non-finite or non-positive values are 
 
 TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads without it", "[storage][blob]") {
   SpectralDescriptor d = small_spectral();
-  REQUIRE(d.format_version == 2);
+  REQUIRE(d.format_version == SpectralDescriptor::current_format_version);
   for (int i = 1; i <= 30; ++i) d.affine_eigenvalues.push_back(0.7f * static_cast<float>(i));
   for (std::size_t i = 0; i < hks_distribution_times.size() * hks_quantiles; ++i)
     d.affine_hks_distribution.push_back(-3.0f + 0.02f * static_cast<float>(i));
@@ -479,7 +491,7 @@ TEST_CASE("spectral signature blobs: the affine vectors round-trip; rows written
   CHECK(back->affine_eigenvalues == with.affine_eigenvalues);
   CHECK(back->affine_hks == with.affine_hks);
   CHECK(back->maxima_points == with.maxima_points);
-  CHECK(back->format_version == 2);
+  CHECK(back->format_version == SpectralDescriptor::current_format_version);
   // The layout of format 1: the same bytes without the format and the three
   // trailing counts.
   std::string legacy = encode_spectral_signature(s);

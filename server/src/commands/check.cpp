@@ -2,6 +2,7 @@
 
 #include "app/refuse.hpp"
 #include "topomatch/api/json_mesh_report.hpp"
+#include "topomatch/descriptor/analyze.hpp"
 #include "topomatch/mesh/check_mesh.hpp"
 
 #include <nlohmann/json.hpp>
@@ -31,6 +32,20 @@ std::string repairs_text(const MeshReport& r) {
   return out.tellp() > 0 ? out.str() : "none";
 }
 
+/// What the descriptors are computed on: the mesh as read, the wrap of its
+/// parts, and whether analyze() refines it first (default_refine_below).
+std::string surface_text(const MeshReport& r) {
+  std::ostringstream out;
+  if (r.wrapped_parts > 0)
+    out << "wrapped: " << r.wrapped_parts << (r.wrapped_parts == 1 ? " part" : " parts")
+        << " joined in one closed surface (alpha " << r.wrap_alpha << ", offset " << r.wrap_offset << ")";
+  else
+    out << "as read";
+  if (r.vertices < default_refine_below)
+    out << "; refined from " << r.vertices << " to about " << default_refine_vertices << " vertices before describing";
+  return out.str();
+}
+
 void print_report(const std::filesystem::path& path, const MeshReport& r) {
   std::cout << path.string() << ": usable\n"
             << "  format    " << to_string(r.format) << (r.binary ? " (binary)" : " (ascii)") << ", "
@@ -41,7 +56,8 @@ void print_report(const std::filesystem::path& path, const MeshReport& r) {
             << "  bbox      [" << r.bbox_min[0] << ", " << r.bbox_min[1] << ", " << r.bbox_min[2] << "] to ["
             << r.bbox_max[0] << ", " << r.bbox_max[1] << ", " << r.bbox_max[2] << "]\n"
             << "  area      " << r.area << "\n"
-            << "  repairs   " << repairs_text(r) << "\n";
+            << "  repairs   " << repairs_text(r) << "\n"
+            << "  surface   " << surface_text(r) << "\n";
   for (const std::string& w : r.warnings) std::cout << "  warning   " << w << "\n";
 }
 

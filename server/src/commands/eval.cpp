@@ -91,7 +91,8 @@ int run_eval(EvalArgs args) {
                          ": " + s.error.message);
   const std::size_t extracted = run->models.size() - run->cached;
   std::cerr << "topomatch eval: " << run->models.size() << " models (" << run->cached << " from the cache, "
-            << extracted << " extracted in " << run->extract_seconds << " s), " << run->skipped.size() << " skipped\n";
+            << extracted << " extracted in " << run->extract_seconds << " s), " << run->skipped.size() << " skipped, "
+            << eval::surface_counts(*run).wrapped << " wrapped, " << eval::surface_counts(*run).refined << " refined\n";
   if (run->results.empty())
     return refuse(settings.labels, Error{ErrorCode::descriptor_failed, "fewer than two usable models"});
 

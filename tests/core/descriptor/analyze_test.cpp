@@ -48,10 +48,13 @@ TEST_CASE("analyze applies the protocol's variants and refuses bad ones", "[core
   shape.kind = ShapeKind::ellipsoid;
   shape.target_vertices = 800;
   REQUIRE(write_generated_shape(shape, dir / "e.off"));
-  const auto plain = analyze_file(dir / "e.off");
+  // The variants alone: an 800-vertex mesh is not refined here.
+  AnalyzeOptions unrefined;
+  unrefined.refine_below = 0;
+  const auto plain = analyze_file(dir / "e.off", unrefined);
   REQUIRE(plain);
 
-  AnalyzeOptions half;
+  AnalyzeOptions half = unrefined;
   half.keep_fraction = 0.5;
   const auto fewer = analyze_file(dir / "e.off", half);
   REQUIRE(fewer);
@@ -72,7 +75,7 @@ TEST_CASE("analyze applies the protocol's variants and refuses bad ones", "[core
                                std::to_string(r.vertices) + " vertices") != std::string::npos);
   for (const auto& w : plain->report.warnings) CHECK(w.find("variant") == std::string::npos);
 
-  AnalyzeOptions stretched;
+  AnalyzeOptions stretched = unrefined;
   stretched.transform = std::array<double, 9>{2, 0, 0, 0, 1, 0, 0, 0, 1};
   const auto s = analyze_file(dir / "e.off", stretched);
   REQUIRE(s);

@@ -299,7 +299,9 @@ TEST_CASE("repairs: two components keep the larger by area", "[core][read_mesh]"
       "10 10 10\n10.1 10 10\n10 10.1 10\n10 10 10.1\n"
       "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n"
       "3 6 8 7\n3 6 7 9\n3 6 9 8\n3 7 8 9\n";
-  const auto result = read_text(off);
+  topomatch::ReadOptions largest;
+  largest.wrap_parts = false;
+  const auto result = read_text(off, std::nullopt, largest);
   REQUIRE(result.has_value());
   CHECK(result->report.components_dropped == 1);
   CHECK(result->report.dropped_area == Approx(0.01 * (1.5 + std::sqrt(3.0) / 2)));
@@ -316,7 +318,9 @@ TEST_CASE("repairs: a non-manifold vertex is split", "[core][read_mesh]") {
       "2.5 0 0\n1.75 0.75 0\n1.75 -0.75 0\n1.75 0 0.75\n1.75 0 -0.75\n"
       "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n"
       "3 6 7 9\n3 7 0 9\n3 0 8 9\n3 8 6 9\n3 7 6 10\n3 0 7 10\n3 8 0 10\n3 6 8 10\n";
-  const auto result = read_text(off);
+  topomatch::ReadOptions largest;
+  largest.wrap_parts = false;
+  const auto result = read_text(off, std::nullopt, largest);
   REQUIRE(result.has_value());
   CHECK(result->report.non_manifold_vertices_split == 1);
   CHECK(result->report.components_dropped == 1);

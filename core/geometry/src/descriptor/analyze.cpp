@@ -62,6 +62,18 @@ Expected<Analysis> analysis_of(Expected<LoadedMesh> loaded, Clock::time_point st
     detail::measure(loaded->mesh, out.report);
     out.report.warnings.push_back(variant_note(options, vertices_read, out.report.vertices));
   }
+  // Never refined past the reader's own simplification limit: a query
+  // simplified to bound its cost stays as simplified.
+  const bool may_refine =
+      options.refine_below > 0 && (options.read.simplify_above == 0 || options.refine_vertices <= options.read.simplify_above);
+  if (may_refine && loaded->mesh.number_of_vertices() < options.refine_below) {
+    auto finer = refined(loaded->mesh, options.refine_vertices);
+    if (!finer) return std::unexpected(finer.error());
+    out.report.refined_from = loaded->mesh.number_of_vertices();
+    loaded->mesh = std::move(*finer);
+    detail::measure(loaded->mesh, out.report);
+    if (auto ok = budget_left("refining"); !ok) return std::unexpected(ok.error());
+  }
   const auto describe_start = Clock::now();
   auto topo = describe(loaded->mesh, out.report, options.descriptor, execution);
   if (!topo) return std::unexpected(topo.error());

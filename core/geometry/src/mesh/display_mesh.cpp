@@ -43,7 +43,11 @@ Expected<DisplayMesh> display_mesh(const Mesh& mesh, std::size_t max_vertices) {
 
 Expected<DisplayMesh> display_mesh(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
                                    const ReadOptions& read, std::size_t max_vertices) {
-  auto loaded = read_mesh(bytes, format, read);
+  // The page draws the model as it is, every part of it: not the wrap the
+  // descriptors are computed on, nor its largest part alone.
+  ReadOptions whole = read;
+  whole.keep_parts = true;
+  auto loaded = read_mesh(bytes, format, whole);
   if (!loaded) return std::unexpected(loaded.error());
   return display_mesh(loaded->mesh, max_vertices);
 }

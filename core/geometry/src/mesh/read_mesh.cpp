@@ -9,6 +9,7 @@
 #include "polygon_soup.hpp"
 #include "polygon_triangles.hpp"
 #include "simplified_triangles.hpp"
+#include "wrapped.hpp"
 #include "topomatch/base/cpu_budget.hpp"
 #include "topomatch/base/read_file.hpp"
 #include "topomatch/mesh/read_mesh.hpp"
@@ -402,12 +403,21 @@ Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& r
   return {};
 }
 
+/// What orienting found: whether the soup already was an oriented manifold,
+/// and whether it is a polygon mesh now.
+struct SoupState {
+  bool was_oriented_manifold = true;
+  bool manifold = true;
+};
+
 /// Most files are already consistently oriented manifolds; orienting (which
 /// splits non-manifold vertices) is the costliest step, so it runs only when
-/// the soup is not one. Whether it already was one.
-Expected<bool> oriented_soup(Points& points, Polygons& polygons, MeshReport& report) {
-  const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
-  if (!oriented_manifold) {
+/// the soup is not one. A soup that cannot be oriented into a manifold is
+/// an error unless `may_fail` (it is then wrapped).
+Expected<SoupState> oriented_soup(Points& points, Polygons& polygons, MeshReport& report, bool may_fail) {
+  SoupState state;
+  state.was_oriented_manifold = is_oriented_manifold(points.size(), polygons);
+  if (!state.was_oriented_manifold) {
     const Points points_before = points;
     const Polygons polygons_before = polygons;
     PMP::orient_polygon_soup(points, polygons);
@@ -418,10 +428,11 @@ Expected<bool> oriented_soup(Points& points, Polygons& polygons, MeshReport& rep
     } else {
       report.reoriented = true;
     }
-    if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    state.manifold = PMP::is_polygon_soup_a_polygon_mesh(polygons);
+    if (!state.manifold && !may_fail)
       return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
   }
-  return oriented_manifold;
+  return state;
 }
 
 /// With several connected components, the largest by area only (or an
@@ -429,7 +440,7 @@ Expected<bool> oriented_soup(Points& points, Polygons& polygons, MeshReport& rep
 Expected<void> largest_component_only(Points& points, Polygons& polygons, MeshReport& report,
                                       const ReadOptions& options) {
   auto [component, component_count] = triangle_components(points.size(), polygons);
-  if (component_count <= 1) return {};
+  if (component_count <= 1 || options.keep_parts) return {};
   if (!options.keep_largest_component)
     return make_error(ErrorCode::unrepairable_mesh,
                       std::to_string(component_count) + " connected components (keep_largest_component is off)");
@@ -445,6 +456,24 @@ Expected<void> largest_component_only(Points& points, Polygons& polygons, MeshRe
   polygons = std::move(kept);
   drop_unused_points(points, polygons);
   return {};
+}
+
+/// The wrap of a model's parts has at most this many vertices: at alpha =
+/// diagonal / 40 a model's wrap has a few thousand (docs/mesh-input.md).
+constexpr std::size_t max_wrap_vertices = 200'000;
+
+/// The loaded mesh measured, within options.max_vertices, and not empty.
+Expected<LoadedMesh> checked_size(LoadedMesh&& loaded, const ReadOptions& options) {
+  MeshReport& report = loaded.report;
+  measure(loaded.mesh, report);
+  if (report.vertices > options.max_vertices)
+    return make_error(ErrorCode::mesh_too_large, std::to_string(report.vertices) + " vertices after repair, over the limit of " +
+                                                     std::to_string(options.max_vertices));
+  if (report.faces < 4)
+    return make_error(ErrorCode::too_few_faces, std::to_string(report.faces) +
+                                                    " triangles after repair; a closed surface needs at least 4");
+  if (!(report.area > 0.0)) return make_error(ErrorCode::zero_area, "the surface has zero area");
+  return std::move(loaded);
 }
 
 Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t input_bytes, const ReadOptions& options) {
@@ -470,30 +499,34 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   if (auto ok = check_budget(options.budget, "triangulating"); !ok) return std::unexpected(ok.error());
   if (auto ok = simplified_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
 
-  const auto oriented = oriented_soup(points, polygons, report);
+  // Wrapped rather than repaired: several parts, or faces no orientation
+  // makes a manifold (docs/mesh-input.md).
+  const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
+  const auto oriented = oriented_soup(points, polygons, report, may_wrap);
   if (!oriented) return std::unexpected(oriented.error());
-  const bool oriented_manifold = *oriented;
   if (auto ok = check_budget(options.budget, "orienting the faces"); !ok) return std::unexpected(ok.error());
+  const std::size_t parts = triangle_components(points.size(), polygons).second;
+  if (may_wrap && (parts > 1 || !oriented->manifold)) {
+    auto wrap = detail::wrapped_triangles(points, polygons, options.budget, max_wrap_vertices);
+    if (!wrap) return std::unexpected(wrap.error());
+    loaded.mesh = std::move(wrap->mesh);
+    report.wrapped_parts = static_cast<std::uint32_t>(parts);
+    report.wrap_alpha = wrap->alpha;
+    report.wrap_offset = wrap->offset;
+    report.components_dropped = wrap->shells - 1;
+    report.dropped_area = wrap->dropped_area;
+    return checked_size(std::move(loaded), options);
+  }
 
   if (auto ok = largest_component_only(points, polygons, report, options); !ok) return std::unexpected(ok.error());
-
   PMP::polygon_soup_to_polygon_mesh(points, polygons, loaded.mesh);
   Mesh& mesh = loaded.mesh;
-  if (!oriented_manifold) report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
+  if (!oriented->was_oriented_manifold) report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
   if (CGAL::is_closed(mesh) && !PMP::is_outward_oriented(mesh)) {
     PMP::reverse_face_orientations(mesh);
     report.reoriented = true;
   }
-
-  measure(mesh, report);
-  if (report.vertices > options.max_vertices)
-    return make_error(ErrorCode::mesh_too_large, std::to_string(report.vertices) + " vertices after repair, over the limit of " +
-                                                     std::to_string(options.max_vertices));
-  if (report.faces < 4)
-    return make_error(ErrorCode::too_few_faces, std::to_string(report.faces) +
-                                                    " triangles after repair; a closed surface needs at least 4");
-  if (!(report.area > 0.0)) return make_error(ErrorCode::zero_area, "the surface has zero area");
-  return loaded;
+  return checked_size(std::move(loaded), options);
 }
 
 }  // namespace

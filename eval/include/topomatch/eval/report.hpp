@@ -32,4 +32,12 @@ std::string pr_svg(const std::vector<MethodResult>& results, const std::string& 
 Expected<void> write_report(const std::filesystem::path& out, const EvalSettings& settings, const EvalRun& run,
                             const std::string& title);
 
+/// How many of the run's models were described by the wrap of their parts,
+/// and how many were refined first (docs/mesh-input.md).
+struct SurfaceCounts {
+  std::size_t wrapped = 0;
+  std::size_t refined = 0;
+};
+SurfaceCounts surface_counts(const EvalRun& run);
+
 }  // namespace topomatch::eval

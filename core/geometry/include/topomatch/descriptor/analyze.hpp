@@ -12,12 +12,18 @@
 #include "topomatch/mesh/read_options.hpp"
 
 #include <array>
+#include <cstdint>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <span>
 
 namespace topomatch {
+
+/// Surfaces below this many vertices are refined to default_refine_vertices
+/// (docs/mesh-input.md says where they were chosen).
+inline constexpr std::uint32_t default_refine_below = 1000;
+inline constexpr std::uint32_t default_refine_vertices = 2000;
 
 struct AnalyzeOptions {
   ReadOptions read;
@@ -40,6 +46,11 @@ struct AnalyzeOptions {
   /// Then, when not 0, isotropic remeshing to this many times the mean edge
   /// length (`remeshed`): an invariance variant, not one of the paper's.
   double remesh_edge_factor = 0.0;
+  /// A surface of fewer vertices than this (as read, wrapped or a variant)
+  /// is refined to refine_vertices before it is described (`refined`), so
+  /// that no mesh is too coarse for any method. 0: never.
+  std::uint32_t refine_below = default_refine_below;
+  std::uint32_t refine_vertices = default_refine_vertices;
 };
 
 /// `base` making only the points and what `method` compares.

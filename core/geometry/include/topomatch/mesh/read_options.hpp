@@ -12,6 +12,13 @@ struct ReadOptions {
   std::uint64_t max_vertices = 2'000'000;    ///< vertex limit, as read and after repair
   std::uint64_t max_faces = 2'000'000;       ///< face limit, as read and after repair
   bool keep_largest_component = true;        ///< false: refuse meshes with several components
+  /// A model that is not one connected 2-manifold (several parts, or edges
+  /// shared by more than two faces) is described by a watertight wrap of all
+  /// of it (docs/mesh-input.md). false: by its largest part, as repaired.
+  bool wrap_parts = true;
+  /// Keep every part as repaired, neither wrapped nor dropped: the copy the
+  /// web page draws (display_mesh).
+  bool keep_parts = false;
   /// More vertices than this once parsed and triangulated: simplified to this
   /// many (meshoptimizer's edge collapse) before the repairs, with a warning
   /// in the report. 0: never. The server's queries use it (max_query_vertices

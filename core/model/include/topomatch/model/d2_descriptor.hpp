@@ -13,7 +13,7 @@ struct D2Options {
 };
 
 struct D2Descriptor {
-  static constexpr std::uint32_t current_format_version = 1;
+  static constexpr std::uint32_t current_format_version = 2;
   std::uint32_t format_version = current_format_version;
   std::vector<float> histogram;  ///< `bins` numbers summing to 1
 };

@@ -61,7 +61,7 @@ struct Descriptor {
   /// same mesh and options; storage reindexes descriptors of older versions.
   /// 2: local maximum points at the end of their protrusion
   /// (TipPlacement::apex) instead of where the waterfront closes.
-  static constexpr std::uint32_t current_format_version = 2;
+  static constexpr std::uint32_t current_format_version = 3;
 
   std::uint32_t format_version = current_format_version;
   MeshReport mesh;

@@ -40,6 +40,14 @@ struct MeshReport {
   std::uint64_t non_manifold_vertices_split = 0;
   std::uint64_t polygons_triangulated = 0;
   bool reoriented = false;                    ///< face orientation was made consistent
+  // What the surface described is (docs/mesh-input.md): the repaired mesh as
+  // is, a watertight wrap of all its parts, and/or a refinement of either.
+  // vertices, faces, edges, area and box above are those of the surface
+  // described.
+  std::uint32_t wrapped_parts = 0;  ///< parts joined by the wrap; 0: not wrapped
+  double wrap_alpha = 0.0;          ///< the wrap's alpha and offset, in mesh units (0: not wrapped)
+  double wrap_offset = 0.0;
+  std::uint64_t refined_from = 0;   ///< vertices before refinement; 0: not refined
   std::vector<std::string> warnings;          ///< anything else a person should know
 };
 

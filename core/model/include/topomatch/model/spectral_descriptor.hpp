@@ -54,7 +54,7 @@ struct SpectralOptions {
 struct SpectralDescriptor {
   /// Bumped whenever the numbers would come out differently for the same
   /// mesh and options; storage reindexes older ones.
-  static constexpr std::uint32_t current_format_version = 2;
+  static constexpr std::uint32_t current_format_version = 3;
 
   std::uint32_t format_version = current_format_version;
   SpectralOptions options;
@@ -78,7 +78,7 @@ struct SpectralDescriptor {
 /// Reuter's ShapeDNA: the first 30 non-zero eigenvalues of the cotangent
 /// Laplacian with lumped mass on the whole unit-area mesh.
 struct ShapeDnaDescriptor {
-  static constexpr std::uint32_t current_format_version = 1;
+  static constexpr std::uint32_t current_format_version = 2;
   static constexpr std::size_t eigenvalue_count = shapedna_term_eigenvalues;
 
   std::uint32_t format_version = current_format_version;
