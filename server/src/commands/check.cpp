@@ -42,7 +42,8 @@ std::string surface_text(const MeshReport& r) {
   else
     out << "as read";
   if (r.vertices < default_refine_below)
-    out << "; refined from " << r.vertices << " to about " << default_refine_vertices << " vertices before describing";
+    out << "; refined (midpoint subdivision) from " << r.vertices << " to at least " << default_refine_vertices / 2
+        << " vertices before describing";
   return out.str();
 }
 

@@ -189,9 +189,9 @@ TEST_CASE("a 12-triangle box is refined, so that every method describes it", "[c
   const auto a = analyze(std::as_bytes(std::span(off.data(), off.size())), MeshFormat::off);
   REQUIRE(a);
   CHECK(a->report.refined_from == 8);
-  CHECK(a->report.vertices > 1500);
+  CHECK(a->report.vertices >= 1000);
   CHECK(a->report.vertices < 2600);
-  CHECK(a->report.area == Approx(2 * (2 + 3 + 6)).epsilon(0.03));  // corners rounded a little
+  CHECK(a->report.area == Approx(2 * (2 + 3 + 6)));  // the same surface, subdivided
   REQUIRE(a->spectral);
   CHECK(a->spectral->eigenvalues.size() == default_eigenpairs);
   REQUIRE(a->shapedna);

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace topomatch {
 
@@ -32,6 +33,31 @@ Expected<Mesh> remeshed_to(const Mesh& mesh, double target) {
   return std::move(*copied);
 }
 
+/// Every triangle split into four at its edges' midpoints: the same surface,
+/// point for point, with four times the faces. `mesh` has no removed
+/// elements (its indices run from 0).
+Mesh midpoint_subdivided(const Mesh& mesh) {
+  Mesh out;
+  out.reserve(mesh.number_of_vertices() + mesh.number_of_edges(), 2 * mesh.number_of_edges() + 3 * mesh.number_of_faces(),
+              4 * mesh.number_of_faces());
+  for (const auto v : mesh.vertices()) out.add_vertex(mesh.point(v));
+  std::vector<Mesh::Vertex_index> middle(mesh.number_of_edges());
+  for (const auto e : mesh.edges())
+    middle[e.idx()] = out.add_vertex(CGAL::midpoint(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  for (const auto f : mesh.faces()) {
+    const auto h = mesh.halfedge(f);
+    const auto a = Mesh::Vertex_index(mesh.source(h).idx()), b = Mesh::Vertex_index(mesh.target(h).idx()),
+               c = Mesh::Vertex_index(mesh.target(mesh.next(h)).idx());
+    const auto ab = middle[mesh.edge(h).idx()], bc = middle[mesh.edge(mesh.next(h)).idx()],
+               ca = middle[mesh.edge(mesh.prev(h)).idx()];
+    out.add_face(a, ab, ca);
+    out.add_face(ab, b, bc);
+    out.add_face(ca, bc, c);
+    out.add_face(ab, bc, ca);
+  }
+  return out;
+}
+
 }  // namespace
 
 Expected<Mesh> remeshed(const Mesh& mesh, double edge_factor) {
@@ -48,9 +74,12 @@ Expected<Mesh> remeshed(const Mesh& mesh, double edge_factor) {
 Expected<Mesh> refined(const Mesh& mesh, std::size_t target_vertices) {
   if (target_vertices < 4) return make_error(ErrorCode::bad_parameter, "refining needs a target of at least 4 vertices");
   if (!CGAL::is_triangle_mesh(mesh)) return make_error(ErrorCode::descriptor_failed, "refining needs a triangle mesh");
-  const double area = CGAL::Polygon_mesh_processing::area(mesh);
-  if (!(area > 0.0)) return make_error(ErrorCode::zero_area, "refining needs a surface of some area");
-  return remeshed_to(mesh, std::sqrt(2.0 * area / (std::sqrt(3.0) * static_cast<double>(target_vertices))));
+  Mesh out = mesh;
+  out.collect_garbage();
+  // Bounded: each pass multiplies the faces by four.
+  for (int pass = 0; pass < 8 && 2 * out.number_of_vertices() < target_vertices; ++pass) out = midpoint_subdivided(out);
+  if (!CGAL::is_valid_polygon_mesh(out)) return make_error(ErrorCode::descriptor_failed, "refining did not give a valid mesh");
+  return out;
 }
 
 }  // namespace topomatch

@@ -20,9 +20,10 @@
 
 namespace topomatch {
 
-/// Surfaces below this many vertices are refined to default_refine_vertices
-/// (docs/mesh-input.md says where they were chosen).
-inline constexpr std::uint32_t default_refine_below = 1000;
+/// Surfaces below this many vertices (four per eigenpair the spectral method
+/// keeps) are refined towards default_refine_vertices (docs/mesh-input.md
+/// says where they were chosen).
+inline constexpr std::uint32_t default_refine_below = 240;
 inline constexpr std::uint32_t default_refine_vertices = 2000;
 
 struct AnalyzeOptions {

@@ -17,11 +17,13 @@ namespace topomatch {
 /// a triangle mesh, or the result not a valid mesh).
 Expected<Mesh> remeshed(const Mesh& mesh, double edge_factor);
 
-/// A coarse mesh refined by the same isotropic remeshing to about
-/// `target_vertices` vertices (edges of sqrt(2 area / (sqrt(3) target)),
-/// what equilateral triangles of that many vertices would have): what every
-/// method describes in place of a mesh too coarse for it (a 12-vertex box, a
-/// 300-vertex model from the web; docs/mesh-input.md). Errors as remeshed.
+/// A coarse mesh refined by midpoint subdivision (each triangle split in
+/// four, the surface unchanged point for point) until it has at least half
+/// `target_vertices`: what every method describes in place of a mesh too
+/// coarse for it (a 12-triangle box, a 200-vertex model from the web;
+/// docs/mesh-input.md). Subdivision rather than isotropic remeshing: CGAL
+/// 5.5's remeshing crashed in its tangential relaxation on a 310-vertex PSB
+/// model. Errors: bad_parameter (target under 4), descriptor_failed.
 Expected<Mesh> refined(const Mesh& mesh, std::size_t target_vertices);
 
 }  // namespace topomatch
