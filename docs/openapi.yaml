@@ -366,7 +366,7 @@ components:
         - type: object
           properties:
             metadata: {type: object, description: 'what ingest recorded: {"source": "http", "filename"} or {"source": "cli", "path"} (relative to the folder named to ingest)'}
-            mesh: {type: object, description: the mesh report}
+            mesh: {type: object, description: 'the mesh report: the file as read, the surface described, repairs, warnings and surface (described: as read / wrapped / refined, wrapped_parts, wrap_alpha, wrap_offset, refined_from)'}
             maxima: {type: integer}
             saddles: {type: integer}
             points: {type: array, items: {type: object}}
