@@ -1,11 +1,14 @@
 // Mesh input speed: the server reads every upload, so reading and
 // repairing a 5k-vertex OFF should take a few ms. Parsing alone is measured
 // too (a binary and an ASCII format), to show where the time goes.
+#include "topomatch/descriptor/analyze.hpp"
 #include "topomatch/mesh/read_mesh.hpp"
 #include "topomatch/mesh/write_mesh.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -74,8 +77,59 @@ void BM_read_format_5k(benchmark::State& state, MeshFormat format, bool binary) 
   read_bytes(state, mesh_bytes(loaded->mesh, format, binary));
 }
 
+/// A soup of `parts` overlapping UV spheres in a row, `triangles` triangles
+/// in all, as OFF: no two parts share a vertex, so the reader wraps them.
+std::string soup_of_parts(int parts, int triangles) {
+  const int per_part = triangles / parts;
+  const int segments = std::max(6, static_cast<int>(std::sqrt(per_part / 2.0)));
+  const int rings = std::max(3, per_part / (2 * segments));
+  std::ostringstream points, faces;
+  std::size_t vertices = 0, face_count = 0;
+  for (int part = 0; part < parts; ++part) {
+    const double cx = 0.45 * part;
+    const std::size_t base = vertices;
+    points << cx << " 0 0.3\n" << cx << " 0 -0.3\n";
+    vertices += 2;
+    for (int r = 1; r < rings; ++r)
+      for (int k = 0; k < segments; ++k) {
+        const double t = 3.141592653589793 * r / rings, p = 6.283185307179586 * k / segments;
+        points << cx + 0.3 * std::sin(t) * std::cos(p) << ' ' << 0.3 * std::sin(t) * std::sin(p) << ' '
+               << 0.3 * std::cos(t) << '\n';
+        ++vertices;
+      }
+    const auto at = [&](int r, int k) { return base + 2 + static_cast<std::size_t>((r - 1) * segments + k % segments); };
+    for (int k = 0; k < segments; ++k) {
+      faces << "3 " << base << ' ' << at(1, k) << ' ' << at(1, k + 1) << '\n';
+      faces << "3 " << base + 1 << ' ' << at(rings - 1, k + 1) << ' ' << at(rings - 1, k) << '\n';
+      face_count += 2;
+      for (int r = 1; r + 1 < rings; ++r) {
+        faces << "3 " << at(r, k) << ' ' << at(r + 1, k) << ' ' << at(r + 1, k + 1) << '\n';
+        faces << "3 " << at(r, k) << ' ' << at(r + 1, k + 1) << ' ' << at(r, k + 1) << '\n';
+        face_count += 2;
+      }
+    }
+  }
+  return "OFF\n" + std::to_string(vertices) + ' ' + std::to_string(face_count) + " 0\n" + points.str() + faces.str();
+}
+
+/// Everything an upload of a soup costs: reading, the wrap, every
+/// descriptor (the default method's and the baselines'), one thread.
+void BM_analyze_soup_of_20_parts(benchmark::State& state) {
+  const std::string off = soup_of_parts(20, static_cast<int>(state.range(0)));
+  const auto span = std::as_bytes(std::span(off.data(), off.size()));
+  Execution one;
+  one.threads = 1;
+  for (auto _ : state) {
+    auto a = analyze(span, MeshFormat::off, {}, one);
+    if (!a) throw std::runtime_error(a.error().message);
+    if (a->report.wrapped_parts != 20) throw std::runtime_error("the soup was not wrapped");
+    benchmark::DoNotOptimize(a->topo.points.size());
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_analyze_soup_of_20_parts)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_read_off_5k)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_read_format_5k, obj, MeshFormat::obj, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_read_format_5k, ply_binary, MeshFormat::ply, true)->Unit(benchmark::kMillisecond);
