@@ -78,7 +78,9 @@ foreach(suite ${suites})
   else()
     target_precompile_headers(tests_${name} PRIVATE <catch2/catch.hpp>)
   endif()
-  catch_discover_tests(tests_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 600)
+  # A case that lacks what it needs (../shared/data, curl, a web build) says
+  # "SKIPPED: why" and returns: ctest reports it skipped, not passed.
+  catch_discover_tests(tests_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 endforeach()
 # Only the server's tests run the built executable.
 add_dependencies(tests_server topomatch)
