@@ -130,3 +130,23 @@ TEST_CASE("serve: a SIGKILL during ingests leaves prefilter and database in step
     for (const int other : ranked) CHECK(contains(stored, other));
   }
 }
+
+TEST_CASE("serve --follow-ms 0 never follows: another process's ingest stays unseen", "[server][serve][follow]") {
+  TempDir dir;
+  write_file(dir / "token", "let-me-in\n");
+  const auto db = dir / "shared.db";
+  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
+  ServerProcess a(db, dir / "a.log", {"--admin-token-file", (dir / "token").string(), "--follow-ms", "200"});
+  ServerProcess b(db, dir / "b.log", {"--follow-ms", "0"});  // accepted, as --help says
+  auto r = http_call(a.port(), "POST", "/api/v1/admin/models?name=c0", generated_off(ShapeKind::creature, 0, 1200),
+                     {bearer});
+  REQUIRE(r.status == 201);
+  const int id = json::parse(r.body)["id"].get<int>();
+  // a ranks it at once; b, which never follows, has it in its database but
+  // not in its index a second later (409: stored, not indexed).
+  const std::string similar = "/api/v1/models/" + std::to_string(id) + "/similar?method=paper";
+  CHECK(http_call(a.port(), "GET", similar).status == 200);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  CHECK(http_call(b.port(), "GET", similar).status == 409);
+  CHECK(b.log_text().find("followed") == std::string::npos);
+}

@@ -350,7 +350,7 @@ void add_serve(CLI::App& app) {
   add_prefilter_options(*cmd, args->prefilter);
   add_milliseconds(*cmd, "--follow-ms", args->follow,
                    "apply other processes' ingests and deletes to this server's index this often (0 = never)",
-                   "TOPOMATCH_FOLLOW_MS");
+                   "TOPOMATCH_FOLLOW_MS", 0);
   cmd->callback([args] { exit_code() = run_serve(*args); });
 }
 
