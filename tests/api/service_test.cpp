@@ -633,6 +633,7 @@ TEST_CASE("a query over query_simplify_vertices is simplified, answered, and say
   CHECK(mesh["vertices"].get<int>() <= 300);
   CHECK(mesh["vertices"].get<int>() >= 250);
   CHECK(mesh["warnings"].dump().find("simplified from " + std::to_string(read) + " to ") != std::string::npos);
+  CHECK(mesh["warnings"].dump().find("--query-simplify-vertices") != std::string::npos);  // the flag, not an internal
   const auto found = f.call("POST", "/api/v1/search", torus);
   REQUIRE(found.status == 200);
   const auto body = json::parse(found.body);

@@ -100,12 +100,13 @@ void add_generate(CLI::App& app) {
   auto args = std::make_shared<GenerateArgs>();
   auto* cmd = app.add_subcommand("generate", "write a generated shape with known topology and feature points");
   cmd->add_option("--shape", args->shape, "sphere, ellipsoid, torus, double_torus or creature")->capture_default_str();
-  cmd->add_option("--limbs", args->limbs, "creature: number of limbs, 1..8")->capture_default_str();
-  cmd->add_option("--species", args->species, "creature: limb length/thickness family, 0..5")->capture_default_str();
-  cmd->add_option("--pose", args->pose, "creature: joint angles, any integer")->capture_default_str();
+  cmd->add_option("--limbs", args->limbs, "creature: number of limbs, 1..8")->type_name("INT")->capture_default_str();
+  cmd->add_option("--species", args->species, "creature: limb length/thickness family, 0..5")->type_name("INT")->capture_default_str();
+  cmd->add_option("--pose", args->pose, "creature: joint angles, any integer")->type_name("INT")->capture_default_str();
   cmd->add_option("--vertices", args->vertices, "target vertex count (within 10%), 500..2000000")
+      ->type_name("INT")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "extra variation; equal options give equal files")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "extra variation; equal options give equal files")->type_name("INT")->capture_default_str();
   cmd->add_option("-o,--output", args->output, "mesh file to write (.off, .obj, .ply, .stl)");
   cmd->add_option("--truth", args->truth, "also write the ground truth (tips, junctions, genus) as JSON");
   cmd->callback([args] { exit_code() = run_generate(*args); });
@@ -132,9 +133,9 @@ void add_search(CLI::App& app) {
   auto* cmd = app.add_subcommand("search", "Rank mesh files by similarity to a query mesh");
   cmd->add_option("query", args->query, "The query mesh (OFF, OBJ, PLY, STL)")->required();
   cmd->add_option("targets", args->targets,
-                  "Mesh files and folders of mesh files to rank (or --db). The query itself is left out: any "
-                  "target that is the same file (path identity: another path, a symlink or a hard link to it) "
-                  "or has the same content (SHA-256 of the bytes equal to the query's)");
+                  "Mesh files and folders of mesh files to rank (or --db). The query itself is left out: a "
+                  "target that is the same file (another path, a symlink or a hard link to it) or has the same "
+                  "content (SHA-256 of the bytes equal to the query's) is not ranked");
   cmd->add_option("--db", args->db,
                   "Rank the models of this database instead of target files (all of them: a stored copy of "
                   "the query is ranked too)");
@@ -253,8 +254,9 @@ void add_reindex(CLI::App& app) {
   cmd->add_option("--bands", args->descriptor.bands, "n, the dimension of the curvature vector V(t)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_flag("!--no-depth-first-check", args->descriptor.depth_first_check,
-                "Plain LSD without the depth-first check (Table 3)");
+  cmd->add_flag_callback(
+      "--plain-lsd", [args] { args->descriptor.depth_first_check = false; },
+      "Plain LSD without the depth-first check (Table 3), as in describe and eval");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->callback([args] { exit_code() = run_reindex(*args); });
 }

@@ -398,7 +398,7 @@ Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& r
                           std::to_string(options.simplify_above) +
                           " (are the faces separate pieces rather than one surface?)");
   report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
-                            " vertices before repair and extraction (the reader's simplify_above limit)");
+                            " vertices before repair and extraction (over the limit for queries, --query-simplify-vertices)");
   if (auto ok = check_budget(options.budget, "simplifying"); !ok) return std::unexpected(ok.error());
   return {};
 }
