@@ -6,6 +6,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <sstream>
+
+#include <regex>
+
 using namespace topomatch;
 using topomatch::testing::run_topomatch;
 using topomatch::testing::TempDir;
@@ -47,6 +51,18 @@ TEST_CASE("eval writes metrics for every method and reuses its cache", "[server]
   INFO(first.err);
   REQUIRE(first.exit_code == 0);
   REQUIRE(first.err.find("6 models (0 from the cache") != std::string::npos);
+  // Seconds to a tenth, the cache's place and size said, the table's columns in line.
+  CHECK(std::regex_search(first.err, std::regex("extracted in [0-9]+\\.[0-9] s\\)")));
+  CHECK(first.err.find("cache " + (dir / "cache").string() + ": 24 files") != std::string::npos);
+  {
+    std::istringstream table(first.out);
+    std::string header, row;
+    std::getline(table, header);
+    CHECK(header.rfind("method", 0) == 0);
+    int rows = 0;
+    for (; std::getline(table, row); ++rows) CHECK(row.size() == header.size());
+    CHECK(rows == 4);
+  }
 
   const auto j = nlohmann::json::parse(topomatch::testing::read_file(dir / "out" / "metrics.json"));
   REQUIRE(j.at("dataset").at("models") == 6);

@@ -56,6 +56,27 @@ Expected<SpectralCalibration> calibration_from(const fs::path& file) {
 
 }  // namespace
 
+namespace {
+
+/// Where the extraction cache is, how big, and how to clear it: it grows with
+/// every new file, build and option, and nothing else says so.
+std::string cache_summary(const fs::path& dir) {
+  std::uintmax_t bytes = 0, files = 0;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    bytes += it->file_size(ec);
+    ++files;
+  }
+  char size[32];
+  std::snprintf(size, sizeof size, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return "topomatch eval: cache " + dir.string() + ": " + std::to_string(files) + " files, " + size +
+         " (clear it with rm -r, or run with --no-cache)";
+}
+
+}  // namespace
+
 int run_eval(EvalArgs args) {
   eval::EvalSettings& settings = args.settings;
   if (!args.spectral_terms.empty()) {
@@ -90,9 +111,13 @@ int run_eval(EvalArgs args) {
     warn(s.job.file, "skipped (" + std::string(to_string(s.job.variant)) + "): " + std::string(to_string(s.error.code)) +
                          ": " + s.error.message);
   const std::size_t extracted = run->models.size() - run->cached;
+  const eval::SurfaceCounts surfaces = eval::surface_counts(*run);
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.1f", run->extract_seconds);
   std::cerr << "topomatch eval: " << run->models.size() << " models (" << run->cached << " from the cache, "
-            << extracted << " extracted in " << run->extract_seconds << " s), " << run->skipped.size() << " skipped, "
-            << eval::surface_counts(*run).wrapped << " wrapped, " << eval::surface_counts(*run).refined << " refined\n";
+            << extracted << " extracted in " << seconds << " s), " << run->skipped.size() << " skipped, "
+            << surfaces.wrapped << " wrapped, " << surfaces.refined << " refined\n";
+  if (settings.features.cache_dir) std::cerr << cache_summary(*settings.features.cache_dir) << "\n";
   if (run->results.empty())
     return refuse(settings.labels, Error{ErrorCode::descriptor_failed, "fewer than two usable models"});
 
@@ -101,10 +126,10 @@ int run_eval(EvalArgs args) {
                             (settings.paper_protocol ? "paper" : "plain") + " protocol)";
   if (auto written = eval::write_report(args.out, settings, *run, title); !written)
     return refuse(args.out, written.error());
-  std::cout << "method  nn     ft     st     e      dcg    map    p@r1\n";
+  std::printf("%-9s %6s %6s %6s %6s %6s %6s %6s\n", "method", "nn", "ft", "st", "e", "dcg", "map", "p@r1");
   for (const auto& r : run->results) {
     const auto& m = r.overall;
-    std::printf("%-6s  %.3f  %.3f  %.3f  %.3f  %.3f  %.3f  %.3f\n", r.method.c_str(), m.nn, m.ft, m.st, m.e, m.dcg,
+    std::printf("%-9s %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f\n", r.method.c_str(), m.nn, m.ft, m.st, m.e, m.dcg,
                 m.map, m.p_at_r1);
   }
   std::cout << std::flush;
