@@ -125,6 +125,28 @@ TEST_CASE("ingest --no-keep-mesh stores no mesh bytes and missing inputs are ref
   CHECK(missing.err.find("io_error") != std::string::npos);
 }
 
+TEST_CASE("ingest DIR with a labels.csv beside the meshes says it is not read and how to read it", "[server][ingest]") {
+  TempDir dir;
+  auto files = generated_meshes(dir / "meshes", 2);
+  write_file(dir / "meshes" / "labels.csv", "file,class\n" + files[0].filename().string() + ",creature\n" +
+                                                files[1].filename().string() + ",creature\n");
+  const auto db = dir / "models.db";
+  const auto plain = run_topomatch(dir, "ingest --quiet --db " + quoted(db) + " " + quoted(dir / "meshes"));
+  INFO(plain.err);
+  REQUIRE(plain.exit_code == 0);
+  CHECK(plain.err.find("labels.csv") != std::string::npos);
+  CHECK(plain.err.find("--labels " + (dir / "meshes" / "labels.csv").string()) != std::string::npos);
+  // Asked for, it labels and the hint is gone.
+  const auto db2 = dir / "labelled.db";
+  const auto labelled = run_topomatch(dir, "ingest --quiet --db " + quoted(db2) + " --labels " +
+                                               quoted(dir / "meshes" / "labels.csv") + " " + quoted(dir / "meshes"));
+  INFO(labelled.err);
+  REQUIRE(labelled.exit_code == 0);
+  CHECK(labelled.err.find("not read") == std::string::npos);
+  st::Store store = open_store(db2);
+  CHECK(store.get(1).value().label == std::optional<std::string>("creature"));
+}
+
 // The reliability test of the store: SIGKILL an ingest at random moments, at
 // least 20 times; after each kill the database opens, passes integrity_check,
 // and every model the killed run reported as committed is there and decodes.

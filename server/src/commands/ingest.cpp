@@ -146,6 +146,14 @@ int run_ingest(const IngestArgs& args) {
   for (const auto& csv : args.labels) {
     if (auto ok = labels.add(csv, args.label_column); !ok) return refuse(csv, ok.error());
   }
+  // A labels file beside the meshes is read only when asked for: say so.
+  if (args.labels.empty())
+    for (const auto& input : args.inputs) {
+      std::error_code ec;
+      if (fs::is_directory(input, ec) && fs::is_regular_file(input / "labels.csv", ec))
+        warn(input / "labels.csv", "not read: the models are stored without labels (pass --labels " +
+                                       (input / "labels.csv").string() + " to label them)");
+    }
   st::StoreOptions store_options;
   store_options.keep_mesh = !args.no_keep_mesh;
   auto store = st::Store::open(args.db, store_options);
