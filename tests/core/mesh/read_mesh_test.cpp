@@ -195,6 +195,14 @@ TEST_CASE("refusals carry the right code and say where", "[core][read_mesh]") {
   check_refusal(read_text(""), ErrorCode::empty_input);
   check_refusal(read_text("hello world\nthis is text\n"), ErrorCode::unknown_format);
   check_refusal(read_text(std::string(200, '\x01')), ErrorCode::unknown_format);
+  // What people upload instead is named by its magic bytes, with what is read.
+  std::string glb = "glTF";
+  glb += std::string("\x02\0\0\0", 4) + std::string(300, '\0');
+  check_refusal(read_text(glb), ErrorCode::unknown_format, "binary glTF (.glb)");
+  check_refusal(read_text(std::string("PK\x03\x04", 4) + std::string(300, '\x07')), ErrorCode::unknown_format,
+                ".3mf");
+  check_refusal(read_text(std::string("\x1f\x8b\x08\0", 4) + std::string(300, '\x01')), ErrorCode::unknown_format,
+                "it reads OFF, OBJ, PLY and STL");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "line 4: expected 3 coordinates");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "line 4");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "line 4");

@@ -27,6 +27,18 @@ bool looks_like_obj(std::string_view text) {
   return false;
 }
 
+/// Formats people upload that are not meshes topomatch reads, by their magic
+/// bytes: named, so that a refusal says what the file is.
+std::optional<std::string_view> known_other_format(std::string_view bytes) {
+  if (bytes.starts_with("glTF")) return "a binary glTF (.glb) file";
+  if (bytes.starts_with(std::string_view("PK\x03\x04", 4)))
+    return "a ZIP archive (a .zip, or a .3mf, which is one)";
+  if (bytes.starts_with(std::string_view("\x1f\x8b", 2))) return "gzip-compressed (.gz): decompress it first";
+  if (bytes.starts_with(std::string_view("\xfd" "7zXZ", 6))) return "xz-compressed (.xz): decompress it first";
+  if (bytes.starts_with("Kaydara FBX Binary")) return "an FBX file";
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<SniffedFormat> sniffed_format(std::string_view bytes) noexcept {
@@ -51,6 +63,9 @@ Expected<PolygonSoup> polygon_soup(std::string_view bytes, std::optional<MeshFor
   const auto sniffed = sniffed_format(bytes);
   std::optional<MeshFormat> format = sniffed ? std::optional(sniffed->format) : hint;
   if (!format) {
+    if (const auto other = known_other_format(bytes))
+      return make_error(ErrorCode::unknown_format, "the content is " + std::string(*other) +
+                                                       ", which topomatch does not read: it reads OFF, OBJ, PLY and STL");
     std::string message = "the content is none of OFF, OBJ, PLY or STL";
     // Binary bytes are most often a binary STL of the wrong length (cut off,
     // or its count wrong): say what its header claims.
