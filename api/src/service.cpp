@@ -198,13 +198,18 @@ Service::Service(index::Index& index, ServiceOptions options)
 }
 
 Response Service::handle_request(const Request& request) {
+  Response response;
   try {
-    return dispatch(request);
+    response = dispatch(request);
   } catch (const std::exception& e) {
-    return error_response(Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()});
+    response = error_response(Error{ErrorCode::internal_error, std::string("unexpected exception: ") + e.what()});
   } catch (...) {
-    return error_response(Error{ErrorCode::internal_error, "unexpected exception"});
+    response = error_response(Error{ErrorCode::internal_error, "unexpected exception"});
   }
+  // Every answer, JSON and errors too, as the page's files: a browser must
+  // not guess a type other than the one sent.
+  if (!response.header("X-Content-Type-Options")) response.headers.push_back({"X-Content-Type-Options", "nosniff"});
+  return response;
 }
 
 namespace {

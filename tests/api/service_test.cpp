@@ -701,3 +701,13 @@ TEST_CASE("the page's files are answered outside /api/, the API's errors inside 
   Fixture without;  // no assets: no page
   CHECK(without.call("GET", "/").status == 404);
 }
+
+TEST_CASE("every answer, JSON and errors alike, says X-Content-Type-Options: nosniff", "[api][service]") {
+  Fixture f(Fixture::with_token());
+  for (const char* path : {"/api/v1/healthz", "/api/v1/models", "/api/v1/models/404", "/api/v1/nothing-here"}) {
+    const auto r = f.call("GET", path);
+    INFO(path << " " << r.status);
+    CHECK(r.header("X-Content-Type-Options") == "nosniff");
+  }
+  CHECK(f.call("POST", "/api/v1/search", "not a mesh").header("X-Content-Type-Options") == "nosniff");
+}
