@@ -75,4 +75,9 @@ std::optional<std::string_view> Response::header(std::string_view name) const no
   return find_header(headers, name);
 }
 
+std::string echoed(std::string_view text, std::size_t max) {
+  if (text.size() <= max) return std::string(text);
+  return std::string(text.substr(0, max)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 }  // namespace topomatch::api

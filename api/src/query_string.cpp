@@ -1,5 +1,7 @@
 #include "topomatch/api/query_string.hpp"
 
+#include "topomatch/api/http_message.hpp"
+
 #include <charconv>
 #include <cmath>
 
@@ -114,12 +116,12 @@ Expected<bool> bool_param(const Target& target, std::string_view name, bool fall
   auto text = target.param(name);
   if (!text) return fallback;
   for (std::string_view yes : {"", "1", "true", "yes", "on"}) {
-    if (*text == yes) return true;
+    if (iequals(*text, yes)) return true;
   }
   for (std::string_view no : {"0", "false", "no", "off"}) {
-    if (*text == no) return false;
+    if (iequals(*text, no)) return false;
   }
-  return std::unexpected(bad(name, "must be 0 or 1"));
+  return std::unexpected(bad(name, "must be 1, true, yes or on, or 0, false, no or off"));
 }
 
 }  // namespace topomatch::api

@@ -1,5 +1,7 @@
 #include "topomatch/api/routes.hpp"
 
+#include "topomatch/api/http_message.hpp"
+
 #include <array>
 
 namespace topomatch::api {
@@ -70,9 +72,9 @@ Expected<RouteMatch> match_route(std::string_view method, std::string_view path)
   }
   if (path_known) {
     return make_error(ErrorCode::method_not_allowed,
-                      std::string(method) + " is not allowed here; allowed: " + allowed_methods(path));
+                      echoed(method) + " is not allowed here; allowed: " + allowed_methods(path));
   }
-  return make_error(ErrorCode::not_found, "no such endpoint: " + std::string(path));
+  return make_error(ErrorCode::not_found, "no such endpoint: " + echoed(path, 200));
 }
 
 }  // namespace topomatch::api

@@ -612,7 +612,7 @@ Response Service::dispatch(const Request& request) {
       // HEAD is answered as GET; the server sends its headers only.
       if (request.method == "GET" || request.method == "HEAD") return static_asset_response(*asset, request);
       Response response = error_response(
-          Error{ErrorCode::method_not_allowed, request.method + " is not allowed here; allowed: GET, HEAD"});
+          Error{ErrorCode::method_not_allowed, echoed(request.method) + " is not allowed here; allowed: GET, HEAD"});
       response.headers.push_back({"Allow", "GET, HEAD"});
       return response;
     }

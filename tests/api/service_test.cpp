@@ -711,3 +711,19 @@ TEST_CASE("every answer, JSON and errors alike, says X-Content-Type-Options: nos
   }
   CHECK(f.call("POST", "/api/v1/search", "not a mesh").header("X-Content-Type-Options") == "nosniff");
 }
+
+TEST_CASE("a long method or path is not echoed whole; booleans say every spelling they take", "[api][service]") {
+  Fixture f(Fixture::with_token());
+  const std::string method(10000, 'X');
+  const auto refused = f.call(method, "/api/v1/healthz");
+  CHECK(refused.status == 405);
+  const std::string message = json::parse(refused.body)["error"]["message"].get<std::string>();
+  CHECK(message.size() < 200);
+  CHECK(message.find("(10000 bytes)") != std::string::npos);
+  // TRUE is a spelling of true; a wrong value is told which ones there are.
+  REQUIRE(f.admin("POST", "/api/v1/admin/models?name=torus", mesh_off(ShapeKind::torus)).status == 201);
+  CHECK(f.call("GET", "/api/v1/models/1/similar?explain=TRUE").status == 200);
+  const auto bad = f.call("GET", "/api/v1/models/1/similar?explain=maybe");
+  CHECK(bad.status == 400);
+  CHECK(json::parse(bad.body)["error"]["message"].get<std::string>().find("true, yes or on") != std::string::npos);
+}

@@ -38,6 +38,11 @@ struct Response {
 /// ASCII case-insensitive equality, for header names and tokens.
 bool iequals(std::string_view a, std::string_view b) noexcept;
 
+/// A client's text as an error message may echo it: at most `max` bytes,
+/// with "..." and the full length when cut (a 10 KB method name is not
+/// sent back whole).
+std::string echoed(std::string_view text, std::size_t max = 40);
+
 /// Whether an If-None-Match header value (a comma-separated list of entity
 /// tags, weak or strong, or "*") names `etag` (quoted, as sent in ETag), by
 /// the weak comparison RFC 9110 asks for: the answer is then 304.
