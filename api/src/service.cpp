@@ -526,8 +526,13 @@ private:
       return std::unexpected(ok.error());
     }
     if (auto ok = only_params(target, {"name", "label", "format"}); !ok) return std::unexpected(ok.error());
+    for (const char* param : {"name", "label"})
+      if (auto given = target.param(param); given && !valid_utf8(*given))
+        return make_error(ErrorCode::bad_parameter, "parameter '" + std::string(param) + "' is not valid UTF-8");
     auto upload = upload_of(request, target);
     if (!upload) return std::unexpected(upload.error());
+    if (!valid_utf8(upload->filename))
+      return make_error(ErrorCode::bad_parameter, "the uploaded file's name is not valid UTF-8: pass ?name=");
     std::string bytes(upload->bytes);
     auto bytes_span = std::as_bytes(std::span(bytes.data(), bytes.size()));
 

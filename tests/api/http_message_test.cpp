@@ -50,3 +50,16 @@ TEST_CASE("accepts_gzip: gzip or star with a q above zero", "[api][http_message]
   CHECK_FALSE(accepts_gzip("xgzip"));
   CHECK_FALSE(accepts_gzip(""));
 }
+
+TEST_CASE("valid_utf8 takes well-formed UTF-8 only", "[api][http_message]") {
+  using topomatch::api::valid_utf8;
+  CHECK(valid_utf8(""));
+  CHECK(valid_utf8("plain ascii"));
+  CHECK(valid_utf8("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x88"));  // e-acute, euro, a cat
+  CHECK_FALSE(valid_utf8("\xff"));
+  CHECK_FALSE(valid_utf8("caf\xc3"));              // cut in the middle of a sequence
+  CHECK_FALSE(valid_utf8("\xc0\xaf"));             // overlong '/'
+  CHECK_FALSE(valid_utf8("\xed\xa0\x80"));         // a surrogate
+  CHECK_FALSE(valid_utf8("\xf4\x90\x80\x80"));     // past U+10FFFF
+  CHECK_FALSE(valid_utf8("a\x80z"));               // a lone continuation byte
+}

@@ -727,3 +727,14 @@ TEST_CASE("a long method or path is not echoed whole; booleans say every spellin
   CHECK(bad.status == 400);
   CHECK(json::parse(bad.body)["error"]["message"].get<std::string>().find("true, yes or on") != std::string::npos);
 }
+
+TEST_CASE("a name or label that is not UTF-8 is refused before anything is stored", "[api][service]") {
+  Fixture f(Fixture::with_token());
+  const auto name = f.admin("POST", "/api/v1/admin/models?name=caf%C3", mesh_off(ShapeKind::torus));
+  CHECK(name.status == 400);
+  CHECK(error_code(name) == "bad_parameter");
+  const auto label = f.admin("POST", "/api/v1/admin/models?name=t&label=%FF", mesh_off(ShapeKind::torus));
+  CHECK(label.status == 400);
+  CHECK(json::parse(f.call("GET", "/api/v1/healthz").body)["models"] == 0);
+  CHECK(f.admin("POST", "/api/v1/admin/models?name=caf%C3%A9", mesh_off(ShapeKind::torus)).status == 201);
+}

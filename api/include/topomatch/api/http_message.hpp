@@ -43,6 +43,11 @@ bool iequals(std::string_view a, std::string_view b) noexcept;
 /// sent back whole).
 std::string echoed(std::string_view text, std::size_t max = 40);
 
+/// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or
+/// code points past U+10FFFF): what a stored name or label must be, so that
+/// what the page shows is what a filter finds.
+bool valid_utf8(std::string_view text) noexcept;
+
 /// Whether an If-None-Match header value (a comma-separated list of entity
 /// tags, weak or strong, or "*") names `etag` (quoted, as sent in ETag), by
 /// the weak comparison RFC 9110 asks for: the answer is then 304.
