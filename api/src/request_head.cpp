@@ -31,6 +31,7 @@ std::optional<Error> framing_error(std::string_view head) {
   }
   std::vector<std::string_view> codings;
   bool has_transfer_encoding = false, has_content_length = false, first = true, http10 = false;
+  int hosts = 0, authorizations = 0;
   while (!head.empty()) {
     const auto end = head.find("\r\n");
     const std::string_view line = head.substr(0, end);
@@ -49,6 +50,8 @@ std::optional<Error> framing_error(std::string_view head) {
       return refused("whitespace between the header name " + quoted(trimmed(name)) + " and its colon");
     const std::string_view value = trimmed(line.substr(colon + 1));
     if (iequals(name, "Content-Length")) has_content_length = true;
+    if (iequals(name, "Host")) ++hosts;
+    if (iequals(name, "Authorization")) ++authorizations;
     if (!iequals(name, "Transfer-Encoding")) continue;
     has_transfer_encoding = true;
     std::string_view list = value;
@@ -60,6 +63,11 @@ std::optional<Error> framing_error(std::string_view head) {
       list.remove_prefix(comma + 1);
     }
   }
+  // RFC 9112 3.2: an HTTP/1.1 request has exactly one Host; a second
+  // Authorization would let two readers authenticate different requests.
+  if (hosts == 0 && !http10) return refused("an HTTP/1.1 request without Host");
+  if (hosts > 1) return refused("two Host headers");
+  if (authorizations > 1) return refused("two Authorization headers");
   if (!has_transfer_encoding) return std::nullopt;
   if (http10) return refused("Transfer-Encoding in an HTTP/1.0 request");
   if (has_content_length) return refused("Transfer-Encoding together with Content-Length");

@@ -24,6 +24,16 @@ TEST_CASE("framing_error accepts sound framing", "[api][request_head]") {
   CHECK_FALSE(framing_error("GET /api/v1/healthz HTTP/1.0\r\nContent-Length: 0\r\n"));
 }
 
+TEST_CASE("framing_error: one Host in HTTP/1.1, at most one Host and one Authorization", "[api][request_head]") {
+  CHECK(framing_error("GET /api/v1/healthz HTTP/1.1\r\nAccept: */*\r\n")->message.find("without Host") !=
+        std::string::npos);
+  CHECK(framing_error(head("Host: y\r\n"))->message.find("two Host") != std::string::npos);
+  CHECK(framing_error(head("Authorization: Bearer a\r\nauthorization: Bearer b\r\n"))->message.find("two Authorization") !=
+        std::string::npos);
+  CHECK_FALSE(framing_error(head("Authorization: Bearer a\r\n")));
+  CHECK_FALSE(framing_error("GET /api/v1/healthz HTTP/1.0\r\n"));  // 1.0 needs no Host
+}
+
 TEST_CASE("framing_error refuses what two parsers could frame differently", "[api][request_head]") {
   struct Case {
     std::string fields;

@@ -133,7 +133,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   api::Request request;
   request.method = std::string(next_line(rest));
   request.target = std::string(next_line(rest));
-  std::string head = request.method + " " + request.target + " HTTP/1.1\r\n";
+  std::string head = request.method + " " + request.target + " HTTP/1.1\r\nHost: fuzz\r\n";
   for (int fields = 0; !rest.empty() && fields < 32; ++fields) {
     const std::string_view line = next_line(rest);
     if (line.empty()) break;

@@ -46,6 +46,10 @@ std::vector<Attack> attacks() {
       {"bare LF inside the head", post + "X-Note: a\nContent-Length: 0\r\n\r\n" + smuggled},
       {"Transfer-Encoding in HTTP/1.0",
        "POST /api/v1/search HTTP/1.0\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked("x") + smuggled},
+      {"HTTP/1.1 without Host", "POST /api/v1/search HTTP/1.1\r\nContent-Length: 0\r\n\r\n" + smuggled},
+      {"two Host headers", post + "Host: y\r\nContent-Length: 0\r\n\r\n" + smuggled},
+      {"two Authorization headers",
+       post + "Authorization: Bearer a\r\nAuthorization: Bearer b\r\nContent-Length: 0\r\n\r\n" + smuggled},
   };
 }
 }  // namespace

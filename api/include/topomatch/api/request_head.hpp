@@ -20,7 +20,8 @@ namespace topomatch::api {
 /// name and its colon, a Transfer-Encoding other than exactly `chunked`
 /// (gzip, identity, `gzip, chunked`, chunked twice or with parameters; this
 /// server decodes no other coding), a Transfer-Encoding together with a
-/// Content-Length, and a Transfer-Encoding in an HTTP/1.0 request.
+/// Content-Length, a Transfer-Encoding in an HTTP/1.0 request, an HTTP/1.1
+/// request without Host, two Host headers and two Authorization headers.
 std::optional<Error> framing_error(std::string_view head);
 
 }  // namespace topomatch::api
