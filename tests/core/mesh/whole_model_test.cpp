@@ -172,6 +172,21 @@ TEST_CASE("a non-manifold fan and a soup with parts far apart are wrapped", "[co
   CHECK(big->report.bbox_max[0] < 2.0);
 }
 
+TEST_CASE("a fan of many triangles on one edge is refused at once, not wrapped for minutes", "[core][read_mesh][wrap]") {
+  Soup fan;
+  fan.points = {{0, 0, 0}, {0, 0, 1}};
+  const int blades = 5000;
+  for (int i = 0; i < blades; ++i) {
+    const double a = 6.283185307179586 * i / blades;
+    fan.points.push_back({std::cos(a), std::sin(a), 0.5});
+    fan.triangles.push_back({0, 1, static_cast<std::size_t>(i + 2)});
+  }
+  const auto refused = read_text(fan.off());
+  REQUIRE_FALSE(refused);
+  CHECK(refused.error().code == ErrorCode::unrepairable_mesh);
+  CHECK(refused.error().message.find("5000 triangles share one edge") != std::string::npos);
+}
+
 TEST_CASE("one closed manifold is read as before, not wrapped", "[core][read_mesh][wrap]") {
   Soup box;
   box.add_box({0, 0, 0}, {1, 2, 3});

@@ -403,6 +403,31 @@ Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& r
   return {};
 }
 
+/// The most triangles that share one edge (2 in a manifold): past 2 no
+/// orientation makes the soup a manifold, and orienting a fan of many
+/// triangles on one edge costs the square of their number.
+std::size_t most_triangles_on_an_edge(std::size_t point_count, const Polygons& triangles) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(triangles.size() * 3);
+  for (const auto& t : triangles)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::uint64_t a = t[k], b = t[(k + 1) % 3];
+      edges.push_back(std::min(a, b) * point_count + std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::size_t most = 0;
+  for (std::size_t i = 0, j = 0; i < edges.size(); i = j) {
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    most = std::max(most, j - i);
+  }
+  return most;
+}
+
+/// More triangles than this on one edge is a fan, not a surface: its wrap
+/// tests every fan triangle at every step near the edge (seconds per
+/// thousand), and CGAL's search tree over it overflowed the stack at 60,000.
+constexpr std::size_t max_triangles_on_an_edge = 64;
+
 /// What orienting found: whether the soup already was an oriented manifold,
 /// and whether it is a polygon mesh now.
 struct SoupState {
@@ -502,7 +527,16 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
   const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
-  const auto oriented = oriented_soup(points, polygons, report, may_wrap);
+  // A soup with an edge of three faces or more is wrapped as it is: orienting
+  // it could only fail, at a cost quadratic in a fan's size.
+  const std::size_t fan = most_triangles_on_an_edge(points.size(), polygons);
+  if (fan > max_triangles_on_an_edge)
+    return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
+                                                        std::to_string(max_triangles_on_an_edge) +
+                                                        "): a fan of faces, not a surface");
+  const bool wrap_now = may_wrap && fan > 2;
+  const auto oriented = wrap_now ? Expected<SoupState>(SoupState{false, false})
+                                 : oriented_soup(points, polygons, report, may_wrap);
   if (!oriented) return std::unexpected(oriented.error());
   if (auto ok = check_budget(options.budget, "orienting the faces"); !ok) return std::unexpected(ok.error());
   const std::size_t parts = triangle_components(points.size(), polygons).second;

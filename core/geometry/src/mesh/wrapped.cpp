@@ -11,6 +11,7 @@
 #include <CGAL/boost/graph/helpers.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <string>
@@ -71,8 +72,22 @@ Expected<Wrapped> wrapped_triangles(const std::vector<Point3>& points,
     std::vector<Epick::Point_3> exact_points;
     exact_points.reserve(points.size());
     for (const Point3& p : points) exact_points.emplace_back(p.x(), p.y(), p.z());
+    // Each triangle starts at its least shared corner: the wrap's search tree
+    // keys a triangle by its first corner, and a fan of thousands of
+    // triangles keyed by one shared point recursed until the stack ran out.
+    std::vector<std::size_t> uses(points.size(), 0);
+    for (const auto& t : triangles)
+      for (const std::size_t v : t) ++uses[v];
+    std::vector<std::array<std::size_t, 3>> rotated;
+    rotated.reserve(triangles.size());
+    for (const auto& t : triangles) {
+      std::size_t first = 0;
+      for (std::size_t k = 1; k < 3; ++k)
+        if (uses[t[k]] < uses[t[first]]) first = k;
+      rotated.push_back({t[first], t[(first + 1) % 3], t[(first + 2) % 3]});
+    }
     CGAL::Surface_mesh<Epick::Point_3> wrap;
-    CGAL::alpha_wrap_3(exact_points, triangles, out.alpha, out.offset, wrap, CGAL::parameters::default_values(),
+    CGAL::alpha_wrap_3(exact_points, rotated, out.alpha, out.offset, wrap, CGAL::parameters::default_values(),
                        CGAL::parameters::visitor(visitor));
     CGAL::copy_face_graph(wrap, out.mesh, CGAL::parameters::default_values(),
                           CGAL::parameters::vertex_point_map(get(CGAL::vertex_point, out.mesh)));
