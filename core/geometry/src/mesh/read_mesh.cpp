@@ -439,9 +439,10 @@ struct SoupState {
 /// splits non-manifold vertices) is the costliest step, so it runs only when
 /// the soup is not one. A soup that cannot be oriented into a manifold is
 /// an error unless `may_fail` (it is then wrapped).
-Expected<SoupState> oriented_soup(Points& points, Polygons& polygons, MeshReport& report, bool may_fail) {
+Expected<SoupState> oriented_soup(Points& points, Polygons& polygons, MeshReport& report, bool was_oriented_manifold,
+                                  bool may_fail) {
   SoupState state;
-  state.was_oriented_manifold = is_oriented_manifold(points.size(), polygons);
+  state.was_oriented_manifold = was_oriented_manifold;
   if (!state.was_oriented_manifold) {
     const Points points_before = points;
     const Polygons polygons_before = polygons;
@@ -529,14 +530,16 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
   // A soup with an edge of three faces or more is wrapped as it is: orienting
   // it could only fail, at a cost quadratic in a fan's size.
-  const std::size_t fan = most_triangles_on_an_edge(points.size(), polygons);
+  // Most files are oriented manifolds already: two triangles an edge at most.
+  const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
+  const std::size_t fan = oriented_manifold ? 2 : most_triangles_on_an_edge(points.size(), polygons);
   if (fan > max_triangles_on_an_edge)
     return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
                                                         std::to_string(max_triangles_on_an_edge) +
                                                         "): a fan of faces, not a surface");
   const bool wrap_now = may_wrap && fan > 2;
   const auto oriented = wrap_now ? Expected<SoupState>(SoupState{false, false})
-                                 : oriented_soup(points, polygons, report, may_wrap);
+                                 : oriented_soup(points, polygons, report, oriented_manifold, may_wrap);
   if (!oriented) return std::unexpected(oriented.error());
   if (auto ok = check_budget(options.budget, "orienting the faces"); !ok) return std::unexpected(ok.error());
   const std::size_t parts = triangle_components(points.size(), polygons).second;
