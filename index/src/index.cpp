@@ -155,7 +155,7 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
                               " that queries are described like (run reindex)");
   if (state->collection && state->collection->outdated > 0)
     state->warnings.push_back(std::to_string(state->collection->outdated) +
-                              " models have descriptors of an older format than version " +
+                              " models have descriptors of another format than this build's version " +
                               std::to_string(Descriptor::current_format_version) + " (run reindex)");
   if (state->collection && state->collection->spectral_missing + state->collection->spectral_outdated +
                                    state->collection->spectral_others > 0)

@@ -21,7 +21,7 @@ template <class Options>
 struct HeadGroups {
   std::vector<HeadGroup<Options>> groups;  ///< one per distinct options
   std::uint64_t models = 0;                ///< every row counted, readable head or not
-  std::uint64_t outdated = 0;              ///< of an older format_version than `current`
+  std::uint64_t outdated = 0;              ///< of another format_version than `current`
   /// The group with the most models (ties: the one with the lowest id), or nullptr.
   const HeadGroup<Options>* most() const {
     const auto it = std::min_element(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
@@ -54,7 +54,8 @@ Expected<HeadGroups<Options>> head_groups(sqlite3* db, std::string_view method, 
     out.models += models;
     auto options = decode(use.blob(0));
     if (!options) continue;
-    if (use.int64(3) < static_cast<std::int64_t>(current)) out.outdated += models;
+    // Any other version, newer (another build) as much as older, is not this build's.
+    if (use.int64(3) != static_cast<std::int64_t>(current)) out.outdated += models;
     auto it = std::find_if(out.groups.begin(), out.groups.end(), [&](const auto& g) { return g.options == *options; });
     if (it == out.groups.end()) {
       out.groups.push_back({*options, models, first});

@@ -353,6 +353,11 @@ TEST_CASE("collection_options gives the options most stored descriptors were mad
   CHECK(outdated->options.bands == 30);
   CHECK(outdated->models == 1);
   CHECK(outdated->outdated == 1);
+  // A newer build's format is not this build's either.
+  Descriptor newer = old;
+  newer.format_version = 999;
+  REQUIRE(store.replace_descriptors(ids[0], with_topo(newer)));
+  CHECK(store.collection_options().value()->outdated == 1);
 }
 
 TEST_CASE("a corrupt stored blob is corrupt_record for that model only", "[storage][store]") {
