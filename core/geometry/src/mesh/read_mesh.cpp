@@ -2,7 +2,8 @@
 // triangle meshes). The parsers (polygon_soup.cpp) give a polygon
 // soup; here it goes through CGAL's soup path: merge duplicate points, drop
 // degenerate and duplicate polygons, triangulate (polygon_triangles.cpp), orient (splitting
-// non-manifold vertices), keep the largest component by area, convert to a
+// non-manifold vertices), then either wrap a soup of several parts or no
+// manifold (wrapped.cpp) or keep its largest component by area, convert to a
 // Surface_mesh, orient outward when closed, and measure. Every CGAL call is
 // inside one try block: nothing CGAL throws leaves core.
 #include "mesh_measure.hpp"
@@ -428,44 +429,31 @@ std::size_t most_triangles_on_an_edge(std::size_t point_count, const Polygons& t
 /// thousand), and CGAL's search tree over it overflowed the stack at 60,000.
 constexpr std::size_t max_triangles_on_an_edge = 64;
 
-/// What orienting found: whether the soup already was an oriented manifold,
-/// and whether it is a polygon mesh now.
-struct SoupState {
-  bool was_oriented_manifold = true;
-  bool manifold = true;
-};
-
-/// Most files are already consistently oriented manifolds; orienting (which
-/// splits non-manifold vertices) is the costliest step, so it runs only when
-/// the soup is not one. A soup that cannot be oriented into a manifold is
-/// an error unless `may_fail` (it is then wrapped).
-Expected<SoupState> oriented_soup(Points& points, Polygons& polygons, MeshReport& report, bool was_oriented_manifold,
-                                  bool may_fail) {
-  SoupState state;
-  state.was_oriented_manifold = was_oriented_manifold;
-  if (!state.was_oriented_manifold) {
-    const Points points_before = points;
-    const Polygons polygons_before = polygons;
-    PMP::orient_polygon_soup(points, polygons);
-    report.non_manifold_vertices_split = points.size() - points_before.size();
-    if (polygons.size() == polygons_before.size()) {
-      for (std::size_t f = 0; f < polygons.size() && !report.reoriented; ++f)
-        report.reoriented = !same_orientation(points_before, polygons_before[f], points, polygons[f]);
-    } else {
-      report.reoriented = true;
-    }
-    state.manifold = PMP::is_polygon_soup_a_polygon_mesh(polygons);
-    if (!state.manifold && !may_fail)
-      return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
+/// Orients a soup that is not already a consistently oriented manifold
+/// (the costliest repair, so the caller runs it only then), splitting
+/// non-manifold vertices. Whether the result is a polygon mesh; one that is
+/// not is an error unless `may_fail` (it is then wrapped).
+Expected<bool> oriented_soup(Points& points, Polygons& polygons, MeshReport& report, bool may_fail) {
+  const Points points_before = points;
+  const Polygons polygons_before = polygons;
+  PMP::orient_polygon_soup(points, polygons);
+  report.non_manifold_vertices_split = points.size() - points_before.size();
+  if (polygons.size() == polygons_before.size()) {
+    for (std::size_t f = 0; f < polygons.size() && !report.reoriented; ++f)
+      report.reoriented = !same_orientation(points_before, polygons_before[f], points, polygons[f]);
+  } else {
+    report.reoriented = true;
   }
-  return state;
+  const bool manifold = PMP::is_polygon_soup_a_polygon_mesh(polygons);
+  if (!manifold && !may_fail)
+    return make_error(ErrorCode::unrepairable_mesh, "the faces cannot be oriented into a manifold surface");
+  return manifold;
 }
 
 /// With several connected components, the largest by area only (or an
 /// error, without options.keep_largest_component); counted in `report`.
-Expected<void> largest_component_only(Points& points, Polygons& polygons, MeshReport& report,
-                                      const ReadOptions& options) {
-  auto [component, component_count] = triangle_components(points.size(), polygons);
+Expected<void> largest_component_only(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options,
+                                      const std::vector<std::size_t>& component, std::size_t component_count) {
   if (component_count <= 1 || options.keep_parts) return {};
   if (!options.keep_largest_component)
     return make_error(ErrorCode::unrepairable_mesh,
@@ -528,8 +516,6 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
   const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
-  // A soup with an edge of three faces or more is wrapped as it is: orienting
-  // it could only fail, at a cost quadratic in a fan's size.
   // Most files are oriented manifolds already: two triangles an edge at most.
   const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
   const std::size_t fan = oriented_manifold ? 2 : most_triangles_on_an_edge(points.size(), polygons);
@@ -537,13 +523,19 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
                                                         std::to_string(max_triangles_on_an_edge) +
                                                         "): a fan of faces, not a surface");
-  const bool wrap_now = may_wrap && fan > 2;
-  const auto oriented = wrap_now ? Expected<SoupState>(SoupState{false, false})
-                                 : oriented_soup(points, polygons, report, oriented_manifold, may_wrap);
-  if (!oriented) return std::unexpected(oriented.error());
+  bool manifold = true;
+  if (may_wrap && fan > 2) {
+    // Wrapped as it is: orienting could only fail, at a cost quadratic in a
+    // fan's size.
+    manifold = false;
+  } else if (!oriented_manifold) {
+    const auto oriented = oriented_soup(points, polygons, report, may_wrap);
+    if (!oriented) return std::unexpected(oriented.error());
+    manifold = *oriented;
+  }
   if (auto ok = check_budget(options.budget, "orienting the faces"); !ok) return std::unexpected(ok.error());
-  const std::size_t parts = triangle_components(points.size(), polygons).second;
-  if (may_wrap && (parts > 1 || !oriented->manifold)) {
+  const auto [component, parts] = triangle_components(points.size(), polygons);
+  if (may_wrap && (parts > 1 || !manifold)) {
     auto wrap = detail::wrapped_triangles(points, polygons, options.budget, max_wrap_vertices);
     if (!wrap) return std::unexpected(wrap.error());
     loaded.mesh = std::move(wrap->mesh);
@@ -555,10 +547,11 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
     return checked_size(std::move(loaded), options);
   }
 
-  if (auto ok = largest_component_only(points, polygons, report, options); !ok) return std::unexpected(ok.error());
+  if (auto ok = largest_component_only(points, polygons, report, options, component, parts); !ok)
+    return std::unexpected(ok.error());
   PMP::polygon_soup_to_polygon_mesh(points, polygons, loaded.mesh);
   Mesh& mesh = loaded.mesh;
-  if (!oriented->was_oriented_manifold) report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
+  if (!oriented_manifold) report.non_manifold_vertices_split += PMP::duplicate_non_manifold_vertices(mesh);
   if (CGAL::is_closed(mesh) && !PMP::is_outward_oriented(mesh)) {
     PMP::reverse_face_orientations(mesh);
     report.reoriented = true;
