@@ -72,9 +72,11 @@ Expected<Wrapped> wrapped_triangles(const std::vector<Point3>& points,
     std::vector<Epick::Point_3> exact_points;
     exact_points.reserve(points.size());
     for (const Point3& p : points) exact_points.emplace_back(p.x(), p.y(), p.z());
-    // Each triangle starts at its least shared corner: the wrap's search tree
-    // keys a triangle by its first corner, and a fan of thousands of
-    // triangles keyed by one shared point recursed until the stack ran out.
+    // Each triangle starts at its least shared corner. Written against a fan
+    // of thousands of triangles on one edge whose search tree overflowed the
+    // stack; it did not cure that (read_mesh refuses such fans now), but the
+    // order of corners moves the wrap by rounding, and the figures of
+    // docs/evaluation.md were measured with it.
     std::vector<std::size_t> uses(points.size(), 0);
     for (const auto& t : triangles)
       for (const std::size_t v : t) ++uses[v];
@@ -98,14 +100,17 @@ Expected<Wrapped> wrapped_triangles(const std::vector<Point3>& points,
   }
   // Parts further apart than alpha stay separate shells: the largest by area
   // is the model (the others are counted as dropped).
-  out.shells = static_cast<std::uint32_t>(CGAL::Polygon_mesh_processing::connected_components(
-      out.mesh, out.mesh.add_property_map<Mesh::Face_index, std::size_t>("f:shell").first));
+  // Scratch property maps are removed again: the caller keeps and copies the mesh.
+  auto shell = out.mesh.add_property_map<Mesh::Face_index, std::size_t>("f:shell").first;
+  out.shells = static_cast<std::uint32_t>(CGAL::Polygon_mesh_processing::connected_components(out.mesh, shell));
+  out.mesh.remove_property_map(shell);
   if (out.shells > 1) {
     const double whole = CGAL::Polygon_mesh_processing::area(out.mesh);
     auto face_area = out.mesh.add_property_map<Mesh::Face_index, double>("f:area").first;
     for (const auto f : out.mesh.faces()) face_area[f] = CGAL::Polygon_mesh_processing::face_area(f, out.mesh);
     CGAL::Polygon_mesh_processing::keep_largest_connected_components(out.mesh, 1,
                                                                      CGAL::parameters::face_size_map(face_area));
+    out.mesh.remove_property_map(face_area);
     out.mesh.collect_garbage();
     out.dropped_area = whole - CGAL::Polygon_mesh_processing::area(out.mesh);
   }
