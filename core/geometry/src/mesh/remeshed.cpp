@@ -2,7 +2,6 @@
 
 #include "topomatch/mesh/mesh.hpp"
 
-#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/boost/graph/helpers.h>
 
@@ -16,22 +15,6 @@
 namespace topomatch {
 
 namespace {
-
-/// Isotropic remeshing of a copy to edges of `target` length.
-Expected<Mesh> remeshed_to(const Mesh& mesh, double target) {
-  std::optional<Mesh> copied;
-  try {
-    copied.emplace(mesh);
-    CGAL::Polygon_mesh_processing::isotropic_remeshing(faces(*copied), target, *copied,
-                                                       CGAL::parameters::number_of_iterations(3));
-    copied->collect_garbage();
-  } catch (const std::exception& e) {
-    return make_error(ErrorCode::descriptor_failed, std::string("remeshing failed: ") + e.what());
-  }
-  if (!CGAL::is_valid_polygon_mesh(*copied) || copied->number_of_faces() < 4)
-    return make_error(ErrorCode::descriptor_failed, "remeshing did not give a valid mesh");
-  return std::move(*copied);
-}
 
 /// Every triangle split into four at its edges' midpoints: the same surface,
 /// point for point, with four times the faces. `mesh` has no removed
@@ -68,7 +51,19 @@ Expected<Mesh> remeshed(const Mesh& mesh, double edge_factor) {
   double total = 0.0;
   for (const auto e : mesh.edges())
     total += std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
-  return remeshed_to(mesh, edge_factor * total / static_cast<double>(mesh.number_of_edges()));
+  const double target = edge_factor * total / static_cast<double>(mesh.number_of_edges());
+  std::optional<Mesh> copied;
+  try {
+    copied.emplace(mesh);
+    CGAL::Polygon_mesh_processing::isotropic_remeshing(faces(*copied), target, *copied,
+                                                       CGAL::parameters::number_of_iterations(3));
+    copied->collect_garbage();
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::descriptor_failed, std::string("remeshing failed: ") + e.what());
+  }
+  if (!CGAL::is_valid_polygon_mesh(*copied) || copied->number_of_faces() < 4)
+    return make_error(ErrorCode::descriptor_failed, "remeshing did not give a valid mesh");
+  return std::move(*copied);
 }
 
 Expected<Mesh> refined(const Mesh& mesh, std::size_t target_vertices) {
