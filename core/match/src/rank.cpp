@@ -111,6 +111,14 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 
 namespace {
 
+/// D' of an entry at fused distance d from the query: (d + D(n, x)) / 2, or
+/// d / 2 for a copy of the query (d <= spectral_copy_distance), whose
+/// distance to the neighbour is then not computed (`to_neighbour()` gives it).
+template <class ToNeighbour>
+double expanded_distance(double d, ToNeighbour&& to_neighbour) {
+  return d <= spectral_copy_distance ? 0.5 * d : 0.5 * (d + to_neighbour());
+}
+
 /// D(a, b) as the options rank: their metric, or the product's D.
 double metric_distance(const SpectralSignature& a, const SpectralSignature& b, const RankOptions& options) {
   return options.spectral_metric ? options.spectral_metric(a, b) : spectral_distance(a, b, options.spectral);

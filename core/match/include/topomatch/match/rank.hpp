@@ -54,14 +54,6 @@ struct RankedHit {
 /// neighbour, and ranks it at D' = d / 2, ahead of every other entry.
 inline constexpr double spectral_copy_distance = 1e-4;
 
-/// D' of an entry at fused distance d from the query: (d + D(n, x)) / 2, or
-/// d / 2 for a copy of the query (d <= spectral_copy_distance), whose
-/// distance to the neighbour is then not computed (`to_neighbour()` gives it).
-template <class ToNeighbour>
-double expanded_distance(double d, ToNeighbour&& to_neighbour) {
-  return d <= spectral_copy_distance ? 0.5 * d : 0.5 * (d + to_neighbour());
-}
-
 /// The entries a spectral ranking runs over, by position: one span, a
 /// snapshot's segments one after another, or a prefilter's candidates. Holds
 /// pointers only: the signatures must outlive it.
