@@ -590,16 +590,20 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& quer
         return make_error(ErrorCode::conflict, need_reindex(method, data->missing(method) + other, data->size()));
       // One ranking over every segment, so that the expansion's neighbour is
       // the nearest of the whole collection.
+      // A hit's segment is found from where each segment starts in it.
       SpectralCollection collection;
-      std::vector<SnapshotRef> refs;
+      std::vector<std::size_t> starts;
       collection.reserve(data->with_spectral);
-      refs.reserve(data->with_spectral);
+      starts.reserve(data->segments.size());
       for (const auto& seg : data->segments) {
+        starts.push_back(collection.size());
         collection.append(seg->spectral.values);
-        for (const std::uint32_t row : seg->spectral.rows) refs.push_back(SnapshotRef{seg.get(), row});
       }
-      for (const RankedHit& h : rank_spectral(*query.spectral, collection, rank_options))
-        hits.push_back(hit_of(*refs[h.index].segment, refs[h.index].row, h));
+      for (const RankedHit& h : rank_spectral(*query.spectral, collection, rank_options)) {
+        const auto s = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), h.index) - starts.begin()) - 1;
+        const SnapshotSegment& seg = *data->segments[s];
+        hits.push_back(hit_of(seg, seg.spectral.rows[h.index - starts[s]], h));
+      }
       return best_of(std::move(hits), rank_options.k);
     }
     case Method::shapedna: {
