@@ -387,7 +387,7 @@ components:
         affine: {type: boolean, description: 'spectral method only: the terms are those of the two models'' affine-normalised copies (a stretched or sheared likeness)'}
         terms:
           type: object
-          description: 'per-term scores: spectral {spectrum, shapedna, hks, points}; paper {saddles, maxima}; others none'
+          description: 'per-term scores: spectral {spectrum, shapedna, hks, shape, points}; paper {saddles, maxima}; others none'
           additionalProperties: {type: number}
         saddle_score: {type: number, description: paper method only}
         maximum_score: {type: number, description: paper method only}

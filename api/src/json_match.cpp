@@ -21,7 +21,7 @@ nlohmann::json model_match_json(const ModelMatch& match) {
   return j;
 }
 
-nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct,
+nlohmann::json scores_json(Method method, double score, const TermScores& terms, double direct,
                            bool affine) {
   nlohmann::json j{{"score", score}};
   if (method == Method::spectral) {

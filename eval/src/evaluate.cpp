@@ -21,15 +21,16 @@ namespace {
 /// when asked: they cost a bipartite matching), of the canonical copies and,
 /// where both models have one, of the affine copies (the points the same).
 struct SpectralTerms {
-  std::array<double, 4> canonical{};
-  std::optional<std::array<double, 4>> affine;
+  std::array<double, 5> canonical{};
+  std::optional<std::array<double, 5>> affine;
 };
 SpectralTerms spectral_terms(const SpectralSignature& a, const SpectralSignature& b, bool points) {
   const SpectralScores s = spectral_scores(a, b);
   const double p = points ? spectral_points_match(a, b).distance : 0.0;
+  const double shape = shape_distance(a.shape, b.shape);
   SpectralTerms out;
-  out.canonical = {s.terms[0], s.terms[1], s.terms[2], p};
-  if (a.has_affine() && b.has_affine()) out.affine = {s.affine_terms[0], s.affine_terms[1], s.affine_terms[2], p};
+  out.canonical = {s.terms[0], s.terms[1], s.terms[2], p, shape};
+  if (a.has_affine() && b.has_affine()) out.affine = {s.affine_terms[0], s.affine_terms[1], s.affine_terms[2], p, shape};
   return out;
 }
 
@@ -38,12 +39,13 @@ double constant_of(const SpectralCalibration& c, std::size_t term) {
     case 0: return c.spectrum;
     case 1: return c.shapedna;
     case 2: return c.hks;
-    default: return c.points;
+    case 3: return c.points;
+    default: return c.shape;
   }
 }
 
 /// D = sum w_k d_k / c_k / sum w_k.
-double fused_distance(const std::array<double, 4>& terms, const SpectralCalibration& c, const SpectralTermWeights& w) {
+double fused_distance(const std::array<double, 5>& terms, const SpectralCalibration& c, const SpectralTermWeights& w) {
   double d = 0.0, total = 0.0;
   for (std::size_t k = 0; k < terms.size(); ++k) {
     if (w[k] == 0.0) continue;
@@ -93,7 +95,7 @@ double median(std::vector<double> values) {
 /// `constants` (unmatched as the product's).
 Calibration spectral_calibration(std::span<const LabeledModel> models, const std::vector<SpectralSignature>& s,
                                  const SpectralTermWeights& w, SpectralCalibration& constants) {
-  std::array<std::vector<double>, 4> terms;
+  std::array<std::vector<double>, 5> terms;
   std::vector<SpectralTerms> same_class;
   for (std::size_t i = 0; i < models.size(); ++i) {
     for (std::size_t j = i + 1; j < models.size(); ++j) {
@@ -108,7 +110,7 @@ Calibration spectral_calibration(std::span<const LabeledModel> models, const std
   Calibration c;
   c.pairs = terms[0].size();
   constants = SpectralCalibration{};
-  double* slot[4] = {&constants.spectrum, &constants.shapedna, &constants.hks, &constants.points};
+  double* slot[5] = {&constants.spectrum, &constants.shapedna, &constants.hks, &constants.points, &constants.shape};
   for (std::size_t k = 0; k < terms.size(); ++k) {
     const double m = median(std::move(terms[k]));
     c.medians[spectral_term_names[k]] = m;
@@ -183,6 +185,7 @@ MethodResult evaluate(Method method, std::span<const LabeledModel> models, const
   rank_options.spectral = ranking.constants;
   rank_options.k = 0;
   rank_options.expand = ranking.expand;
+  rank_options.shape.enabled = ranking.shape;
   if (method == Method::spectral) {
     SpectralCalibration measured;
     result.calibration = spectral_calibration(models, spectral, ranking.weights, measured);
@@ -190,6 +193,7 @@ MethodResult evaluate(Method method, std::span<const LabeledModel> models, const
     result.ranked_with = rank_options.spectral;
     result.weights = ranking.weights;
     result.expand = ranking.expand;
+    result.shape = ranking.shape;
   }
   const auto start = Clock::now();
   std::unique_ptr<bool[]> relevant(new bool[models.size()]);

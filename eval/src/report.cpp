@@ -129,10 +129,10 @@ nlohmann::json metrics_json(const EvalSettings& settings, const EvalRun& run) {
       nlohmann::json weights;
       for (std::size_t t = 0; t < r.weights.size(); ++t) weights[spectral_term_names[t]] = r.weights[t];
       m["ranked_with"] = {{"constants",
-                           {{"spectrum", k.spectrum}, {"shapedna", k.shapedna}, {"hks", k.hks}, {"points", k.points}}},
+                           {{"spectrum", k.spectrum}, {"shapedna", k.shapedna}, {"hks", k.hks}, {"points", k.points}, {"shape", k.shape}}},
                           {"tau", k.tau},
                           {"weights", weights},
-                          {"expand", r.expand}};
+                          {"expand", r.expand}, {"shape", r.shape}};
     }
     j["methods"][r.method] = m;
   }

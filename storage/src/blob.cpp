@@ -416,6 +416,22 @@ Expected<Signature> decode_signature(std::span<const std::byte> bytes) {
 
 Expected<Signature> decode_signature(std::string_view bytes) { return decode_signature(as_bytes(bytes)); }
 
+namespace {
+
+/// The shape term's floats: none, or exactly shape_harmonic_floats finite
+/// non-negative ones (norms).
+std::vector<float> shape_floats(Reader& in) {
+  std::vector<float> out(in.count(shape_harmonic_floats, 4));
+  if (in.ok() && !out.empty() && out.size() != shape_harmonic_floats) in.fail("wrong number of shape harmonics");
+  for (float& v : out) {
+    v = in.f32();
+    if (in.ok() && !(v >= 0.0f && std::isfinite(v))) in.fail("a shape harmonic is negative or not finite");
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string encode_spectral(const SpectralDescriptor& d) {
   Writer w(spectral_magic);
   w.u32(d.format_version);
@@ -437,6 +453,11 @@ std::string encode_spectral(const SpectralDescriptor& d) {
       w.count(floats->size());
       for (float v : *floats) w.f32(v);
     }
+  }
+  // Format 4 on: the shape term.
+  if (d.format_version >= 4) {
+    w.count(d.shape_harmonics.size());
+    for (float v : d.shape_harmonics) w.f32(v);
   }
   return w.take();
 }
@@ -476,6 +497,7 @@ Expected<SpectralDescriptor> decode_spectral(std::span<const std::byte> bytes) {
     d.affine_hks_distribution.resize(in.ok() ? affine_quantiles : 0);
     for (float& v : d.affine_hks_distribution) v = in.f32();
   }
+  if (in.ok() && d.format_version >= 4) d.shape_harmonics = shape_floats(in);
   return in.finish(std::move(d));
 }
 
@@ -509,6 +531,9 @@ std::string encode_spectral_signature(const SpectralSignature& s) {
     w.count(floats->size());
     for (float v : *floats) w.f32(v);
   }
+  if (s.format_version < 4) return w.take();
+  w.count(s.shape.size());
+  for (float v : s.shape) w.f32(v);
   return w.take();
 }
 
@@ -537,6 +562,7 @@ Expected<SpectralSignature> decode_spectral_signature(std::span<const std::byte>
     if (in.ok() && (s.affine_log_spectrum.empty() != s.affine_eigenvalues.empty() ||
                     s.affine_log_spectrum.empty() != s.affine_hks.empty()))
       in.fail("the affine vectors are not all present or all absent");
+    if (in.ok() && s.format_version >= 4) s.shape = shape_floats(in);
   }
   if (in.ok() && (s.maxima.size() != point_floats * s.maxima_points.size() ||
                   s.saddles.size() != point_floats * s.saddle_points.size()))

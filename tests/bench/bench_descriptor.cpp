@@ -6,6 +6,7 @@
 // the time goes.
 #include "topomatch/descriptor/describe.hpp"
 #include "topomatch/descriptor/describe_spectral.hpp"
+#include "topomatch/descriptor/shape_harmonics.hpp"
 #include "topomatch/spectral/canonical_mesh.hpp"
 #include "topomatch/spectral/laplace_spectrum.hpp"
 #include "topomatch/mesh/read_mesh.hpp"
@@ -151,6 +152,19 @@ void BM_shapedna(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(mesh.number_of_vertices());
 }
 
+/// The spectral method's shape term alone (part of spectral_ms above): the
+/// grid, its distance transform and 16 spheres' harmonics.
+void BM_shape_harmonics(benchmark::State& state) {
+  const Mesh& mesh = creature_mesh(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    auto h = shape_harmonics(mesh);
+    if (h.size() != shape_harmonic_floats) throw std::runtime_error("no shape term");
+    benchmark::DoNotOptimize(h.data());
+  }
+  state.counters["vertices"] = static_cast<double>(mesh.number_of_vertices());
+}
+
+BENCHMARK(BM_shape_harmonics)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_default_method_1thread)->Arg(5000)->Arg(20000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_shapedna)->Arg(5000)->Arg(20000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_describe_creature_1thread)->Arg(5000)->Arg(20000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);

@@ -106,11 +106,15 @@ TEST_CASE("evaluate spectral: term weights change the ranking and are reported",
 TEST_CASE("evaluate spectral: query expansion is on by default, off on request, alike on both ranking paths",
           "[eval][evaluate]") {
   const auto& c = collection();
-  const MethodResult product = evaluate(Method::spectral, c.models, MatchOptions{});
-  CHECK(product.expand);
-  // Doubled weights give the product's distances through the ablation path.
+  CHECK(evaluate(Method::spectral, c.models, MatchOptions{}).expand);
+  // Doubled weights give the product's spectral distances through the
+  // ablation path (which ranks by its metric alone, without the shape gate).
+  SpectralRanking spectral_only;
+  spectral_only.shape = false;
+  const MethodResult product = evaluate(Method::spectral, c.models, MatchOptions{}, spectral_only);
+  CHECK_FALSE(product.shape);
   SpectralRanking doubled;
-  doubled.weights = {2.0, 2.0, 2.0, 0.0};
+  doubled.weights = {2.0, 2.0, 2.0, 0.0, 0.0};
   const MethodResult ablation = evaluate(Method::spectral, c.models, MatchOptions{}, doubled);
   CHECK(ablation.within_class_similarity == Approx(product.within_class_similarity).epsilon(1e-12));
   CHECK(ablation.between_class_similarity == Approx(product.between_class_similarity).epsilon(1e-12));
@@ -118,6 +122,7 @@ TEST_CASE("evaluate spectral: query expansion is on by default, off on request, 
 
   SpectralRanking plain;
   plain.expand = false;
+  plain.shape = false;
   const MethodResult alone = evaluate(Method::spectral, c.models, MatchOptions{}, plain);
   CHECK_FALSE(alone.expand);
   doubled.expand = false;

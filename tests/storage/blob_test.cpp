@@ -442,11 +442,12 @@ TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads with
   REQUIRE(back_none);
   CHECK(back_none->affine_eigenvalues.empty());
   CHECK(encode_spectral(none).size() == encode_spectral(d).size() - 4 * (30 + 48));
-  // Format 1 blobs (written before the affine copy) end after the points.
+  // Format 1 blobs (written before the affine copy) end after the points:
+  // no affine arrays' counts, and no shape term's count (format 4 on).
   SpectralDescriptor old = small_spectral();
   old.format_version = 1;
   const std::string old_bytes = encode_spectral(old);
-  CHECK(old_bytes.size() == encode_spectral(none).size() - 8);
+  CHECK(old_bytes.size() == encode_spectral(none).size() - 8 - 4);
   auto back_old = decode_spectral(old_bytes);
   REQUIRE(back_old);
   CHECK(back_old->format_version == 1);
@@ -492,21 +493,61 @@ TEST_CASE("spectral signature blobs: the affine vectors round-trip; rows written
   CHECK(back->affine_hks == with.affine_hks);
   CHECK(back->maxima_points == with.maxima_points);
   CHECK(back->format_version == SpectralDescriptor::current_format_version);
-  // The layout of format 1: the same bytes without the format and the three
-  // trailing counts.
+  // The layout of format 1: the same bytes without the format and the four
+  // trailing counts (three affine arrays, the shape term).
   std::string legacy = encode_spectral_signature(s);
-  legacy.resize(legacy.size() - 16);
+  legacy.resize(legacy.size() - 20);
   auto old = decode_spectral_signature(legacy);
   REQUIRE(old);
   CHECK(old->format_version == 1);
   CHECK_FALSE(old->has_affine());
   CHECK(old->hks == s.hks);
   std::string claims_one = encode_spectral_signature(s);
-  claims_one[claims_one.size() - 16] = 1;  // format 1 in the layout of format 2
+  claims_one[claims_one.size() - 20] = 1;  // format 1 in the layout of format 2
   CHECK_FALSE(decode_spectral_signature(claims_one));
   SpectralSignature partial = with;
   partial.affine_hks.clear();
   const auto bad = decode_spectral_signature(encode_spectral_signature(partial));
   REQUIRE_FALSE(bad);
   CHECK(bad.error().code == ErrorCode::corrupt_record);
+}
+
+TEST_CASE("spectral blobs: format 4 carries the shape term, whole or not at all", "[storage][blob]") {
+  SpectralDescriptor d = small_spectral();
+  for (std::size_t i = 0; i < shape_harmonic_floats; ++i) d.shape_harmonics.push_back(0.01f * static_cast<float>(i % 37));
+  auto back = decode_spectral(encode_spectral(d));
+  REQUIRE(back);
+  CHECK(back->shape_harmonics == d.shape_harmonics);
+  // Format 3 rows have none, and read back without.
+  SpectralDescriptor three = small_spectral();
+  three.format_version = 3;
+  three.shape_harmonics = d.shape_harmonics;
+  auto back_three = decode_spectral(encode_spectral(three));
+  REQUIRE(back_three);
+  CHECK(back_three->shape_harmonics.empty());
+
+  const auto message = [](const SpectralDescriptor& bad) {
+    const auto decoded = decode_spectral(encode_spectral(bad));
+    REQUIRE_FALSE(decoded);
+    CHECK(decoded.error().code == ErrorCode::corrupt_record);
+    return decoded.error().message;
+  };
+  SpectralDescriptor short_one = d;
+  short_one.shape_harmonics.resize(shape_harmonic_floats / 2);
+  CHECK(message(short_one).find("wrong number of shape harmonics") != std::string::npos);
+  SpectralDescriptor negative = d;
+  negative.shape_harmonics[5] = -0.5f;
+  CHECK(message(negative).find("shape harmonic is negative") != std::string::npos);
+
+  // The signature's copy round-trips the same way.
+  SpectralSignature s;
+  s.log_spectrum.assign(60, 0.5f);
+  s.eigenvalues.assign(30, 1.5f);
+  s.hks.assign(48, -1.0f);
+  s.shape = d.shape_harmonics;
+  auto sig = decode_spectral_signature(encode_spectral_signature(s));
+  REQUIRE(sig);
+  CHECK(sig->shape == s.shape);
+  s.shape.resize(10);
+  CHECK_FALSE(decode_spectral_signature(encode_spectral_signature(s)));
 }

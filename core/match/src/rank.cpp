@@ -111,44 +111,97 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 
 namespace {
 
-/// D' of an entry at fused distance d from the query: (d + D(n, x)) / 2, or
-/// d / 2 for a copy of the query (d <= spectral_copy_distance), whose
-/// distance to the neighbour is then not computed (`to_neighbour()` gives it).
-template <class ToNeighbour>
-double expanded_distance(double d, ToNeighbour&& to_neighbour) {
-  return d <= spectral_copy_distance ? 0.5 * d : 0.5 * (d + to_neighbour());
-}
-
 /// D(a, b) as the options rank: their metric, or the product's D.
 double metric_distance(const SpectralSignature& a, const SpectralSignature& b, const RankOptions& options) {
   return options.spectral_metric ? options.spectral_metric(a, b) : spectral_distance(a, b, options.spectral);
 }
 
-std::vector<RankedHit> rank_spectral_plain(const SpectralSignature& query, const SpectralCollection& collection,
-                                           const RankOptions& options) {
-  const double tau = options.spectral.tau;
-  return ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
-    if (options.spectral_metric) {
-      const double score = std::exp(-options.spectral_metric(query, collection[i]) / tau);
-      return RankedHit{i, score, {}, score};
-    }
-    const SpectralScores s = spectral_scores(query, collection[i], options.spectral);
-    return RankedHit{i, s.score, {s.spectrum, s.shapedna, s.hks}, s.score, s.affine};
-  });
+/// The query's distances to every entry: the spectral one D_s (the options'
+/// metric where they have one) and the one ranked by, D_s through the
+/// query's shape gate (the same where the gate is shut).
+struct QueryDistances {
+  std::vector<double> spectral;
+  std::vector<double> ranked;
+  ShapeGate gate;
+
+  /// A pair's ranked distance under this query's gate.
+  double ranked_of(const SpectralSignature& a, const SpectralSignature& b, double spectral_d) const {
+    return gate.open() && spectral_d > gate.threshold ? gate(spectral_d, shape_distance(a.shape, b.shape)) : spectral_d;
+  }
+};
+
+/// Among the distances beyond copies: the one at position `rank` (the
+/// largest where there are fewer) and the median; nullopt where there is none.
+struct Neighbourhood {
+  double kth = 0.0, median = 0.0;
+};
+std::optional<Neighbourhood> neighbourhood(std::span<const double> distances, std::size_t rank) {
+  std::vector<double> beyond;
+  beyond.reserve(distances.size());
+  for (const double d : distances)
+    if (d > spectral_copy_distance) beyond.push_back(d);
+  if (beyond.empty()) return std::nullopt;
+  Neighbourhood out;
+  const auto mid = beyond.begin() + static_cast<std::ptrdiff_t>(beyond.size() / 2);
+  std::nth_element(beyond.begin(), mid, beyond.end());
+  out.median = *mid;
+  const auto at = beyond.begin() + static_cast<std::ptrdiff_t>(std::min(rank, beyond.size()) - 1);
+  std::nth_element(beyond.begin(), at, beyond.end());
+  out.kth = *at;
+  return out;
 }
 
-/// D(query, x) for every entry, on both cores for large collections.
-std::vector<double> spectral_distances(const SpectralSignature& query, const SpectralCollection& collection,
-                                       const RankOptions& options) {
+QueryDistances query_distances(const SpectralSignature& query, const SpectralCollection& collection,
+                               const RankOptions& options) {
   const std::size_t n = collection.size();
-  std::vector<double> out(n);
+  QueryDistances out;
+  out.spectral.resize(n);
   const unsigned threads = threads_for(n, options);
   const std::size_t chunk = (n + threads - 1) / threads;
   run_on_threads(threads, [&](unsigned t) {
     for (std::size_t i = std::min(n, t * chunk); i < std::min(n, (t + 1) * chunk); ++i)
-      out[i] = metric_distance(query, collection[i], options);
+      out.spectral[i] = metric_distance(query, collection[i], options);
+  });
+  // Ablations rank by their own metric alone.
+  if (!options.spectral_metric && !query.shape.empty() && options.shape.rank > 0)
+    if (const auto near = neighbourhood(out.spectral, options.shape.rank))
+      out.gate = shape_gate(near->kth, near->median, options.shape, options.spectral);
+  if (!out.gate.open()) {
+    out.ranked = out.spectral;
+    return out;
+  }
+  out.ranked.resize(n);
+  run_on_threads(threads, [&](unsigned t) {
+    for (std::size_t i = std::min(n, t * chunk); i < std::min(n, (t + 1) * chunk); ++i)
+      out.ranked[i] = out.ranked_of(query, collection[i], out.spectral[i]);
   });
   return out;
+}
+
+/// The hit's per-term scores, direct score and affine flag, of the query alone.
+void describe_hit(RankedHit& h, const SpectralSignature& query, const SpectralSignature& entry, double ranked,
+                  const RankOptions& options) {
+  const SpectralCalibration& c = options.spectral;
+  h.direct = std::exp(-ranked / c.tau);
+  if (options.spectral_metric) return;
+  const SpectralScores s = spectral_scores(query, entry, c);
+  const double shape = query.shape.empty() || entry.shape.empty()
+                           ? 0.0
+                           : std::exp(-(shape_distance(query.shape, entry.shape) / c.shape) / c.tau);
+  h.terms = {s.spectrum, s.shapedna, s.hks, shape};
+  h.affine = s.affine;
+}
+
+std::vector<RankedHit> rank_spectral_plain(const SpectralSignature& query, const QueryDistances& d,
+                                           const SpectralCollection& collection, const RankOptions& options) {
+  auto hits = ranked(collection.size(), options, [&](std::size_t i, double) -> std::optional<RankedHit> {
+    return RankedHit{i, -d.ranked[i], {}, 0.0};
+  });
+  for (RankedHit& h : hits) {
+    describe_hit(h, query, collection[h.index], d.ranked[h.index], options);
+    h.score = h.direct;
+  }
+  return hits;
 }
 
 std::optional<SpectralNeighbour> nearest_of(std::span<const double> distances) {
@@ -167,17 +220,19 @@ bool same_lengths(const SpectralSignature& a, const SpectralSignature& b) {
          a.affine_eigenvalues.size() == b.affine_eigenvalues.size() && a.affine_hks.size() == b.affine_hks.size();
 }
 
-/// The product's D' >= this for an entry at D(q, x) = d, where q, its
-/// neighbour n and x have equal lengths. Among such signatures each copy's
-/// distance is a metric (a sum of L1 and weighted L2 distances): without
-/// affine copies D(n, x) >= |d - D(q, n)|; with them D is the smaller of two
-/// metrics, one per copy, and d is at most each copy's distance from q to x,
-/// so each copy's triangle inequality gives D_f(n, x) >= d - D_f(q, n), and
-/// `reach` is the larger of the D_f(q, n). With n near the query the bound is
-/// tight and spares the second comparison of most entries.
-class ExpansionBound {
+/// A lower bound on D_s(n, x), the spectral distance of the query's neighbour
+/// n to an entry x at D_s(q, x) = d, where q, n and x have equal lengths.
+/// Among such signatures each copy's distance is a metric (a sum of L1 and
+/// weighted L2 distances): without affine copies D_s(n, x) >= |d - D_s(q, n)|;
+/// with them D_s is the smaller of two metrics, one per copy, and d is at
+/// most each copy's distance from q to x, so each copy's triangle inequality
+/// gives D_f(n, x) >= d - D_f(q, n), and `reach` is the larger of the
+/// D_f(q, n). The shape gate only adds to a distance, so the bound holds for
+/// the ranked distance too. With n near the query the bound is tight and
+/// spares the second comparison of most entries.
+class NeighbourBound {
 public:
-  ExpansionBound(const SpectralSignature& query, const SpectralSignature& neighbour, double distance,
+  NeighbourBound(const SpectralSignature& query, const SpectralSignature& neighbour, double distance,
                  const SpectralCalibration& c)
       : canonical_only_(!query.has_affine()), distance_(distance) {
     if (!canonical_only_) {
@@ -185,10 +240,7 @@ public:
       reach_ = std::max(s.canonical_distance, s.affine_distance);
     }
   }
-  double operator()(double d) const {
-    const double to_neighbour = canonical_only_ ? std::fabs(d - distance_) : std::max(0.0, d - reach_);
-    return 0.5 * (d + to_neighbour);
-  }
+  double operator()(double d) const { return canonical_only_ ? std::fabs(d - distance_) : std::max(0.0, d - reach_); }
 
 private:
   bool canonical_only_;
@@ -196,41 +248,38 @@ private:
   double reach_ = 0.0;
 };
 
-/// Ranked by -D' first, so that the k-th best so far bounds the rest (the
-/// product's D only, ExpansionBound); then the hits kept get their
-/// exponentials, terms and direct scores.
-std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const std::optional<SpectralNeighbour>& n,
-                                              std::span<const double> distances, const SpectralCollection& collection,
-                                              const RankOptions& options) {
-  assert(distances.size() == collection.size());
+/// Entry x at ranked distance d from the query is ranked by D' = (d + D(n, x))
+/// / 2, D(n, x) the neighbour's ranked distance under the query's gate, or by
+/// d / 2 for a copy of the query (d <= spectral_copy_distance). Ranked by -D'
+/// first, so that the k-th best so far bounds the rest (the product's D only,
+/// NeighbourBound); then the hits kept get their exponentials, terms and
+/// direct scores.
+std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, const QueryDistances& d,
+                                              const SpectralCollection& collection, const RankOptions& options) {
+  assert(d.ranked.size() == collection.size());
   const SpectralCalibration& c = options.spectral;
+  const std::optional<SpectralNeighbour> n = nearest_of(d.ranked);
   const SpectralSignature* neighbour = n ? &collection[n->index] : nullptr;
   const bool prune = neighbour && !options.spectral_metric && same_lengths(query, *neighbour);
-  const std::optional<ExpansionBound> bound =
-      prune ? std::optional<ExpansionBound>(std::in_place, query, *neighbour, n->distance, c) : std::nullopt;
+  const std::optional<NeighbourBound> bound =
+      prune ? std::optional<NeighbourBound>(std::in_place, query, *neighbour, d.spectral[n->index], c) : std::nullopt;
   // Lowered by far more than rounding can move it.
   constexpr double slack = 1.0 - 1e-9;
   auto hits = ranked(collection.size(), options, [&](std::size_t i, double floor) -> std::optional<RankedHit> {
-    const double d = distances[i];
-    if (!neighbour) return RankedHit{i, -d, {}, 0.0};
+    const double ranked_d = d.ranked[i];
+    if (!neighbour) return RankedHit{i, -ranked_d, {}, 0.0};
     // A copy of the query, at D' = d / 2, is below every other entry's
-    // D' >= D(q, x) / 2: copies come first (an exact one at score 1), in the
+    // D' >= d / 2: copies come first (an exact one at score 1), in the
     // order of d, and are never pruned.
-    if (bound && d > spectral_copy_distance && same_lengths(query, collection[i]) && -(*bound)(d) * slack < floor)
+    if (ranked_d <= spectral_copy_distance) return RankedHit{i, -0.5 * ranked_d, {}, 0.0};
+    if (bound && same_lengths(query, collection[i]) && -0.5 * (ranked_d + (*bound)(d.spectral[i])) * slack < floor)
       return std::nullopt;
-    return RankedHit{
-        i, -expanded_distance(d, [&] { return metric_distance(*neighbour, collection[i], options); }), {}, 0.0};
+    const double to_neighbour = metric_distance(*neighbour, collection[i], options);
+    return RankedHit{i, -0.5 * (ranked_d + d.ranked_of(*neighbour, collection[i], to_neighbour)), {}, 0.0};
   });
   for (RankedHit& h : hits) {
     h.score = std::exp(h.score / c.tau);
-    if (options.spectral_metric) {
-      h.direct = std::exp(-distances[h.index] / c.tau);
-      continue;
-    }
-    const SpectralScores s = spectral_scores(query, collection[h.index], c);
-    h.terms = {s.spectrum, s.shapedna, s.hks};
-    h.direct = s.score;
-    h.affine = s.affine;
+    describe_hit(h, query, collection[h.index], d.ranked[h.index], options);
   }
   return hits;
 }
@@ -239,14 +288,14 @@ std::vector<RankedHit> rank_spectral_expanded(const SpectralSignature& query, co
 
 std::optional<SpectralNeighbour> spectral_neighbour(const SpectralSignature& query, const SpectralCollection& collection,
                                                     const RankOptions& options) {
-  return nearest_of(spectral_distances(query, collection, options));
+  return nearest_of(query_distances(query, collection, options).ranked);
 }
 
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, const SpectralCollection& collection,
                                      const RankOptions& options) {
-  if (!options.expand) return rank_spectral_plain(query, collection, options);
-  const auto distances = spectral_distances(query, collection, options);
-  return rank_spectral_expanded(query, nearest_of(distances), distances, collection, options);
+  const QueryDistances d = query_distances(query, collection, options);
+  return options.expand ? rank_spectral_expanded(query, d, collection, options)
+                        : rank_spectral_plain(query, d, collection, options);
 }
 
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,

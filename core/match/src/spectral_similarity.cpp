@@ -35,7 +35,7 @@ double l2(const float* a, const float* b) {
 std::size_t SpectralSignature::memory_bytes() const noexcept {
   return sizeof(*this) +
          (log_spectrum.capacity() + eigenvalues.capacity() + hks.capacity() + maxima.capacity() + saddles.capacity() +
-          affine_log_spectrum.capacity() + affine_eigenvalues.capacity() + affine_hks.capacity()) *
+          affine_log_spectrum.capacity() + affine_eigenvalues.capacity() + affine_hks.capacity() + shape.capacity()) *
              sizeof(float) +
          (maxima_points.capacity() + saddle_points.capacity()) * sizeof(std::uint32_t);
 }
@@ -55,6 +55,7 @@ SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const D
                                 spectral.affine_eigenvalues.begin() + static_cast<std::ptrdiff_t>(n));
     s.affine_hks = spectral.affine_hks_distribution;
   }
+  s.shape = spectral.shape_harmonics;
   const std::size_t n = std::min(spectral.point_hks.size(), topo.points.size());
   for (std::size_t i = 0; i < n; ++i) {
     const bool maximum = topo.points[i].kind == PointKind::maximum;
@@ -126,6 +127,21 @@ SpectralScores spectral_scores(const SpectralSignature& a, const SpectralSignatu
   out.shapedna = std::exp(-(shown[1] / c.shapedna) / c.tau);
   out.hks = std::exp(-(shown[2] / c.hks) / c.tau);
   return out;
+}
+
+ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const SpectralCalibration& calibration) {
+  if (!fusion.enabled || !(fusion.flat > fusion.tight) || !(fusion.flat_ratio > fusion.tight_ratio) || !(median > 0.0))
+    return {};
+  const double u = std::min(std::clamp((kth - fusion.tight) / (fusion.flat - fusion.tight), 0.0, 1.0),
+                            std::clamp((kth / median - fusion.tight_ratio) / (fusion.flat_ratio - fusion.tight_ratio), 0.0, 1.0));
+  return {fusion.wide + (fusion.narrow - fusion.wide) * u, fusion.weight * u / calibration.shape};
+}
+
+double shape_distance(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.empty() || b.empty() || a.size() != b.size()) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += std::fabs(static_cast<double>(a[i]) - b[i]);
+  return sum;
 }
 
 PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,

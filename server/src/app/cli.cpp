@@ -149,6 +149,8 @@ void add_search(CLI::App& app) {
   cmd->add_flag("--exact", args->exact, "--db: rank every stored model, not the prefilter's candidates");
   cmd->add_flag("--no-expansion", args->no_expansion,
                 "Spectral method: rank by the query alone, without query expansion by its nearest model");
+  cmd->add_flag("--no-shape", args->no_shape,
+                "Spectral method: rank by the spectral terms alone, without the gated shape term");
   cmd->add_option("--candidates", args->candidates, "--db: candidates the prefilter gives to re-rank exactly")
       ->check(CLI::Range(std::size_t{10}, std::size_t{10000}));
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();
@@ -184,10 +186,13 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--spectral-terms", args->spectral_terms,
                   "Spectral method: rank by these terms only (spectrum, shapedna, hks, points; default the first three)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"spectrum", "shapedna", "hks", "points"}));
+      ->check(CLI::IsMember({"spectrum", "shapedna", "hks", "points", "shape"}));
   cmd->add_flag_callback(
       "--no-expansion", [args] { args->settings.spectral.expand = false; },
       "Spectral method: rank by each query alone, without query expansion by its nearest model");
+  cmd->add_flag_callback(
+      "--no-shape", [args] { args->settings.spectral.shape = false; },
+      "Spectral method: rank by the spectral terms alone, without the gated shape term");
   auto* calibrate = cmd->add_flag("--calibrate", settings.spectral.calibrate,
                                   "Spectral method: rank with the constants measured on this collection");
   cmd->add_option("--calibration", args->calibration,

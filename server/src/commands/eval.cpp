@@ -45,6 +45,7 @@ Expected<SpectralCalibration> calibration_from(const fs::path& file) {
     out.shapedna = m.at("shapedna").get<double>();
     out.hks = m.at("hks").get<double>();
     if (m.contains("points")) out.points = m.at("points").get<double>();
+    if (m.contains("shape")) out.shape = m.at("shape").get<double>();
     out.tau = c->at("tau").get<double>();
   } catch (const nlohmann::json::exception& e) {
     return make_error(ErrorCode::parse_error, std::string("spectral calibration: ") + e.what());

@@ -130,7 +130,10 @@ void print_hits(const SearchArgs& args, Method method, std::size_t count, HitJso
     j["method"] = std::string(to_string(method));
     j["options"] = api::match_options_json(args.match);
     j["options"]["k"] = args.k;
-    if (method == Method::spectral) j["options"]["expand"] = !args.no_expansion;
+    if (method == Method::spectral) {
+      j["options"]["expand"] = !args.no_expansion;
+      j["options"]["shape"] = !args.no_shape;
+    }
     extra(j);
     auto& results = j["results"] = nlohmann::json::array();
     for (std::size_t r = 0; r < count; ++r) {
@@ -207,6 +210,7 @@ int search_files(const SearchArgs& args, Method method) {
   RankOptions rank_options;
   rank_options.k = args.k;
   rank_options.expand = !args.no_expansion;
+  rank_options.shape.enabled = !args.no_shape;
   rank_options.match = args.match;
   const auto hits = ranked(method, query_forms, collection, rank_options);
   print_hits(args, method, hits.size(), [&](std::size_t r, nlohmann::json& hit) {
@@ -241,6 +245,7 @@ int search_db(const SearchArgs& args, Method method) {
   options.method = method;
   options.rank.k = args.k;
   options.rank.expand = !args.no_expansion;
+  options.rank.shape.enabled = !args.no_shape;
   options.rank.match = args.match;
   options.exact = args.exact;
   options.candidates = args.candidates;

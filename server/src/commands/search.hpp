@@ -24,6 +24,7 @@ struct SearchArgs {
   ReadOptions read;                            ///< limits and cleaning for every mesh read
   bool exact = false;                          ///< db: rank every model, not the prefilter's candidates
   bool no_expansion = false;                   ///< spectral: RankOptions::expand off
+  bool no_shape = false;                       ///< spectral: RankOptions::shape off
   std::size_t candidates = 0;                  ///< db: prefilter candidates; 0 = the default
 };
 

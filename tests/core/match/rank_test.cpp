@@ -115,7 +115,7 @@ TEST_CASE("rank_d2 orders by D2 similarity", "[core][rank]") {
   REQUIRE(hits[2].index == 2);
   REQUIRE(hits[0].score == 1.0);
   REQUIRE(hits[2].score == Approx(0.5));
-  REQUIRE(hits[2].terms == std::array<double, 3>{});
+  REQUIRE(hits[2].terms == TermScores{});
 }
 
 namespace {
@@ -368,4 +368,84 @@ TEST_CASE("rank_spectral expanded with affine copies: top k on one thread and on
   }
   require_top_k_is_the_cut(collection, 17);  // a query with an affine copy
   require_top_k_is_the_cut(collection, 3);   // and one without
+}
+
+namespace {
+
+SpectralSignature with_shape(SpectralSignature s, float level) {
+  s.shape.assign(shape_harmonic_floats, level);
+  return s;
+}
+
+std::vector<std::size_t> order_of(const std::vector<RankedHit>& hits) {
+  std::vector<std::size_t> out;
+  for (const RankedHit& h : hits) out.push_back(h.index);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("shape gate: shut for a query with near-isometric neighbours, open for a flat neighbourhood, never "
+          "lowering a distance",
+          "[core][rank][shape]") {
+  const ShapeFusion f;
+  const SpectralCalibration c;
+  CHECK_FALSE(shape_gate(f.tight, 1.0, f, c).open());           // near-isometric neighbours
+  CHECK_FALSE(shape_gate(0.9, 0.9 / f.tight_ratio, f, c).open());  // far, but far nearer than the median
+  const ShapeGate open = shape_gate(f.flat, f.flat / f.flat_ratio, f, c);
+  REQUIRE(open.open());
+  CHECK(open.threshold == Approx(f.narrow));
+  CHECK(open.scale == Approx(f.weight / c.shape));
+  const ShapeGate half = shape_gate(0.5 * (f.tight + f.flat), 1.0, f, c);
+  CHECK(half.threshold == Approx(0.5 * (f.wide + f.narrow)));
+  CHECK(half.scale == Approx(0.5 * f.weight / c.shape));
+  ShapeFusion off = f;
+  off.enabled = false;
+  CHECK_FALSE(shape_gate(1.0, 1.0, off, c).open());
+  for (const double d : {0.0, 0.1, f.narrow, 0.3, 0.5, 2.0}) {
+    CHECK(open(d, 10.0) >= d);
+    if (d <= open.threshold) CHECK(open(d, 10.0) == d);
+  }
+  CHECK(open(1.0, 10.0) == Approx(1.0 + open.scale * 10.0));
+}
+
+TEST_CASE("rank_spectral: the shape term orders a flat neighbourhood and leaves near-isometric entries first",
+          "[core][rank][shape]") {
+  const auto q = with_shape(flat_signature(0.0f), 0.0f);
+  std::vector<SpectralSignature> collection;
+  // Nine entries at spectral distances 0.61 .. 0.78 whose shapes come nearer
+  // as they go farther; one near-isometric entry (0.1) of the farthest shape;
+  // a stored copy of the query.
+  for (int i = 0; i < 9; ++i)
+    collection.push_back(with_shape(flat_signature(0.30f + 0.01f * static_cast<float>(i)), 0.1f * static_cast<float>(9 - i) / 9.0f));
+  collection.push_back(with_shape(flat_signature(0.05f), 1.0f));
+  collection.push_back(q);
+  RankOptions o;
+  o.k = 0;
+  o.expand = false;
+  RankOptions spectral_only = o;
+  spectral_only.shape.enabled = false;
+  const auto by_spectrum = order_of(rank_spectral(q, collection, spectral_only));
+  CHECK(by_spectrum == std::vector<std::size_t>{10, 9, 0, 1, 2, 3, 4, 5, 6, 7, 8});
+  const auto hits = rank_spectral(q, collection, o);
+  CHECK(order_of(hits) == std::vector<std::size_t>{10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0});
+  CHECK(hits[0].score == 1.0);
+  // The shape's own score is shown as a term, exp(-(d / c) / tau).
+  const SpectralCalibration& c = o.spectral;
+  CHECK(hits[2].terms[3] == Approx(std::exp(-(shape_distance(q.shape, collection[8].shape) / c.shape) / c.tau)));
+  CHECK(hits[2].direct == Approx(hits[2].score));
+  // Expanded, the near-isometric entry is still ahead of the flat ones.
+  o.expand = true;
+  const auto expanded = order_of(rank_spectral(q, collection, o));
+  CHECK(expanded[0] == 10);
+  CHECK(expanded[1] == 9);
+
+  // A query with seven near-isometric entries keeps the spectral order,
+  // whatever their shapes say.
+  std::vector<SpectralSignature> poses;
+  for (int i = 0; i < 8; ++i)
+    poses.push_back(with_shape(flat_signature(0.01f * static_cast<float>(i + 1)), 0.1f * static_cast<float>(8 - i)));
+  for (int i = 0; i < 4; ++i) poses.push_back(with_shape(flat_signature(0.5f + 0.1f * static_cast<float>(i)), 0.0f));
+  spectral_only.expand = o.expand = true;
+  CHECK(order_of(rank_spectral(q, poses, o)) == order_of(rank_spectral(q, poses, spectral_only)));
 }

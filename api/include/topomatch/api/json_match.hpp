@@ -28,7 +28,7 @@ nlohmann::json model_match_json(const ModelMatch& match);
 /// "affine", whether the terms are those of the models' affine copies
 /// (RankedHit::affine). The caller adds what identifies the hit (file name,
 /// model id), which ranking does not know.
-nlohmann::json scores_json(Method method, double score, const std::array<double, 3>& terms, double direct,
+nlohmann::json scores_json(Method method, double score, const TermScores& terms, double direct,
                            bool affine);
 
 /// scores_json of a hit.

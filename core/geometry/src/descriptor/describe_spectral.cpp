@@ -1,5 +1,7 @@
 #include "topomatch/descriptor/describe_spectral.hpp"
 
+#include "topomatch/descriptor/shape_harmonics.hpp"
+
 #include "topomatch/geodesic/dijkstra_distance.hpp"
 #include "topomatch/geodesic/mesh_graph.hpp"
 #include "topomatch/mesh/mesh.hpp"
@@ -161,6 +163,8 @@ Expected<SpectralDescriptor> spectral_of_collected(const Mesh& mesh, const Descr
       out.affine_hks_distribution = hks_distribution(*s);
     }
   }
+
+  out.shape_harmonics = shape_harmonics(mesh);
 
   if (!topo.points.empty()) {
     const MeshGraph graph = mesh_graph(mesh);

@@ -37,19 +37,19 @@ struct LabeledModel {
 /// that puts the mean score of two models of one class (originals, not
 /// variants) at 0.95; ShapeDNA's median distance.
 struct Calibration {
-  /// Per term ("spectrum", "shapedna", "hks", "points"), or "distance".
+  /// Per term ("spectrum", "shapedna", "hks", "points", "shape"), or "distance".
   std::map<std::string, double> medians;
   double tau = 0.0;                       ///< spectral only, for the weights ranked with
   std::size_t pairs = 0;
 };
 
 /// The spectral method's terms, in the order of SpectralTermWeights.
-inline constexpr std::array<const char*, 4> spectral_term_names{"spectrum", "shapedna", "hks", "points"};
+inline constexpr std::array<const char*, 5> spectral_term_names{"spectrum", "shapedna", "hks", "points", "shape"};
 /// How much each term counts in the fused distance D = sum w_k d_k / c_k /
 /// sum w_k: the product ranks by the three global terms alone; an ablation
 /// turns some off or ranks by the points too.
-using SpectralTermWeights = std::array<double, 4>;
-inline constexpr SpectralTermWeights product_weights{1.0, 1.0, 1.0, 0.0};
+using SpectralTermWeights = std::array<double, 5>;
+inline constexpr SpectralTermWeights product_weights{1.0, 1.0, 1.0, 0.0, 0.0};
 
 /// How the spectral method ranks in an evaluation.
 struct SpectralRanking {
@@ -60,6 +60,8 @@ struct SpectralRanking {
   bool calibrate = false;
   /// Query expansion (RankOptions::expand), as the product ranks.
   bool expand = true;
+  /// The gated shape term (RankOptions::shape), as the product ranks.
+  bool shape = true;
 };
 
 /// The measures of one method over one collection.
@@ -81,6 +83,7 @@ struct MethodResult {
   std::optional<SpectralCalibration> ranked_with;
   SpectralTermWeights weights = product_weights;
   bool expand = true;
+  bool shape = true;
 };
 
 /// `method` over `models` (each must carry the method's descriptor,

@@ -152,7 +152,7 @@ struct SnapshotHit {
   std::string name;
   std::optional<std::string> label;
   double score = 0.0;             ///< the method's similarity, in [0, 1]
-  std::array<double, 3> terms{};  ///< RankedHit::terms, named by term_names(method)
+  TermScores terms{};  ///< RankedHit::terms, named by term_names(method)
   double direct = 0.0;            ///< RankedHit::direct
   bool affine = false;            ///< RankedHit::affine
 };

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "topomatch/model/d2_descriptor.hpp"
+#include "topomatch/model/method.hpp"
 #include "topomatch/model/spectral_descriptor.hpp"
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
@@ -21,6 +22,8 @@ struct RankOptions {
   std::size_t k = 10;    ///< results returned; 0 = all
   unsigned threads = 0;  ///< 0 = hardware concurrency (used only for large collections)
   SpectralCalibration spectral;      ///< the spectral method's constants
+  /// Spectral method: how the shape term joins the ranking (shape_gate).
+  ShapeFusion shape;
   /// Spectral method: rank by the distance averaged with the query's nearest
   /// entry's (query expansion, rank_spectral).
   bool expand = true;
@@ -36,8 +39,8 @@ struct RankedHit {
   std::size_t index = 0;  ///< position in the collection
   double score = 0.0;
   /// The method's per-term scores, named by term_names(method) (method.hpp):
-  /// paper {saddles, maxima}, spectral {spectrum, shapedna, hks}; unused ones 0.
-  std::array<double, 3> terms{};
+  /// paper {saddles, maxima}, spectral {spectrum, shapedna, hks, shape}; unused ones 0.
+  TermScores terms{};
   /// The spectral method's score of the query alone, before expansion
   /// (equal to `score` without it); the other methods' `score`.
   double direct = 0.0;
@@ -101,13 +104,19 @@ std::vector<RankedHit> rank_d2(const D2Descriptor& query, std::span<const D2Desc
 /// points are matched only for the hits shown, spectral_points_match): the
 /// one spectral ranking, which the CLI, eval and the index (over all its
 /// segments, or over the prefilter's candidates) all call.
+/// D(q, x) is the spectral distance through the query's shape gate
+/// (ShapeFusion, options.shape): the gate is set from the query's distances
+/// to this collection, so the same query may rank a model differently in
+/// another collection. The gate is shut where either lacks the shape term and
+/// under options.spectral_metric.
 /// With options.expand the query is expanded by its nearest entry n (the
 /// nearest beyond spectral_copy_distance, ties by ascending position): entry
 /// x is ranked by exp(-(D(q, x) + D(n, x)) / 2 / tau), which pulls up what
 /// resembles the query's best match as well as the query (docs/method.md,
 /// "Query expansion"), and an entry within spectral_copy_distance (a stored
 /// copy of the query) is ranked at D' = d / 2: copies come first, an exact
-/// one at score 1; `terms` and `direct` stay those of the query alone.
+/// one at score 1; `terms` and `direct` stay those of the query alone (D(n, x)
+/// is taken through the query's gate).
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, const SpectralCollection& collection,
                                      const RankOptions& options = {});
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,

@@ -7,6 +7,7 @@
 #include "topomatch/model/spectral_descriptor.hpp"
 #include "topomatch/match/model_similarity.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -24,6 +25,7 @@ struct SpectralCalibration {
   double tau = 3.4443;
   double points = 0.49616;    ///< c of the points term (shown, not ranked)
   double unmatched = 0.30;    ///< the cost of a point left without a partner
+  double shape = 11.480;      ///< c of the shape term
 };
 
 /// Matching-ready form of a SpectralDescriptor and its Descriptor's points.
@@ -40,6 +42,8 @@ struct SpectralSignature {
   std::vector<float> affine_log_spectrum;
   std::vector<float> affine_eigenvalues;
   std::vector<float> affine_hks;
+  /// The shape term's energies (SpectralDescriptor::shape_harmonics), or empty.
+  std::vector<float> shape;
 
   /// The SpectralDescriptor::format_version it was made from: signatures of
   /// two formats are not compared (storage leaves older ones out until reindex).
@@ -96,6 +100,52 @@ struct PointsMatch {
   double distance = 0.0;  ///< d, the mean cost per point of the larger set
   std::vector<PointMatch> pairs;
 };
+/// How the shape term joins the spectral distance (docs/method.md, "The
+/// shape term"). It has no say over pairs the spectrum finds near-isometric,
+/// and none for a query whose collection holds near-isometric models of it:
+/// how far its `rank`-th nearest entry (beyond copies of it) is, k-th, both
+/// in absolute terms and against the median entry, sets the openness
+///   u = min(clamp((k-th - tight) / (flat - tight)),
+///           clamp((k-th / median - tight_ratio) / (flat_ratio - tight_ratio))),
+/// the threshold t = wide + (narrow - wide) u and the weight w u / c_shape,
+/// and a pair's ranked distance is
+///   D_s + w u clamp((D_s - t) / t, 0, 1) d_shape / c_shape.
+/// D_s itself is never lowered, so the models within t keep their spectral
+/// order ahead of every other. The absolute pair (tight, flat) and the
+/// threshold's range come from the distances of the four dev sets, the
+/// ratios and w from the trade-off between shrec11_r500 and psb_train
+/// (docs/experiments/shape-term.md).
+struct ShapeFusion {
+  bool enabled = true;
+  std::size_t rank = 7;
+  double tight = 0.2, flat = 0.45;
+  double tight_ratio = 0.2, flat_ratio = 0.4;
+  double wide = 0.5, narrow = 0.2;
+  double weight = 5.0;
+};
+
+/// One query's gate: the ranked distance is D_s + scale clamp((D_s - threshold)
+/// / threshold, 0, 1) d_shape.
+struct ShapeGate {
+  double threshold = 0.0;
+  double scale = 0.0;  ///< w u / c_shape; 0 where the shape term has no say
+
+  bool open() const noexcept { return scale > 0.0; }
+  double operator()(double spectral, double shape) const noexcept {
+    if (spectral <= threshold || scale == 0.0) return spectral;
+    return spectral + scale * std::min(1.0, (spectral - threshold) / threshold) * shape;
+  }
+};
+
+/// The gate of a query whose fusion.rank-th nearest entry is at spectral
+/// distance `kth`.
+ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const SpectralCalibration& calibration);
+
+/// The shape term's distance: the L1 distance of two shape_harmonics
+/// vectors (0 where either is empty; L1 ranked psb_train better than L2,
+/// docs/experiments/shape-term.md).
+double shape_distance(const std::vector<float>& a, const std::vector<float>& b);
+
 PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,
                                   const SpectralCalibration& calibration = {});
 

@@ -40,8 +40,11 @@ constexpr std::optional<Method> method_from_name(std::string_view name) noexcept
   return std::nullopt;
 }
 
-inline constexpr std::array<std::string_view, 3> spectral_terms{"spectrum", "shapedna", "hks"};
+inline constexpr std::array<std::string_view, 4> spectral_terms{"spectrum", "shapedna", "hks", "shape"};
 inline constexpr std::array<std::string_view, 2> paper_terms{"saddles", "maxima"};
+
+/// A method's per-term scores, named by term_names (unused ones 0).
+using TermScores = std::array<double, spectral_terms.size()>;
 
 /// The names of a method's per-term scores (RankedHit::terms, in order).
 constexpr std::span<const std::string_view> term_names(Method method) noexcept {

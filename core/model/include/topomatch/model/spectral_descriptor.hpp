@@ -38,6 +38,18 @@ inline constexpr std::size_t shapedna_term_eigenvalues = 30;
 inline constexpr std::size_t hks_distribution_floats = hks_distribution_times.size() * hks_quantiles;
 static_assert(affine_eigenpairs >= shapedna_term_eigenvalues);
 
+/// The shape term's layout (shape_harmonics, descriptor/shape_harmonics.hpp):
+/// a grid of shape_grid cells a side spanning shape_extent_rms times the
+/// surface's RMS radius each way from its centroid, shape_shells spheres,
+/// the degrees below shape_bands, a Gaussian of shape_sigma_voxels cells
+/// (chosen on psb_train, docs/experiments/shape-term.md).
+inline constexpr std::size_t shape_grid = 64;
+inline constexpr double shape_extent_rms = 2.5;
+inline constexpr std::size_t shape_shells = 16;
+inline constexpr std::size_t shape_bands = 16;
+inline constexpr double shape_sigma_voxels = 4.0;
+inline constexpr std::size_t shape_harmonic_floats = shape_shells * shape_bands;
+
 struct SpectralOptions {
   /// Vertices of the simplified copy the eigenpairs are computed on (a
   /// mesh with fewer is used whole).
@@ -54,7 +66,7 @@ struct SpectralOptions {
 struct SpectralDescriptor {
   /// Bumped whenever the numbers would come out differently for the same
   /// mesh and options; storage reindexes older ones.
-  static constexpr std::uint32_t current_format_version = 3;
+  static constexpr std::uint32_t current_format_version = 4;
 
   std::uint32_t format_version = current_format_version;
   SpectralOptions options;
@@ -73,6 +85,9 @@ struct SpectralDescriptor {
   /// to whiten by, or is too small (format 2 on; format 1 never has them).
   std::vector<float> affine_eigenvalues;
   std::vector<float> affine_hks_distribution;
+  /// The shape term: shape_harmonic_floats spherical harmonic energies of
+  /// the surface's distance field (format 4 on; empty before).
+  std::vector<float> shape_harmonics;
 };
 
 /// Reuter's ShapeDNA: the first 30 non-zero eigenvalues of the cotangent

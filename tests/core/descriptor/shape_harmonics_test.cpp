@@ -1,0 +1,58 @@
+#include "topomatch/descriptor/shape_harmonics.hpp"
+
+#include "topomatch/match/spectral_similarity.hpp"
+#include "topomatch/mesh/matrix3.hpp"
+#include "topomatch/mesh/mesh.hpp"
+#include "topomatch/mesh/transformed.hpp"
+#include "topomatch/shapes/generate_shape.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+using namespace topomatch;
+
+namespace {
+
+Mesh solid_creature(int limbs, int species, int pose) {
+  ShapeOptions o;
+  o.limbs = limbs;
+  o.species = species;
+  o.pose = pose;
+  o.target_vertices = 3000;
+  auto shape = generate_shape(o);
+  REQUIRE(shape);
+  return std::move(shape->mesh);
+}
+
+}  // namespace
+
+TEST_CASE("shape_harmonics: one non-negative norm per shell and degree", "[core][shape_harmonics]") {
+  const auto h = shape_harmonics(solid_creature(4, 0, 1));
+  REQUIRE(h.size() == shape_harmonic_floats);
+  for (const float x : h) {
+    CHECK(std::isfinite(x));
+    CHECK(x >= 0.0f);
+  }
+  CHECK(shape_harmonics(Mesh{}).empty());
+}
+
+TEST_CASE("shape_harmonics: the same up to the grid for a rotated, mirrored, moved and scaled copy; "
+          "another creature and another pose are farther",
+          "[core][shape_harmonics]") {
+  const Mesh m = solid_creature(4, 0, 1);
+  const auto a = shape_harmonics(m);
+  Mesh moved = transformed(m, rotation_matrix(2, 0.7));
+  moved = transformed(moved, rotation_matrix(0, 1.9));
+  moved = transformed(moved, scaling_matrix(-2.5, 2.5, 2.5));  // mirrored too
+  for (const auto v : moved.vertices()) moved.point(v) = moved.point(v) + Vector3(3, -1, 7);
+  const double copy = shape_distance(a, shape_harmonics(moved));
+  const double pose = shape_distance(a, shape_harmonics(solid_creature(4, 0, 9)));
+  const double other = shape_distance(a, shape_harmonics(solid_creature(6, 3, 1)));
+  INFO("copy " << copy << ", another pose " << pose << ", another creature " << other);
+  // The grid's sampling moves a turned copy by about a quarter of what a
+  // change of pose does (1.0 against 3.7 and 8.9 here).
+  CHECK(copy < 0.4 * pose);
+  CHECK(copy < 0.2 * other);
+}
