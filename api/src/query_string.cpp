@@ -58,9 +58,15 @@ Expected<Target> parse_target(std::string_view target, const TargetLimits& limit
   if (auto hash = target.find('#'); hash != std::string_view::npos) target = target.substr(0, hash);
   Target result;
   auto question = target.find('?');
-  auto path = percent_decoded(target.substr(0, question), false);
-  if (!path) return make_error(ErrorCode::bad_parameter, "request path has a malformed %-escape");
-  result.path = std::move(*path);
+  // The path is routed as sent: a decoded one would let "/api%2Fv1%2Fadmin"
+  // or "/api/v1/%61dmin" past a proxy rule on the raw prefix. No route needs
+  // an escape, so none is accepted.
+  const std::string_view path = target.substr(0, question);
+  if (path.find('%') != std::string_view::npos)
+    return make_error(ErrorCode::bad_parameter,
+                      "request path has a %-escape: paths are routed as sent, and none needs one");
+  if (path.find('\0') != std::string_view::npos) return make_error(ErrorCode::bad_parameter, "request path has a NUL");
+  result.path = std::string(path);
   if (question == std::string_view::npos) return result;
 
   std::string_view rest = target.substr(question + 1);

@@ -24,6 +24,12 @@ std::string quoted(std::string_view value) {
 }
 }  // namespace
 
+std::optional<Error> bare_lf_error(std::string_view bytes) {
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    if (bytes[i] == '\n' && (i == 0 || bytes[i - 1] != '\r')) return refused("a line ended by LF without CR");
+  return std::nullopt;
+}
+
 std::optional<Error> framing_error(std::string_view head) {
   for (std::size_t i = 0; i < head.size(); ++i) {
     if (head[i] == '\r' && (i + 1 == head.size() || head[i + 1] != '\n')) return refused("a CR not followed by LF");

@@ -21,10 +21,26 @@ TEST_CASE("parse_target keeps the last of repeated parameters and drops fragment
   REQUIRE(t);
   CHECK(t->param("k") == "2");
   CHECK(t->query.size() == 2);
-  auto plain = parse_target("/models/%31");
+  auto plain = parse_target("/models/1");
   REQUIRE(plain);
   CHECK(plain->path == "/models/1");
   CHECK(plain->query.empty());
+}
+
+TEST_CASE("parse_target routes the path as sent: an escape in it, an encoded slash above all, is refused",
+          "[api][query_string]") {
+  for (const char* bad : {"/models/%31", "/api%2Fv1%2Fhealthz", "/api/v1/admin%2fmodels/3", "/api/v1/%61dmin/models/3",
+                          "/api/v1/models%5C3"}) {
+    auto t = parse_target(bad);
+    INFO(bad);
+    REQUIRE_FALSE(t);
+    CHECK(t.error().code == ErrorCode::bad_parameter);
+    CHECK(t.error().message.find("%-escape") != std::string::npos);
+  }
+  // The query is still decoded.
+  auto t = parse_target("/api/v1/models?name=a%2Fb");
+  REQUIRE(t);
+  CHECK(t->param("name") == "a/b");
 }
 
 TEST_CASE("parse_target refuses malformed targets", "[api][query_string]") {

@@ -88,6 +88,42 @@ TEST_CASE("serve: framings a proxy could read differently are refused and the co
   CHECK(occurrences(log, "POST /api/v1/search 400 ") == attacks().size());
 }
 
+TEST_CASE("serve: a head of LF-only lines is refused at once, not at the read timeout", "[server][serve][smuggling]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  // Only the first line is sent: the refusal cannot wait for the head's end.
+  Connection c(server.port(), std::chrono::seconds(5));
+  const auto start = std::chrono::steady_clock::now();
+  REQUIRE(c.send_all("GET /api/v1/healthz HTTP/1.1\nHost: x\n"));
+  const auto reply = c.read_reply();
+  CHECK(reply.status == 400);
+  CHECK(reply.body.find("LF without CR") != std::string::npos);
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+  CHECK(c.closed_by_peer());
+  CHECK(server.stop() == 0);
+}
+
+TEST_CASE("serve: a path with a %-escape is refused, so a proxy rule on the raw prefix holds",
+          "[server][serve][smuggling]") {
+  TempDir dir;
+  write_file(dir / "token", "secret-token-1234\n");
+  ServerProcess server(dir / "models.db", dir / "serve.log", {"--admin-token-file", (dir / "token").string()});
+  for (const char* head : {"GET /api%2Fv1%2Fhealthz HTTP/1.1\r\nHost: x\r\n\r\n",
+                           "DELETE /api/v1/admin%2Fmodels/1 HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer secret-token-1234\r\n\r\n",
+                           "GET /api/v1/%6Dodels HTTP/1.1\r\nHost: x\r\n\r\n"}) {
+    INFO(head);
+    Connection c(server.port(), std::chrono::seconds(10));
+    REQUIRE(c.send_all(head));
+    const auto reply = c.read_reply();
+    CHECK(reply.status == 400);
+    const auto body = json::parse(reply.body, nullptr, false);
+    REQUIRE_FALSE(body.is_discarded());
+    CHECK(body["error"]["code"] == "bad_parameter");
+    CHECK(body["error"]["message"].get<std::string>().find("%-escape") != std::string::npos);
+  }
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("serve: HEAD answers as GET without a body, and keep-alive framing holds", "[server][serve]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log");

@@ -112,24 +112,29 @@ void Session::begin_read() {
   read_head();
 }
 
+void Session::refuse_head(std::string_view bytes, const Error& error) {
+  // Named in the log line and counted per route like any other refusal.
+  const std::string_view line = bytes.substr(0, bytes.find_first_of("\r\n"));
+  const auto space = line.find(' ');
+  method_ = std::string(line.substr(0, std::min<std::size_t>(space, 32)));
+  if (space != std::string_view::npos) {
+    const std::string_view rest = line.substr(space + 1);
+    target_ = std::string(rest.substr(0, std::min<std::size_t>(rest.find(' '), 2048)));
+  }
+  endpoint_ = api::classify(method_, target_).endpoint;
+  disarm();
+  send(api::error_response(error), true);
+}
+
 void Session::read_head() {
   const std::string_view bytes(static_cast<const char*>(buffer_.data().data()), buffer_.size());
   if (const auto end = bytes.find("\r\n\r\n"); end != std::string_view::npos) {
-    if (auto error = api::framing_error(bytes.substr(0, end + 2))) {
-      // Named in the log line and counted per route like any other refusal.
-      const std::string_view line = bytes.substr(0, bytes.find("\r\n"));
-      const auto space = line.find(' ');
-      method_ = std::string(line.substr(0, std::min<std::size_t>(space, 32)));
-      if (space != std::string_view::npos) {
-        const std::string_view rest = line.substr(space + 1);
-        target_ = std::string(rest.substr(0, std::min<std::size_t>(rest.find(' '), 2048)));
-      }
-      endpoint_ = api::classify(method_, target_).endpoint;
-      disarm();
-      return send(api::error_response(*error), true);
-    }
+    if (auto error = api::framing_error(bytes.substr(0, end + 2))) return refuse_head(bytes, *error);
     return parse_head();
   }
+  // A head whose lines end in LF alone never brings the CRLF CRLF waited for:
+  // refused as soon as its first bare LF arrives, not at the read timeout.
+  if (auto error = api::bare_lf_error(bytes)) return refuse_head(bytes, *error);
   if (bytes.size() > config_.max_header_bytes) return parse_head();
   const std::size_t room = std::max<std::size_t>(1024, config_.max_header_bytes + 4 - bytes.size());
   socket_.async_read_some(buffer_.prepare(std::min<std::size_t>(room, 16 * 1024)),

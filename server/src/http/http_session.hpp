@@ -100,6 +100,8 @@ private:
   // next request), so the raw head is checked before Beast parses it:
   // the buffer is filled until it holds the whole head, or more than the
   // header limit, which Beast then refuses with 431.
+  /// Answers a head refused before parsing (api::framing_error) and closes.
+  void refuse_head(std::string_view bytes, const Error& error);
   void read_head();
 
   void parse_head();

@@ -14,7 +14,8 @@
 
 namespace topomatch::api {
 
-/// `target` = path["?" query]. Both are percent-decoded; in the query '+' is a space.
+/// `target` = path["?" query]. The path as sent (never decoded, so that what
+/// is routed is what a proxy in front saw); the query percent-decoded, '+' a space.
 struct Target {
   std::string path;
   std::vector<std::pair<std::string, std::string>> query;  ///< in order, duplicates kept
@@ -28,8 +29,9 @@ struct TargetLimits {
   std::size_t max_params = 64;
 };
 
-/// Splits and decodes `target`. Errors: bad_parameter for a path that does not
-/// start with '/', a bad %-escape, a decoded NUL, or more than max_params parameters.
+/// Splits `target` and decodes its query. Errors: bad_parameter for a path that
+/// does not start with '/' or holds any %-escape or NUL, a bad %-escape or a
+/// decoded NUL in the query, or more than max_params parameters.
 Expected<Target> parse_target(std::string_view target, const TargetLimits& limits = {});
 
 /// Decodes %XX escapes (and '+' as space when `plus_is_space`); nullopt on a bad escape or NUL.

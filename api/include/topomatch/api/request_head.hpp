@@ -24,4 +24,9 @@ namespace topomatch::api {
 /// request without Host, two Host headers and two Authorization headers.
 std::optional<Error> framing_error(std::string_view head);
 
+/// framing_error's refusal of a LF not preceded by CR, for the part of a head
+/// received so far: a head of LF-only lines is refused at its first line
+/// instead of waiting for a CRLF CRLF that never comes.
+std::optional<Error> bare_lf_error(std::string_view bytes);
+
 }  // namespace topomatch::api
