@@ -12,10 +12,12 @@ WEB_NPM_ARGS ?=
 SCALE_MODELS ?= 100000
 SHARED_DATA ?= ../shared/data
 
-.PHONY: setup configure build test bench bench-scale demo fuzz asan clean
+IMAGE ?= topomatch:latest
+
+.PHONY: setup configure build test bench bench-scale demo fuzz asan clean image image-test
 
 setup:
-	@./.ci/install-packages docker/packages-build.txt
+	@./.ci/install-packages docker/packages-build.txt docker/packages-test.txt
 	@./.ci/install-web web $(WEB_NPM_ARGS)
 
 $(BUILD)/build.ninja:
@@ -44,9 +46,21 @@ bench-scale: build
 demo: build
 	./docs/demo-serve.sh $(BUILD)/server/topomatch $(DEMO_DB) $(PORT)
 
+# The container image (docker/Dockerfile) with podman and runc, or docker
+# where that is what the machine has; the Debian base images are made from
+# Debian's archive when no registry has them (docker/base-images.sh).
+image:
+	@command -v docker >/dev/null 2>&1 || ./.ci/install-packages docker/packages-image.txt
+	./docker/build-image.sh $(IMAGE)
+
+# The image run as a user would: volume, token file, health, ingest, search,
+# the page, a restart on the same volume (docker/image-test.sh).
+image-test: image
+	./docker/image-test.sh $(IMAGE)
+
 # AddressSanitizer + UBSan build and test run in its own build folder.
 asan:
-	@./.ci/install-packages docker/packages-build.txt
+	@./.ci/install-packages docker/packages-build.txt docker/packages-test.txt
 	@./.ci/install-web web
 	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON
 	cmake --build build-asan -j $(JOBS)
@@ -58,7 +72,7 @@ asan:
 # no clang before 19 announces; clang 16 implements what <expected> needs
 # (conditionally trivial special members), so the macro is raised by hand.
 fuzz:
-	@./.ci/install-packages docker/packages-build.txt docker/packages-fuzz.txt
+	@./.ci/install-packages docker/packages-build.txt docker/packages-test.txt docker/packages-fuzz.txt
 	cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_COMPILER=clang++-16 "-DCMAKE_CXX_FLAGS=-D__cpp_concepts=202002L -Wno-macro-redefined" \
 	  -DTOPOMATCH_FUZZ=ON -DTOPOMATCH_BUILD_TESTS=OFF

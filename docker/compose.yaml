@@ -15,6 +15,10 @@ services:
     secrets:
       - topomatch_admin_token
     restart: unless-stopped
+    # Limits runc can set in an unprivileged sandbox (docs/operations.md).
+    ulimits:
+      nofile: 1024
+      nproc: 4096
 
 volumes:
   topomatch-data:

@@ -68,17 +68,14 @@ TEST_CASE("the runtime image installs the package of every library the binary lo
   CHECK(checked >= 5);  // sqlite, gmp, mpfr, spdlog, fmt at the least
 }
 
-TEST_CASE("the Dockerfile builds with the Makefile's commands and package list", "[server][docker]") {
+// The image itself is built and run by `make image-test` (docker/image-test.sh,
+// in .ci/run); this only ties the Dockerfile to the lists `make setup` reads.
+TEST_CASE("the Dockerfile installs the package list make setup installs, and embeds the page", "[server][docker]") {
   const std::string dockerfile = read_file(source_dir() / "docker" / "Dockerfile");
-  CHECK(dockerfile.find("make setup") != std::string::npos);
-  CHECK(dockerfile.find("make build") != std::string::npos);
+  CHECK(dockerfile.find("./.ci/install-packages docker/packages-build.txt") != std::string::npos);
+  CHECK(dockerfile.find("packages-test.txt") == std::string::npos);  // no test-only package in the image's build
   CHECK(dockerfile.find("packages-runtime.txt") != std::string::npos);
-  CHECK(dockerfile.find("HEALTHCHECK") != std::string::npos);
-  CHECK(dockerfile.find("/api/v1/healthz") != std::string::npos);
-  CHECK(dockerfile.find("USER topomatch") != std::string::npos);
-  // The page is embedded in the binary at build time, from web/ and the three.js npm installs.
-  CHECK(dockerfile.find(" npm") != std::string::npos);
   CHECK(dockerfile.find("-DTOPOMATCH_REQUIRE_WEB=ON") != std::string::npos);  // never an image without its page
   const std::string makefile = read_file(source_dir() / "Makefile");
-  CHECK(makefile.find("docker/packages-build.txt") != std::string::npos);
+  CHECK(makefile.find("./.ci/install-packages docker/packages-build.txt docker/packages-test.txt") != std::string::npos);
 }

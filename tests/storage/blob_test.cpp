@@ -426,6 +426,18 @@ TEST_CASE("spectral blobs round-trip, and non-finite or non-positive values are 
   }
 }
 
+namespace {
+
+/// Why decode_spectral refuses the blob of `bad` (a corrupt_record, asserted).
+std::string spectral_refusal(const SpectralDescriptor& bad) {
+  const auto decoded = decode_spectral(encode_spectral(bad));
+  REQUIRE_FALSE(decoded);
+  CHECK(decoded.error().code == ErrorCode::corrupt_record);
+  return decoded.error().message;
+}
+
+}  // namespace
+
 TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads without it", "[storage][blob]") {
   SpectralDescriptor d = small_spectral();
   REQUIRE(d.format_version == SpectralDescriptor::current_format_version);
@@ -453,21 +465,15 @@ TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads with
   CHECK(back_old->format_version == 1);
   CHECK(back_old->affine_eigenvalues.empty());
 
-  const auto message = [](const SpectralDescriptor& bad) {
-    const auto decoded = decode_spectral(encode_spectral(bad));
-    REQUIRE_FALSE(decoded);
-    CHECK(decoded.error().code == ErrorCode::corrupt_record);
-    return decoded.error().message;
-  };
   SpectralDescriptor negative = d;
   negative.affine_eigenvalues[3] = -1.0f;
-  CHECK(message(negative).find("not positive") != std::string::npos);
+  CHECK(spectral_refusal(negative).find("not positive") != std::string::npos);
   SpectralDescriptor half = d;
   half.affine_hks_distribution.clear();
-  CHECK(message(half).find("not both present") != std::string::npos);
+  CHECK(spectral_refusal(half).find("not both present") != std::string::npos);
   SpectralDescriptor short_one = d;
   short_one.affine_hks_distribution.resize(20);
-  CHECK(message(short_one).find("affine HKS quantiles") != std::string::npos);
+  CHECK(spectral_refusal(short_one).find("affine HKS quantiles") != std::string::npos);
 }
 
 TEST_CASE("spectral signature blobs: the affine vectors round-trip; rows written before them read without",
@@ -526,18 +532,12 @@ TEST_CASE("spectral blobs: format 4 carries the shape term, whole or not at all"
   REQUIRE(back_three);
   CHECK(back_three->shape_harmonics.empty());
 
-  const auto message = [](const SpectralDescriptor& bad) {
-    const auto decoded = decode_spectral(encode_spectral(bad));
-    REQUIRE_FALSE(decoded);
-    CHECK(decoded.error().code == ErrorCode::corrupt_record);
-    return decoded.error().message;
-  };
   SpectralDescriptor short_one = d;
   short_one.shape_harmonics.resize(shape_harmonic_floats / 2);
-  CHECK(message(short_one).find("wrong number of shape harmonics") != std::string::npos);
+  CHECK(spectral_refusal(short_one).find("wrong number of shape harmonics") != std::string::npos);
   SpectralDescriptor negative = d;
   negative.shape_harmonics[5] = -0.5f;
-  CHECK(message(negative).find("shape harmonic is negative") != std::string::npos);
+  CHECK(spectral_refusal(negative).find("shape harmonic is negative") != std::string::npos);
 
   // The signature's copy round-trips the same way.
   SpectralSignature s;
