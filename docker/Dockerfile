@@ -32,7 +32,10 @@ COPY --from=build /build/server/topomatch /usr/local/bin/topomatch
 USER topomatch
 VOLUME ["/data"]
 EXPOSE 8080
+# A new volume starts a new database (TOPOMATCH_CREATE); elsewhere serve
+# refuses a missing one.
 ENV TOPOMATCH_DB=/data/models.db \
+    TOPOMATCH_CREATE=1 \
     TOPOMATCH_HOST=0.0.0.0 \
     TOPOMATCH_PORT=8080
 # On the port the server listens on (TOPOMATCH_PORT moves it, host networking needs that).

@@ -149,16 +149,23 @@ std::string metrics_csv(const std::vector<MethodResult>& results) {
 }
 
 std::string pr_svg(const std::vector<MethodResult>& results, const std::string& title) {
-  // Plot area of 500 x 400 px inside margins for the tick labels and titles.
-  constexpr double left = 70, top = 50, width = 500, height = 400;
+  // Plot area of 500 x 400 px inside margins for the tick labels and titles;
+  // the legend below the plot, one row per method, where no curve can pass.
+  constexpr double left = 70, top = 50, width = 500, height = 400, row = 22;
   constexpr const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  // Each curve also has its own dashes and marker size, so that one lying on
+  // another still shows through.
+  constexpr const char* dashes[] = {"none", "7 4", "2 3", "10 3 2 3", "4 2"};
+  constexpr double markers[] = {2.5, 3.5, 2.0, 3.0, 1.5};
   auto x_of = [&](double recall) { return left + recall * width; };
   auto y_of = [&](double precision) { return top + (1.0 - precision) * height; };
+  const double legend_top = top + height + 58;
+  const double total_height = legend_top + row * static_cast<double>(results.size()) + 12;
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"520\" viewBox=\"0 0 640 520\" "
-       "font-family=\"sans-serif\" font-size=\"13\">\n"
-    << "<rect width=\"640\" height=\"520\" fill=\"white\"/>\n"
-    << "<text x=\"" << left + width / 2 << "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">"
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"" << total_height << "\" viewBox=\"0 0 640 "
+    << total_height << "\" font-family=\"sans-serif\" font-size=\"13\">\n"
+    << "<rect width=\"640\" height=\"" << total_height << "\" fill=\"white\"/>\n"
+    << "<text x=\"" << left + width / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">"
     << xml_escaped(title) << "</text>\n";
   for (int i = 0; i <= 10; ++i) {
     const double t = i / 10.0;
@@ -171,30 +178,30 @@ std::string pr_svg(const std::vector<MethodResult>& results, const std::string& 
       << "<text x=\"" << left - 8 << "\" y=\"" << y_of(t) + 4 << "\" text-anchor=\"end\">" << fixed(t, 1)
       << "</text>\n";
   }
+  // Axis titles written horizontally: a rotated one is dropped by some renderers.
   s << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << width << "\" height=\"" << height
     << "\" fill=\"none\" stroke=\"black\"/>\n"
-    << "<text x=\"" << left + width / 2 << "\" y=\"" << top + height + 40 << "\" text-anchor=\"middle\">Recall</text>\n"
-    << "<text x=\"20\" y=\"" << top + height / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 20 "
-    << top + height / 2 << ")\">Precision</text>\n";
-  // Legend in the upper right, where precision-recall curves rarely pass, on
-  // a white box so that a curve under it does not hide the text.
-  s << "<rect x=\"" << left + width - 250 << "\" y=\"" << top + 6 << "\" width=\"244\" height=\""
-    << 22.0 * static_cast<double>(results.size()) + 6 << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+    << "<text x=\"" << left + width / 2 << "\" y=\"" << top + height + 38 << "\" text-anchor=\"middle\">Recall</text>\n"
+    << "<text x=\"" << left - 8 << "\" y=\"" << top - 10 << "\" text-anchor=\"start\">Precision</text>\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const char* colour = colours[k % std::size(colours)];
+    const char* dash = dashes[k % std::size(dashes)];
+    const double marker = markers[k % std::size(markers)];
     const RetrievalMetrics& m = results[k].overall;
-    s << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"";
+    s << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" stroke-dasharray=\"" << dash
+      << "\" points=\"";
     for (std::size_t i = 0; i < pr_levels; ++i)
       s << fixed(x_of(static_cast<double>(i) / (pr_levels - 1)), 1) << ',' << fixed(y_of(m.precision[i]), 1) << ' ';
     s << "\"/>\n";
     for (std::size_t i = 0; i < pr_levels; ++i)
       s << "<circle cx=\"" << fixed(x_of(static_cast<double>(i) / (pr_levels - 1)), 1) << "\" cy=\""
-        << fixed(y_of(m.precision[i]), 1) << "\" r=\"2.5\" fill=\"" << colour << "\"/>\n";
-    const double ly = top + 20 + 22.0 * static_cast<double>(k);
-    s << "<line x1=\"" << left + width - 240 << "\" y1=\"" << ly << "\" x2=\"" << left + width - 210 << "\" y2=\"" << ly
-      << "\" stroke=\"" << colour << "\" stroke-width=\"3\"/>\n"
-      << "<text x=\"" << left + width - 202 << "\" y=\"" << ly + 4 << "\">" << xml_escaped(results[k].method)
-      << " (P@R1 " << fixed(m.p_at_r1, 2) << ", mAP " << fixed(m.map, 2) << ")</text>\n";
+        << fixed(y_of(m.precision[i]), 1) << "\" r=\"" << marker << "\" fill=\"" << colour << "\"/>\n";
+    const double ly = legend_top + row * static_cast<double>(k);
+    s << "<line x1=\"" << left << "\" y1=\"" << ly << "\" x2=\"" << left + 40 << "\" y2=\"" << ly << "\" stroke=\""
+      << colour << "\" stroke-width=\"3\" stroke-dasharray=\"" << dash << "\"/>\n"
+      << "<text x=\"" << left + 50 << "\" y=\"" << ly + 4 << "\">" << xml_escaped(results[k].method) << " (NN "
+      << fixed(m.nn, 3) << ", FT " << fixed(m.ft, 3) << ", mAP " << fixed(m.map, 3) << ", P@R1 " << fixed(m.p_at_r1, 3)
+      << ")</text>\n";
   }
   s << "</svg>\n";
   return s.str();

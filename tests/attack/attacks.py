@@ -65,7 +65,7 @@ class Server:
         self.log = log
         limit = None if nofile is None else (lambda: resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile)))
         with open(log, "wb") as out:
-            self.process = subprocess.Popen([binary, "serve", "--db", db, "--port", "0", *args], stdout=out,
+            self.process = subprocess.Popen([binary, "serve", "--db", db, "--create", "--port", "0", *args], stdout=out,
                                             stderr=subprocess.STDOUT, preexec_fn=limit)
         STARTED.append(self.process)
         deadline = time.time() + 30

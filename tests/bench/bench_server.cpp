@@ -116,7 +116,7 @@ private:
       ::dup2(fd, 2);
       std::string binary = TOPOMATCH_BINARY;
       std::string db_arg = db.string();
-      ::execl(binary.c_str(), binary.c_str(), "serve", "--db", db_arg.c_str(), "--port", "0", "--queue", "256",
+      ::execl(binary.c_str(), binary.c_str(), "serve", "--db", db_arg.c_str(), "--create", "--port", "0", "--queue", "256",
               static_cast<char*>(nullptr));
       ::_exit(127);
     }

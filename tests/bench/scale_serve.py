@@ -34,7 +34,7 @@ def main():
     args = ap.parse_args()
 
     started = time.monotonic()
-    server = subprocess.Popen([args.binary, "serve", "--db", args.db, "--port", "0", "--threads", "2",
+    server = subprocess.Popen([args.binary, "serve", "--db", args.db, "--create", "--port", "0", "--threads", "2",
                                "--queue", "64"], stderr=subprocess.PIPE, text=True)
     port, log = None, []
     while port is None:

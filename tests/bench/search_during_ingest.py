@@ -44,7 +44,7 @@ def main():
         token = os.path.join(scratch, "token")
         with open(token, "w") as f:
             f.write("bench-token\n")
-        server = subprocess.Popen([args.binary, "serve", "--db", db, "--port", str(args.port), "--threads", "2",
+        server = subprocess.Popen([args.binary, "serve", "--db", db, "--create", "--port", str(args.port), "--threads", "2",
                                    "--admin-token-file", token], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             for _ in range(200):

@@ -87,7 +87,19 @@ TEST_CASE("eval writes metrics for every method and reuses its cache", "[server]
   REQUIRE(svg.rfind("<svg", 0) == 0);
   REQUIRE(svg.find(">Recall<") != std::string::npos);
   REQUIRE(svg.find(">Precision<") != std::string::npos);
+  REQUIRE(svg.find("rotate(") == std::string::npos);  // some renderers drop rotated text
+  // A labels file named labels.csv leaves the title to the data folder's name.
+  CHECK(svg.find(">" + dir.path().filename().string() + " (") != std::string::npos);
+  CHECK(svg.find(">labels (") == std::string::npos);
   REQUIRE(svg.find("<polyline") != std::string::npos);
+  // Every curve has its own dashes, and the legend lies below the plot's frame (y 50..450).
+  for (const char* dash : {"stroke-dasharray=\"none\"", "stroke-dasharray=\"7 4\"", "stroke-dasharray=\"2 3\""})
+    CHECK(svg.find(dash) != std::string::npos);
+  const auto legend = svg.find("spectral (NN ");
+  REQUIRE(legend != std::string::npos);
+  const auto y_at = svg.rfind(" y=\"", legend);
+  REQUIRE(y_at != std::string::npos);
+  CHECK(std::stod(svg.substr(y_at + 4)) > 450.0);
 
   // Other weights: everything comes from the cache, and only the paper method's numbers may move.
   const auto second = run_topomatch(dir, common + " --wt 0.2 --ws 0.8 --method d2");

@@ -252,3 +252,36 @@ TEST_CASE("ingest takes file names that are not UTF-8", "[server][ingest]") {
   st::Store store = open_store(db);
   CHECK(store.count().value() == 3);
 }
+
+TEST_CASE("ingest on a terminal never glues its progress line to a result line", "[server][ingest]") {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) {
+    WARN("SKIPPED: no `script` (util-linux) to run ingest on a terminal");
+    return;
+  }
+  TempDir dir;
+  generated_meshes(dir / "meshes", 6);
+  const auto transcript = dir / "terminal.txt";
+  // `script` gives ingest a pseudo-terminal for stdout and stderr alike.
+  const std::string command = "script -qec \"'" + topomatch_binary().string() + "' ingest --jobs 1 --db '" +
+                              (dir / "models.db").string() + "' '" + (dir / "meshes").string() + "'\" /dev/null > '" +
+                              transcript.string() + "' 2>&1";
+  REQUIRE(std::system(command.c_str()) == 0);
+  const std::string text = read_file(transcript);
+  std::size_t committed = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string line = text.substr(start, end - start);
+    start = end + 1;
+    const auto at = line.find("committed\t");
+    if (at == std::string::npos) continue;
+    ++committed;
+    // What the terminal shows on this line: the text after the last carriage
+    // return, less the erase-line sequence, must be the result line alone.
+    std::string shown = line.substr(line.rfind('\r', at) == std::string::npos ? 0 : line.rfind('\r', at) + 1);
+    if (shown.starts_with("\x1b[K")) shown = shown.substr(3);
+    INFO(line);
+    CHECK(shown.starts_with("committed\t"));
+  }
+  CHECK(committed == 6);
+  CHECK(text.find("ingest [") != std::string::npos);  // the progress line was drawn
+}

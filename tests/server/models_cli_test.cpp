@@ -118,3 +118,15 @@ TEST_CASE("models escapes control characters in names and labels", "[server][mod
   // Two lines: the header and the one model.
   CHECK(std::count(table.out.begin(), table.out.end(), '\n') == 2);
 }
+
+TEST_CASE("serve refuses a missing database unless --create, and creates nothing on refusal", "[server][serve]") {
+  TempDir dir;
+  const auto db = dir / "typo.db";
+  const auto refused = run_topomatch(dir, "serve --db " + quoted(db) + " --port 0");
+  CHECK(refused.exit_code == 1);
+  CHECK(refused.err.find("no database at") != std::string::npos);
+  CHECK(refused.err.find("--create") != std::string::npos);
+  // Nor the database, nor its reserve, prefilter or meta files.
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    CHECK_FALSE(entry.path().filename().string().starts_with("typo.db"));
+}

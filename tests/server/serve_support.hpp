@@ -32,7 +32,7 @@ public:
   ServerProcess(const std::filesystem::path& db, const std::filesystem::path& log,
                 std::vector<std::string> extra_args = {})
       : log_(log) {
-    std::vector<std::string> args = {topomatch_binary().string(), "serve", "--db", db.string(), "--port", "0"};
+    std::vector<std::string> args = {topomatch_binary().string(), "serve", "--db", db.string(), "--create", "--port", "0"};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     pid_ = ::fork();
     REQUIRE(pid_ >= 0);

@@ -68,7 +68,7 @@ writeFileSync(malformed, "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1\n");
 const token = "web-test-token-0123456789";
 writeFileSync(join(work, "token"), token);
 
-const server = spawn(binary, ["serve", "--db", db, "--host", "127.0.0.1", "--port", "0", "--admin-token-file", join(work, "token"), "--threads", "2"], {
+const server = spawn(binary, ["serve", "--db", db, "--create", "--host", "127.0.0.1", "--port", "0", "--admin-token-file", join(work, "token"), "--threads", "2"], {
   stdio: ["ignore", "pipe", "pipe"],
 });
 let serverLog = "";
@@ -170,6 +170,9 @@ try {
     await page.waitForSelector(".drop");
     check(consoleErrors.length === 0, "console errors: " + consoleErrors.join(" | "));
     check((await page.$eval("#status", (e) => e.textContent)) === "11 models", "status bar");
+    // Before any search: no disabled "Search again", and a way in without a file.
+    check((await page.$(".query-form button[type=submit]")) === null, "a search button with nothing to re-run");
+    check((await page.$(".first-view .try-stored")) !== null, "no way in without a file");
   });
 
   await step("an upload ranks as the API does, with drawn previews", async () => {
@@ -190,6 +193,13 @@ try {
     // Each card's first bar is the direct score (before query expansion), as the API gives it.
     const direct = await page.$$eval(".results .card", (cards) => cards.map((c) => [c.querySelector(".term-name")?.textContent, c.querySelector(".term-value")?.textContent]));
     check(direct.every(([n, v], i) => n === "direct" && v === api.body.results[i].direct.toFixed(3)), "direct bars " + JSON.stringify(direct.slice(0, 3)));
+    // Bars span the shown results' range: the best and the worst direct score
+    // differ visibly even where both are above 0.9.
+    const widths = await page.$$eval(".results .card .term:first-child .term-fill", (f) => f.map((e) => e.getBoundingClientRect().width / e.parentElement.getBoundingClientRect().width));
+    check(widths[0] - widths[widths.length - 1] > 0.5, "direct bar widths " + widths.map((w) => w.toFixed(2)).join(" "));
+    // The points term is shown apart: it is not part of the score.
+    const points = await page.$$eval(".results .card .term", (t) => t.filter((e) => e.querySelector(".term-name").textContent === "points").map((e) => e.classList.contains("shown-only")));
+    check(points.length > 0 && points.every(Boolean), "points bars " + JSON.stringify(points));
     const count = await page.$$eval(".results canvas.thumb", (c) => c.length);
     for (let i = 1; i <= count; ++i) {
       const v = await variance(`.results li:nth-child(${i}) canvas.thumb`);
@@ -213,6 +223,8 @@ try {
     const pairs = Number(await page.$eval(".explain-canvas", (c) => c.dataset.pairs));
     check(pairs === apiTop.results[0].pairs.length && pairs > 0, `pairs drawn ${pairs}, API ${apiTop.results[0].pairs.length}`);
     check((await page.$$(".pairs .pair")).length === pairs, "one row per pair");
+    // The pairs panel scrolls with a bar of its own rather than cutting the list.
+    check((await page.$eval(".pairs-panel", (p) => getComputedStyle(p).overflowY)) === "scroll", "pairs panel overflow");
     check(await variance(".explain-canvas", "left") > 20, "the query half looks blank");
     check(await variance(".explain-canvas", "right") > 20, "the result half looks blank");
     await page.hover(".pairs li:first-child .pair");
@@ -312,6 +324,8 @@ try {
     check(progress.length === 2 && progress.every((v) => v === 1), "progress " + progress);
     const health = await (await fetch(`${base}/api/v1/healthz`)).json();
     check(health.models === 13, "models after ingesting two: " + health.models);
+    // The bar's count follows without a route change.
+    await page.waitForFunction(() => document.getElementById("status").textContent === "13 models", { timeout: 10000 });
     await (await page.$("#ingest-files")).uploadFile(extra);
     await page.type("#ingest-name", xss);
     await page.type("#ingest-label", "torus");
@@ -363,6 +377,18 @@ try {
     await page.click(button);
     await page.waitForSelector(`.admin-models tr.removed[data-id="${xssId}"]`, { timeout: 15000 });
     check((await fetch(`${base}/api/v1/models/${xssId}`)).status === 404, "still stored after delete");
+    check((await page.$(button)) === null, "a deleted row keeps its delete button");
+    const models = (await (await fetch(`${base}/api/v1/healthz`)).json()).models;
+    await page.waitForFunction((n) => document.getElementById("status").textContent === n + " models", { timeout: 10000 }, models);
+  });
+
+  await step("the first view offers a stored model as the query", async () => {
+    await page.goto(base + "/#/browse");
+    await page.goto(base + "/", { waitUntil: "networkidle0" });  // a fresh page: no search yet
+    await page.waitForSelector(".first-view .try-stored");
+    await page.click(".first-view .try-stored");
+    await page.waitForSelector(".results .card", { timeout: 20000 });
+    check(/^#\/similar\/\d+$/.test(await page.evaluate(() => location.hash)), "went to " + (await page.evaluate(() => location.hash)));
   });
 } finally {
   await browser.close();

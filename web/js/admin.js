@@ -10,6 +10,9 @@ const tokenKey = "topomatch.admin-token";
 
 const token = () => sessionStorage.getItem(tokenKey) ?? "";
 
+/// Tells the page's bar that the collection's size moved (app.js listens).
+const collectionChanged = () => window.dispatchEvent(new Event("topomatch:collection-changed"));
+
 function tokenForm(onChange) {
   const input = h("input", { type: "password", id: "admin-token", autocomplete: "off", spellcheck: "false", value: token() });
   const state = h("span", { class: "token-state", role: "status" }, token() ? "A token is kept for this tab." : "No token kept.");
@@ -67,6 +70,7 @@ function ingestForm(onDone) {
         r.bar.value = 1;
         r.row.classList.add("ok");
         r.row.dataset.id = body.id;
+        if (status === 201) collectionChanged();
         fill(r.result, status === 201 ? "stored as " : "already stored as ", h("a", { href: "#/model/" + body.id }, "model " + body.id));
       } catch (err) {
         r.row.classList.add("failed");
@@ -121,6 +125,8 @@ function deleteList() {
         await api.remove(m.id, token());
         outcome.textContent = "deleted";
         tr.classList.add("removed");
+        button.remove();
+        collectionChanged();
       } catch (e) {
         outcome.textContent = errorText(e);
         outcome.setAttribute("role", "alert");

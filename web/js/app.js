@@ -54,8 +54,8 @@ document.querySelector(".skip").addEventListener("click", (e) => {
   main.focus();
 });
 
-/// The collection's size in the bar, refreshed after every route change (an
-/// ingest or a delete changes it).
+/// The collection's size in the bar, refreshed after every route change and
+/// whenever the admin view ingests or deletes a model.
 async function status() {
   const element = document.getElementById("status");
   try {
@@ -70,5 +70,6 @@ window.addEventListener("hashchange", () => {
   route();
   status();
 });
+window.addEventListener("topomatch:collection-changed", status);
 route();
 status();

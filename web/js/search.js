@@ -22,6 +22,13 @@ export let last = null;
 
 let form = { k: 10, method: "spectral" };
 
+/// The direct score from which a result scored by its affine copy is called a
+/// stretched or sheared likeness.
+const affineNoteScore = 0.9;
+
+/// Terms shown but not part of the score (the spectral method's matched points).
+const shownOnly = new Set(["points"]);
+
 function controls(onFile, onRun) {
   const input = h("input", { type: "file", id: "mesh-file", accept: ".off,.obj,.ply,.stl", class: "visually-hidden" });
   input.addEventListener("change", () => input.files[0] && onFile(input.files[0]));
@@ -56,7 +63,8 @@ function controls(onFile, onRun) {
     form = { k: Number(k.value) || 10, method: method.value };
     return form;
   };
-  const run = h("button", { type: "submit", disabled: !last }, "Search again");
+  // Re-runs the last search with other knobs; before any, there is nothing to re-run.
+  const run = last ? h("button", { type: "submit" }, "Search again") : null;
   const element = h(
     "form",
     { class: "query-form", onsubmit: (e) => { e.preventDefault(); onRun(read()); } },
@@ -77,16 +85,31 @@ function termsOf(result) {
   return typeof result.direct === "number" ? [["direct", result.direct], ...terms] : terms;
 }
 
-function bar(name, value) {
-  return h("div", { class: "term" },
+/// A term's bar. Its width spans [low, 1] rather than [0, 1] (`low` the
+/// lowest value of that term among the results shown, less a margin), so that
+/// 0.97 and 1.00 differ visibly; the value itself is printed beside it.
+function bar(name, value, low = 0) {
+  const width = low < 1 ? (value - low) / (1 - low) : 1;
+  const extra = shownOnly.has(name);
+  return h("div", { class: extra ? "term shown-only" : "term", title: extra ? "shown, not part of the score" : null },
     h("span", { class: "term-name" }, name),
-    h("span", { class: "term-bar", "aria-hidden": "true" }, h("span", { class: "term-fill", dataset: { v: fixed(value, 2) } })),
+    h("span", { class: "term-bar", "aria-hidden": "true" }, h("span", { class: "term-fill", dataset: { w: fixed(Math.max(0.04, Math.min(1, width)), 3) } })),
     h("span", { class: "term-value" }, fixed(value, 3)));
+}
+
+/// Per term name, the low end of its bars over `rows` (lists of [name, value]):
+/// the lowest value less a quarter of its distance to 1.
+function barLows(rows) {
+  const lows = {};
+  for (const terms of rows)
+    for (const [name, v] of terms) lows[name] = Math.min(lows[name] ?? 1, v);
+  for (const name of Object.keys(lows)) lows[name] = Math.max(0, lows[name] - 0.25 * (1 - lows[name]));
+  return lows;
 }
 
 /// A result or a browsed model as a card with a preview. `actions` are extra
 /// elements (buttons, links) for the card's foot.
-export function card(model, { rank = null, score = null, terms = [], note = null, actions = [] } = {}) {
+export function card(model, { rank = null, score = null, terms = [], lows = {}, note = null, actions = [] } = {}) {
   const { box } = preview(storedMesh(model.id, previewVertices), { label: "Preview of " + model.name });
   const element = h("article", { class: "card", dataset: { id: model.id } },
     box,
@@ -95,11 +118,11 @@ export function card(model, { rank = null, score = null, terms = [], note = null
         h("a", { href: "#/model/" + model.id }, model.name)),
       h("p", { class: "label" }, model.label ?? "no label"),
       score !== null ? h("p", { class: "score" }, h("span", { class: "visually-hidden" }, "score "), fixed(score, 3)) : null,
-      terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v))) : null,
+      terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v, lows[n] ?? 0))) : null,
       note ? h("p", { class: "note" }, note) : null),
     h("div", { class: "actions" }, actions));
   // Bar widths through the CSSOM: the policy forbids inline style attributes.
-  for (const f of element.querySelectorAll(".term-fill")) f.style.width = Math.max(0, Math.min(1, Number(f.dataset.v))) * 100 + "%";
+  for (const f of element.querySelectorAll(".term-fill")) f.style.width = Number(f.dataset.w) * 100 + "%";
   return element;
 }
 
@@ -124,14 +147,19 @@ function queryPanel(search) {
 
 function results(search) {
   const list = h("ol", { class: "grid results", "aria-label": "Results, best first" });
+  const lows = barLows(search.answer.results.map(termsOf));
   search.answer.results.forEach((r, i) => {
     const explain = h("button", { type: "button", class: "primary", onclick: () => (location.hash = "#/explain/" + i) }, "Explain");
     list.append(h("li", {}, card(r, {
       rank: i + 1,
       score: r.score,
       terms: termsOf(r),
-      // The spectral method's terms came from the affine-normalised copies.
-      note: r.affine === true ? "a stretched or sheared likeness: scored by the affine copies" : null,
+      lows,
+      // The spectral method's terms came from the affine-normalised copies:
+      // named only where the result is close enough to be that likeness
+      // (a stretched copy scores about 0.97, another pose of its class 0.92;
+      // a far model whose affine copy merely came out nearer is no likeness).
+      note: r.affine === true && r.direct >= affineNoteScore ? "a stretched or sheared likeness: scored by the affine copies" : null,
       actions: [explain, h("a", { href: "#/similar/" + r.id }, "More like this")],
     })));
   });
@@ -157,9 +185,31 @@ function render(main, search, busy, error) {
   if (error) notice(errorBox, error);
   if (busy) section.append(h("p", { class: "busy", role: "status" }, busy));
   if (search?.answer) section.append(h("div", { class: "layout" }, queryPanel(search), h("div", { class: "result-column" }, results(search))));
-  else if (!busy) section.append(h("p", { class: "hint" }, "A model's rank does not depend on its pose, orientation, scale or tessellation. Open a result to see which of its points matched yours."));
+  else if (!busy) section.append(firstView());
   fill(main, section);
   return section;
+}
+
+/// Before any search: what the view is for, and a way in without a file of
+/// one's own (the first stored model as the query).
+function firstView() {
+  const failed = h("p", { class: "error", role: "alert", hidden: true });
+  const tryStored = h("button", { type: "button", class: "primary try-stored" }, "Try a stored model");
+  tryStored.addEventListener("click", async () => {
+    tryStored.disabled = true;
+    try {
+      const page = await api.models({ limit: 1 });
+      if (page.models.length) location.hash = "#/similar/" + page.models[0].id;
+      else notice(failed, new Error("the collection is empty: ingest models in Admin first"));
+    } catch (e) {
+      notice(failed, e);
+    }
+    tryStored.disabled = false;
+  });
+  return h("div", { class: "first-view" },
+    h("p", { class: "hint" }, "A model's rank does not depend on its pose, orientation, scale or tessellation. Open a result to see which of its points matched yours."),
+    h("p", {}, "No mesh at hand? ", tryStored, " ranks the collection against one of its own models."),
+    failed);
 }
 
 // Searches may overlap (a second file dropped before the first answer) and
@@ -187,7 +237,8 @@ async function upload(main, file, params) {
     last = search;
     if (stillHere(mine)) render(main, search);
   } catch (e) {
-    if (stillHere(mine)) render(main, last, null, e);
+    // The previous answer is not this file's: it is not left under the error.
+    if (stillHere(mine)) render(main, null, null, e);
   }
 }
 

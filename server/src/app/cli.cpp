@@ -286,6 +286,8 @@ void add_serve(CLI::App& app) {
   api::ServiceOptions& service = args->service;
   auto* cmd = app.add_subcommand("serve", "Serve the HTTP/JSON retrieval API (docs/api.md)");
   cmd->add_option("--db", args->db, "SQLite model index")->envname("TOPOMATCH_DB")->required();
+  cmd->add_flag("--create", args->create, "Create the database when it is missing (otherwise a missing one is refused)")
+      ->envname("TOPOMATCH_CREATE");
   cmd->add_option("--host", config.host, "IP address to listen on")->envname("TOPOMATCH_HOST")->capture_default_str();
   cmd->add_option("--port", config.port, "TCP port; 0 picks a free one (logged at start)")
       ->envname("TOPOMATCH_PORT")

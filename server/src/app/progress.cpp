@@ -36,7 +36,20 @@ void Progress::advance(std::size_t steps) {
   }
 }
 
+void Progress::print(std::string_view line, std::FILE* out) {
+  std::lock_guard lock(mutex_);
+  const bool redraw = enabled_ && tty_ && drawn_;
+  if (redraw) {
+    std::fputs("\r\x1b[K", stderr);
+    std::fflush(stderr);
+  }
+  std::fwrite(line.data(), 1, line.size(), out);
+  std::fflush(out);
+  if (redraw) draw_locked(false);
+}
+
 void Progress::draw_locked(bool final_line) {
+  drawn_ = true;
   const std::size_t done = done_ < total_ ? done_ : total_;
   const double seconds = ms_since(start_) / 1000.0;
   const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;

@@ -4,8 +4,10 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdio>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 namespace topomatch::cli {
 
@@ -22,13 +24,18 @@ public:
 
   void advance(std::size_t steps = 1);
 
+  /// Writes `line` (a whole line, its newline included) to `out`, flushed, in
+  /// one write: on a terminal the progress line is cleared first and drawn
+  /// again after, so that the two never share a line.
+  void print(std::string_view line, std::FILE* out);
+
 private:
   void draw_locked(bool final_line);
 
   std::mutex mutex_;
   std::string label_;
   std::size_t total_ = 0, done_ = 0, last_tenth_ = 0;
-  bool enabled_ = false, tty_ = false;
+  bool enabled_ = false, tty_ = false, drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 

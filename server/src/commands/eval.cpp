@@ -122,7 +122,12 @@ int run_eval(EvalArgs args) {
   if (run->results.empty())
     return refuse(settings.labels, Error{ErrorCode::descriptor_failed, "fewer than two usable models"});
 
-  const std::string title = (args.title.empty() ? settings.labels.stem().string() : args.title) + " (" +
+  // A labels file named like every other one says nothing: then the data folder names the set.
+  std::string set_name = settings.labels.stem().string();
+  if (set_name == "labels" || set_name.empty())
+    set_name = fs::absolute(settings.dir).lexically_normal().filename().string();
+  if (set_name.empty()) set_name = fs::absolute(settings.dir).lexically_normal().parent_path().filename().string();
+  const std::string title = (args.title.empty() ? set_name : args.title) + " (" +
                             std::to_string(run->models.size()) + " models, " +
                             (settings.paper_protocol ? "paper" : "plain") + " protocol)";
   if (auto written = eval::write_report(args.out, settings, *run, title); !written)

@@ -129,12 +129,13 @@ Outcome ingest_one(const InputFile& input, st::Store& store, const LabelIndex& l
                        metadata.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
-void print_line(std::string_view what, std::optional<st::ModelId> id, std::string_view sha, const fs::path& file) {
-  // One write per line, flushed at once: a reader of a killed run sees whole lines.
+void print_line(Progress& progress, std::string_view what, std::optional<st::ModelId> id, std::string_view sha,
+                const fs::path& file) {
+  // One write per line, flushed at once: a reader of a killed run sees whole
+  // lines; on a terminal never glued to the progress line.
   const std::string line = std::string(what) + "\t" + (id ? std::to_string(*id) : "-") + "\t" +
                            (sha.empty() ? "-" : std::string(sha)) + "\t" + file.string() + "\n";
-  std::fwrite(line.data(), 1, line.size(), stdout);
-  std::fflush(stdout);
+  progress.print(line, stdout);
 }
 
 }  // namespace
@@ -180,14 +181,14 @@ int run_ingest(const IngestArgs& args) {
               outcome = Existing{put->id, model->sha256};
             } else {
               ++ingested;
-              print_line("committed", put->id, model->sha256, file);
+              print_line(progress, "committed", put->id, model->sha256, file);
             }
           }
           if (auto* existing = std::get_if<Existing>(&outcome)) {
             ++skipped;
-            print_line("exists", existing->id, existing->sha256, file);
+            print_line(progress, "exists", existing->id, existing->sha256, file);
           } else if (auto* error = std::get_if<Error>(&outcome)) {
-            print_line("failed", std::nullopt, {}, file);
+            print_line(progress, "failed", std::nullopt, {}, file);
             failures.emplace_back(file, *error);
           }
           progress.advance();

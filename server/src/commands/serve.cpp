@@ -151,6 +151,14 @@ int run_serve(ServeArgs args) {
   if (!settle(args)) return 1;
   api::ServiceOptions& options = args.service;
 
+  std::error_code exists_error;
+  const bool existed = std::filesystem::exists(args.db, exists_error);
+  if (!existed && !args.create) {
+    spdlog::error("no database at {}: check --db, or pass --create (TOPOMATCH_CREATE=1) to start a new one",
+                  args.db.string());
+    return 1;
+  }
+  if (!existed) spdlog::info("creating a new database at {} (--create)", args.db.string());
   const auto opening = std::chrono::steady_clock::now();
   index::IndexOptions index_options;
   index_options.prefilter = args.prefilter;

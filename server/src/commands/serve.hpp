@@ -14,6 +14,9 @@ namespace topomatch::cli {
 struct ServeArgs {
   std::filesystem::path db;
   std::filesystem::path admin_token_file;  ///< empty: admin endpoints disabled
+  /// Create the database when it is missing; without it a missing one is
+  /// refused (a mistyped --db would otherwise serve an empty new one).
+  bool create = false;
   http::ServeConfig config;
   api::ServiceOptions service;
   index::PrefilterOptions prefilter;
