@@ -127,3 +127,11 @@ foreach(case fd-exhaustion connection-cap big-upload full-disk)
   add_test(NAME "attack: ${case}" COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/attack/attacks.py $<TARGET_FILE:topomatch> ${case})
   set_tests_properties("attack: ${case}" PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 endforeach()
+
+# docs/api.md's examples are real answers: each request sent to a real server,
+# each answer's keys and status compared with what is written
+# (tests/server/api_examples.py; --write regenerates them).
+add_test(NAME "docs: api.md's examples are the server's answers"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/server/api_examples.py $<TARGET_FILE:topomatch>
+                 ${PROJECT_SOURCE_DIR}/docs/api.md)
+set_tests_properties("docs: api.md's examples are the server's answers" PROPERTIES TIMEOUT 120)

@@ -75,6 +75,16 @@ void to_json(nlohmann::json& j, const SpectralDescriptor& d) {
                      {"hks_distribution", {{"times", hks_distribution_times}, {"quantiles", quantiles_by_time(d.hks_distribution)}}},
                      {"point_hks_times", point_hks_times},
                      {"affine", std::move(affine)}};
+  // The shape term, shell by shell (null for a descriptor older than it).
+  nlohmann::json shape = nullptr;
+  if (d.shape_harmonics.size() == shape_harmonic_floats) {
+    std::vector<std::vector<float>> shells;
+    for (std::size_t s = 0; s < shape_shells; ++s)
+      shells.emplace_back(d.shape_harmonics.begin() + static_cast<std::ptrdiff_t>(s * shape_bands),
+                          d.shape_harmonics.begin() + static_cast<std::ptrdiff_t>((s + 1) * shape_bands));
+    shape = {{"shells", shape_shells}, {"degrees", shape_bands}, {"energies", std::move(shells)}};
+  }
+  j["shape_harmonics"] = std::move(shape);
 }
 
 void to_json(nlohmann::json& j, const ShapeDnaDescriptor& d) {
