@@ -197,6 +197,10 @@ try {
     // differ visibly even where both are above 0.9.
     const widths = await page.$$eval(".results .card .term:first-child .term-fill", (f) => f.map((e) => e.getBoundingClientRect().width / e.parentElement.getBoundingClientRect().width));
     check(widths[0] - widths[widths.length - 1] > 0.5, "direct bar widths " + widths.map((w) => w.toFixed(2)).join(" "));
+    // The affine note only under a close result (direct >= 0.9): elsewhere the
+    // affine copy being nearer says nothing worth a note.
+    const notes = await page.$$eval(".results .card", (cards) => cards.map((c) => c.querySelector(".note") !== null));
+    check(notes.every((n, i) => !n || (api.body.results[i].affine === true && api.body.results[i].direct >= 0.9)), "affine notes " + JSON.stringify(notes));
     // The points term is shown apart: it is not part of the score.
     const points = await page.$$eval(".results .card .term", (t) => t.filter((e) => e.querySelector(".term-name").textContent === "points").map((e) => e.classList.contains("shown-only")));
     check(points.length > 0 && points.every(Boolean), "points bars " + JSON.stringify(points));
