@@ -93,8 +93,10 @@ ModelSummary summary_from(const StatementUse& use) {
   if (!use.is_null(2)) s.label = std::string(use.text(2));
   s.format = format_from_column(use.text(3)).value_or(MeshFormat::off);
   s.sha256 = std::string(use.text(4));
-  s.vertices = static_cast<std::uint64_t>(use.int64(5));
-  s.faces = static_cast<std::uint64_t>(use.int64(6));
+  // A negative count is a corrupt row (the store writes none): read as 0, not
+  // wrapped to 18446744073709551611.
+  s.vertices = static_cast<std::uint64_t>(std::max<std::int64_t>(0, use.int64(5)));
+  s.faces = static_cast<std::uint64_t>(std::max<std::int64_t>(0, use.int64(6)));
   s.created = std::string(use.text(7));
   s.has_mesh = use.int64(8) != 0;
   return s;

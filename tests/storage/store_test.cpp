@@ -590,3 +590,21 @@ TEST_CASE("a writable file database keeps an allocated reserve for deletes on a 
   CHECK(Store::open(db, none));
   CHECK_FALSE(std::filesystem::exists(reserve));
 }
+
+TEST_CASE("a corrupt negative vertex or face count reads as 0, never wrapped", "[storage][store]") {
+  topomatch::testing::TempDir dir;
+  const auto db = dir / "models.db";
+  std::int64_t id = 0;
+  {
+    Store store = open_or_fail(db);
+    auto put = store.put(synthetic_model(1, "dog"));
+    REQUIRE(put);
+    id = put->id;
+  }
+  topomatch::testing::exec_sql(db, "UPDATE models SET vertices = -5, faces = -7 WHERE id = " + std::to_string(id));
+  Store store = open_or_fail(db);
+  auto got = store.get(id);
+  REQUIRE(got);
+  CHECK(got->vertices == 0);
+  CHECK(got->faces == 0);
+}

@@ -81,6 +81,14 @@ TEST_CASE("display_mesh reads bytes as read_mesh does and refuses bad ones", "[c
                      static_cast<long>(shown->triangles.size());
   CHECK(euler == 0);  // still a torus
 
+  // A query's reader simplifies above its limit: the source counts stay the file's.
+  topomatch::ReadOptions query;
+  query.simplify_above = 400;
+  auto simplified = topomatch::display_mesh(std::as_bytes(std::span(off.data(), off.size())), std::nullopt, query, 300);
+  REQUIRE(simplified);
+  CHECK(simplified->source_vertices == 800);
+  CHECK(simplified->source_faces == 1600);
+
   const std::string broken = "OFF\n3 1 0\n0 0 0\n1 0 0\n";
   auto refused = topomatch::display_mesh(std::as_bytes(std::span(broken.data(), broken.size())), std::nullopt, {}, 300);
   REQUIRE_FALSE(refused);

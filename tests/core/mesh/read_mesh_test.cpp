@@ -207,6 +207,9 @@ TEST_CASE("refusals carry the right code and say where", "[core][read_mesh]") {
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n"), ErrorCode::parse_error, "line 4");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "line 4");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 1e999\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates);
+  // A coordinate too long to tell over- from underflow is called out of range, not "not finite".
+  check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 0." + std::string(400, '0') + "1\n0 1 0\n3 0 1 2\n"),
+                ErrorCode::non_finite_coordinates, "is out of the range of a double");
   check_refusal(read_text("OFF\n3 1 0\n0 0 0\n1 0 1e200\n0 1 0\n3 0 1 2\n"), ErrorCode::non_finite_coordinates, "1e50");
   // Below the cap, a surface's area (squared lengths squared) stays finite:
   // at 1e78 it overflowed and the mesh was called zero-area.

@@ -49,7 +49,13 @@ Expected<DisplayMesh> display_mesh(std::span<const std::byte> bytes, std::option
   whole.keep_parts = true;
   auto loaded = read_mesh(bytes, format, whole);
   if (!loaded) return std::unexpected(loaded.error());
-  return display_mesh(loaded->mesh, max_vertices);
+  auto out = display_mesh(loaded->mesh, max_vertices);
+  // The source is the file as sent, not the copy a query's limit simplified.
+  if (out) {
+    out->source_vertices = loaded->report.input_vertices;
+    out->source_faces = loaded->report.input_faces;
+  }
+  return out;
 }
 
 }  // namespace topomatch

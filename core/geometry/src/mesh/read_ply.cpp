@@ -82,11 +82,12 @@ private:
       token = tokens_.next();
     }
     double value = 0.0;
-    switch (parsed_double(token, value)) {
+    switch (const Number n = parsed_double(token, value)) {
       case Number::ok: return value;
       case Number::bad: return make_error(ErrorCode::parse_error, where() + "expected a number, found " + quoted(token));
       case Number::non_finite:
-        return make_error(ErrorCode::non_finite_coordinates, where() + quoted(token) + " is not a finite number");
+      case Number::out_of_range:
+        return make_error(ErrorCode::non_finite_coordinates, where() + quoted(token) + number_problem(n));
     }
     return value;
   }

@@ -164,13 +164,14 @@ Expected<PolygonSoup> ascii_stl_soup(std::string_view text, const ReadOptions& o
       std::array<double, 3> p{};
       for (double& x : p) {
         const std::string_view c = tokens.next();
-        switch (parsed_double(c, x)) {
+        switch (const Number n = parsed_double(c, x)) {
           case Number::ok: break;
           case Number::bad:
             return make_error(ErrorCode::parse_error, at_line(tokens.line()) + "expected 3 coordinates, found " + quoted(c));
           case Number::non_finite:
+          case Number::out_of_range:
             return make_error(ErrorCode::non_finite_coordinates,
-                              at_line(tokens.line()) + "coordinate " + quoted(c) + " is not a finite number");
+                              at_line(tokens.line()) + "coordinate " + quoted(c) + number_problem(n));
         }
       }
       polygon.push_back(merger.index(p));

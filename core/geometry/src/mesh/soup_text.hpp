@@ -74,7 +74,14 @@ private:
   std::size_t line_ = 0;
 };
 
-enum class Number { ok, bad, non_finite };
+/// A parsed coordinate: ok, not a number, infinite or NaN (or overflowing),
+/// or beyond a double's range in a token too long to tell which way.
+enum class Number { ok, bad, non_finite, out_of_range };
+
+/// How a refused coordinate is described after its quoted token.
+inline const char* number_problem(Number n) {
+  return n == Number::out_of_range ? " is out of the range of a double" : " is not a finite number";
+}
 
 inline Number parsed_double(std::string_view token, double& value) {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
@@ -84,9 +91,11 @@ inline Number parsed_double(std::string_view token, double& value) {
   const auto [ptr, ec] = std::from_chars(first, last, value);
   if (ptr != last) return Number::bad;
   if (ec == std::errc::result_out_of_range) {
-    // from_chars does not say whether it overflowed or underflowed; strtod does.
+    // from_chars does not say whether it overflowed or underflowed; strtod
+    // does, on a token short enough to copy (a longer one is out of range
+    // either way, and said so).
     char buffer[64];
-    if (token.size() >= sizeof buffer) return Number::non_finite;
+    if (token.size() >= sizeof buffer) return Number::out_of_range;
     std::memcpy(buffer, token.data(), token.size());
     buffer[token.size()] = '\0';
     value = std::strtod(buffer, nullptr);
@@ -121,13 +130,13 @@ inline Expected<std::array<double, 3>> point_from(Tokens& tokens, const std::str
   for (double& x : p) {
     const std::string_view token = tokens.next();
     if (token.empty()) return make_error(ErrorCode::parse_error, where + "expected 3 coordinates");
-    switch (parsed_double(token, x)) {
+    switch (const Number n = parsed_double(token, x)) {
       case Number::ok: break;
       case Number::bad:
         return make_error(ErrorCode::parse_error, where + "expected a number, found " + quoted(token));
       case Number::non_finite:
-        return make_error(ErrorCode::non_finite_coordinates,
-                          where + "coordinate " + quoted(token) + " is not a finite number");
+      case Number::out_of_range:
+        return make_error(ErrorCode::non_finite_coordinates, where + "coordinate " + quoted(token) + number_problem(n));
     }
   }
   return p;

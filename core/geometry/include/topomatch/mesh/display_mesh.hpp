@@ -35,7 +35,9 @@ Expected<DisplayMesh> display_mesh(const Mesh& mesh, std::size_t max_vertices);
 
 /// The mesh file `bytes` read and repaired as read_mesh does with `read`
 /// (so that its vertices are those the descriptor's points refer to), then as
-/// above. Safe on untrusted input. Errors: those of read_mesh, descriptor_failed.
+/// above; source_vertices and source_faces are the file's as read (before
+/// any simplification `read` asks for). Safe on untrusted input. Errors: those
+/// of read_mesh, descriptor_failed.
 Expected<DisplayMesh> display_mesh(std::span<const std::byte> bytes, std::optional<MeshFormat> format,
                                    const ReadOptions& read, std::size_t max_vertices);
 
