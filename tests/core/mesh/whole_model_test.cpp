@@ -149,6 +149,26 @@ TEST_CASE("several parts: one closed manifold wrap of all of them", "[core][read
   CHECK(shells(display->mesh) == 5);
 }
 
+TEST_CASE("a query's simplification leaves a soup of many parts whole for the wrap", "[core][read_mesh][wrap]") {
+  // 200 small boxes on a 10 x 20 grid, 1,600 vertices: over a query limit of
+  // 400, which edge collapse would reach by shrinking boxes to nothing.
+  Soup boxes;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 20; ++j)
+      boxes.add_box({1.0 * i, 1.0 * j, 0.0}, {1.0 * i + 0.4, 1.0 * j + 0.4, 0.4});
+  ReadOptions query;
+  query.simplify_above = 400;
+  const auto wrapped = read_text(boxes.off(), std::nullopt, query);
+  REQUIRE(wrapped);
+  CHECK(wrapped->report.wrapped_parts == 200);
+  check_watertight(*wrapped);
+  // The wrap reaches the grid's far corners: no box was lost.
+  CHECK(wrapped->report.bbox_min[0] < 0.0);
+  CHECK(wrapped->report.bbox_min[1] < 0.0);
+  CHECK(wrapped->report.bbox_max[0] > 9.4);
+  CHECK(wrapped->report.bbox_max[1] > 19.4);
+}
+
 TEST_CASE("a non-manifold fan and a soup with parts far apart are wrapped", "[core][read_mesh][wrap]") {
   // Three fins on one edge (a non-manifold edge), closed off by nothing.
   Soup fan;

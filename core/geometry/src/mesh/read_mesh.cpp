@@ -511,11 +511,16 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
 
   if (auto ok = triangulated_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
   if (auto ok = check_budget(options.budget, "triangulating"); !ok) return std::unexpected(ok.error());
-  if (auto ok = simplified_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
-
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
   const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
+  // A soup of several parts is not simplified first: edge collapse shrinks
+  // small closed parts to nothing (10,000 separate tetrahedra came out as a
+  // handful), and the wrap that replaces it has a bounded size of its own,
+  // its cost under the same CPU budget.
+  if (!(may_wrap && triangle_components(points.size(), polygons).second > 1))
+    if (auto ok = simplified_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
+
   // Most files are oriented manifolds already: two triangles an edge at most.
   const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
   const std::size_t fan = oriented_manifold ? 2 : most_triangles_on_an_edge(points.size(), polygons);
