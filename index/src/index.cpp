@@ -40,12 +40,31 @@ struct Index::State {
   void enter(std::vector<SnapshotEntry> entries) {
     if (prefilter)
       for (const auto& e : entries)
-        if (e.spectral) prefilter->add(e.id, *e.spectral);
+        if (e.spectral) {
+          prefilter->add(e.id, *e.spectral);
+          ++unsaved;
+        }
     snapshot.insert(std::move(entries));
+    save_when_due();
   }
   void leave(ModelId id) {
-    if (prefilter) prefilter->remove(id);
+    if (prefilter) {
+      prefilter->remove(id);
+      ++unsaved;
+    }
     snapshot.erase(id);
+    save_when_due();
+  }
+
+  /// Changes to the graph since it was last saved. A process killed before
+  /// its shutdown save leaves them to the next start's reconciliation; saved
+  /// every prefilter_save_changes or a sixteenth of the graph, whichever is
+  /// more, that work stays bounded (it grew with every kill before).
+  std::size_t unsaved = 0;
+  static constexpr std::size_t prefilter_save_changes = 1024;
+  void save_when_due() {
+    if (!prefilter || unsaved < std::max(prefilter_save_changes, prefilter->size() / 16)) return;
+    if (prefilter->save()) unsaved = 0;
   }
 };
 
@@ -141,8 +160,10 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
       return std::unexpected(ok.error());
     state->prefilter = std::move(*preloaded);
     // A new graph is saved at once (building it again costs minutes at a
-    // million models); a reconciled one at shutdown, like every change.
-    if (state->prefilter_report.built)
+    // million models), and so is one that reconciliation changed: otherwise
+    // every start after a kill would redo the work of all the kills before.
+    const PrefilterReport& r = state->prefilter_report;
+    if (r.built || r.added + r.removed + r.replaced > 0)
       if (auto saved = state->prefilter->save(); !saved)
         state->warnings.push_back(saved.error().message + " (the prefilter works, but is rebuilt at the next start)");
   }

@@ -328,6 +328,19 @@ TEST_CASE("prefilter file: reloaded, reconciled with the database, rebuilt when 
     auto hits = index->search_similar(8, top_k(200, false));
     REQUIRE(hits);
     for (const auto& h : *hits) CHECK(h.id != 7);
+    // The reconciled graph was saved at open: a kill now (the file copied
+    // aside stands for what a killed process leaves) costs the next start no
+    // reconciliation.
+    std::filesystem::copy_file(file, dir / "at-open.prefilter", std::filesystem::copy_options::overwrite_existing);
+  }
+  std::filesystem::copy_file(dir / "at-open.prefilter", file, std::filesystem::copy_options::overwrite_existing);
+  {
+    auto index = Index::open(db, prefilter_options());
+    REQUIRE(index);
+    const auto& r = index->prefilter_report();
+    CHECK(r.loaded);
+    CHECK(r.added == 0);
+    CHECK(r.removed == 0);
   }
   // A damaged graph file is detected by its header and rebuilt, not trusted.
   {
