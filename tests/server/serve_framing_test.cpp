@@ -124,6 +124,30 @@ TEST_CASE("serve: a path with a %-escape is refused, so a proxy rule on the raw 
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("serve: a chunk extension or trailer over the header limit is 431, not buffered", "[server][serve][smuggling]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  const std::string head = "POST /api/v1/describe HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
+  // 200 KB of either: well over the 16 KiB header limit plus one read.
+  std::string trailers;
+  while (trailers.size() < 200 * 1024) trailers += "X-Filler: " + std::string(100, 'a') + "\r\n";
+  const std::vector<std::pair<const char*, std::string>> floods = {
+      {"trailer fields", head + "3\r\nabc\r\n0\r\n" + trailers + "\r\n"},
+      {"a chunk extension", head + "3;x=" + std::string(200 * 1024, 'e') + "\r\nabc\r\n0\r\n\r\n"},
+  };
+  for (const auto& [name, bytes] : floods) {
+    INFO(name);
+    Connection c(server.port(), std::chrono::seconds(10));
+    // The server may answer and close before all of it is sent.
+    (void)c.send_all(bytes);
+    const auto reply = c.read_reply();
+    if (reply.status != 0) CHECK(reply.status == 431);
+  }
+  CHECK(server.stop() == 0);
+  // Each was refused as too large, whatever the client managed to read.
+  CHECK(occurrences(server.log_text(), "POST /api/v1/describe 431 ") == floods.size());
+}
+
 TEST_CASE("serve: HEAD answers as GET without a body, and keep-alive framing holds", "[server][serve]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log");

@@ -166,6 +166,11 @@ std::optional<Error> Session::read_error(beast::error_code ec) const {
     return Error{ErrorCode::body_too_large, "request body is over the limit of " +
                                                 std::to_string(context_.service.options().max_body_bytes) + " bytes"};
   }
+  if (ec == bhttp::error::buffer_overflow) {
+    return Error{ErrorCode::headers_too_large,
+                 "a chunk extension or the trailer fields are over the limit of " +
+                     std::to_string(config_.max_header_bytes) + " bytes"};
+  }
   if (ec == bhttp::error::header_limit) {
     return Error{ErrorCode::headers_too_large,
                  "request headers are over the limit of " + std::to_string(config_.max_header_bytes) + " bytes"};

@@ -38,7 +38,15 @@ public:
   /// `slots` has counted this connection already; the session releases it when destroyed.
   Session(tcp::socket socket, const SessionContext& context, std::shared_ptr<ConnectionSlots> slots)
       : socket_(std::move(socket)), timer_(socket_.get_executor()), context_(context), config_(context.config),
-        slots_(std::move(slots)) {}
+        slots_(std::move(slots)) {
+    // What the parser has not consumed yet is bounded: a head, or one chunk
+    // header or the trailer fields, at most max_header_bytes, plus one read.
+    // Beast waits for a whole chunk-extension line or trailer before parsing
+    // it, and would otherwise buffer hundreds of megabytes of either.
+    buffer_.max_size(config_.max_header_bytes + read_room);
+  }
+  /// The most one read adds to the buffer.
+  static constexpr std::size_t read_room = 64 * 1024;
   ~Session() {
     // The socket closes first, so that the descriptor is free when the listener resumes.
     beast::error_code ignored;
