@@ -188,7 +188,8 @@ RequestClass classify(std::string_view method, std::string_view target) {
   if (!parsed->path.starts_with("/api/")) return {"static", false};
   auto match = match_route(method, parsed->path);
   if (!match) return {};
-  return {match->route->name, match->route->heavy};
+  const bool admin = match->route->id == RouteId::admin_ingest || match->route->id == RouteId::admin_remove;
+  return {match->route->name, match->route->heavy, admin};
 }
 
 Service::Service(index::Index& index, ServiceOptions options)

@@ -148,6 +148,27 @@ TEST_CASE("serve: a chunk extension or trailer over the header limit is 431, not
   CHECK(occurrences(server.log_text(), "POST /api/v1/describe 431 ") == floods.size());
 }
 
+TEST_CASE("serve: an admin upload without the token is refused before its body is read or continued",
+          "[server][serve][auth]") {
+  TempDir dir;
+  write_file(dir / "token", "secret-token-1234\n");
+  ServerProcess server(dir / "models.db", dir / "serve.log", {"--admin-token-file", (dir / "token").string()});
+  const std::string post = "POST /api/v1/admin/models?name=x HTTP/1.1\r\nHost: x\r\n";
+  for (const std::string& head : {post + "Content-Length: 50000000\r\n\r\n",
+                                  post + "Content-Length: 5000\r\nExpect: 100-continue\r\n\r\n",
+                                  post + "Transfer-Encoding: chunked\r\nAuthorization: Bearer wrong\r\n\r\n"}) {
+    INFO(head);
+    Connection c(server.port(), std::chrono::seconds(5));
+    const auto start = std::chrono::steady_clock::now();
+    REQUIRE(c.send_all(head));  // the head alone: no body follows
+    const auto reply = c.read_reply();
+    CHECK((reply.status == 401 || reply.status == 403));
+    CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+  }
+  CHECK(server.stop() == 0);
+  CHECK(occurrences(server.log_text(), "100 Continue") == 0);
+}
+
 TEST_CASE("serve: HEAD answers as GET without a body, and keep-alive framing holds", "[server][serve]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log");

@@ -1,5 +1,6 @@
 #include "http_session.hpp"
 
+#include "topomatch/api/auth.hpp"
 #include "topomatch/api/http_error.hpp"
 #include "topomatch/api/request_head.hpp"
 #include "topomatch/base/ms_since.hpp"
@@ -189,7 +190,8 @@ void Session::on_header(beast::error_code ec) {
   const auto& header = parser_->get();
   method_ = std::string(header.method_string());
   target_ = std::string(header.target());
-  endpoint_ = api::classify(method_, target_).endpoint;  // so refusals below are counted per route
+  const api::RequestClass kind = api::classify(method_, target_);
+  endpoint_ = kind.endpoint;  // so refusals below are counted per route
   auto field_count = static_cast<std::size_t>(std::distance(header.begin(), header.end()));
   if (field_count > config_.max_header_count) {
     disarm();
@@ -198,7 +200,24 @@ void Session::on_header(beast::error_code ec) {
                                               " header fields"}),
                 true);
   }
-  if (beast::iequals(header[bhttp::field::expect], "100-continue")) {
+  // An admin request without the right token is answered before its body is
+  // read or continued: reading 64 MiB from anyone only to refuse it would make
+  // the body limit a memory budget for anonymous clients. A small body already
+  // sent is read first, as before: closing with it unread would reset the
+  // connection under the answer.
+  const bool expects_continue = beast::iequals(header[bhttp::field::expect], "100-continue");
+  const auto length = parser_->content_length();
+  const bool large = parser_->chunked() || (length && *length > early_refusal_bytes);
+  if (kind.admin && (expects_continue || large)) {
+    std::optional<std::string_view> authorization;
+    if (const auto it = header.find(bhttp::field::authorization); it != header.end())
+      authorization = std::string_view(it->value().data(), it->value().size());
+    if (auto ok = api::admin_authorized(authorization, context_.service.options().admin_token); !ok) {
+      disarm();
+      return send(api::error_response(ok.error()), true);
+    }
+  }
+  if (expects_continue) {
     continue_.emplace(bhttp::status::continue_, header.version());
     return bhttp::async_write(socket_, *continue_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
       if (ec) return self->close();

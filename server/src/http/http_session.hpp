@@ -47,6 +47,9 @@ public:
   }
   /// The most one read adds to the buffer.
   static constexpr std::size_t read_room = 64 * 1024;
+  /// An unauthorised admin request whose body is larger than this (or of
+  /// unknown length, or awaiting 100 Continue) is refused before its body.
+  static constexpr std::uint64_t early_refusal_bytes = 1 << 20;
   ~Session() {
     // The socket closes first, so that the descriptor is free when the listener resumes.
     beast::error_code ignored;

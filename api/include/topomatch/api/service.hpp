@@ -64,6 +64,9 @@ struct ServiceOptions {
 struct RequestClass {
   std::string_view endpoint = "unmatched";  ///< Route::name; "static" outside /api/; or "unmatched"
   bool heavy = false;                       ///< run it on the worker pool
+  /// An admin route: the server checks its token before reading (or
+  /// continuing) the body, so that an anonymous client cannot make it read one.
+  bool admin = false;
 };
 RequestClass classify(std::string_view method, std::string_view target);
 
