@@ -8,6 +8,7 @@
 // on every platform and standard library for a given seed.
 #include "topomatch/descriptor/describe_d2.hpp"
 
+#include "face_triangles.hpp"
 #include "topomatch/mesh/mesh.hpp"
 
 #include <algorithm>
@@ -53,35 +54,20 @@ private:
   std::uint64_t s_[4];
 };
 
-struct Triangle {
-  std::array<double, 3> a, b, c;
-};
-
 }  // namespace
 
 Expected<D2Descriptor> describe_d2(const Mesh& mesh, const D2Options& options) {
   if (options.bins == 0 || options.pairs == 0)
     return make_error(ErrorCode::bad_parameter, "D2 needs at least one bin and one point pair");
-  std::vector<Triangle> triangles;
+  // Triangles of positive area only, each with the area up to and including it.
+  std::vector<detail::Triangle> triangles;
   std::vector<double> cumulative;
-  triangles.reserve(mesh.number_of_faces());
-  cumulative.reserve(mesh.number_of_faces());
   double total_area = 0.0;
-  for (const FaceIndex f : mesh.faces()) {
-    std::array<std::array<double, 3>, 3> corner{};
-    int n = 0;
-    for (const VertexIndex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      if (n == 3) break;
-      const Point3& p = mesh.point(v);
-      corner[static_cast<std::size_t>(n++)] = {p.x(), p.y(), p.z()};
-    }
-    if (n != 3) continue;
-    const Vector3 e1(corner[1][0] - corner[0][0], corner[1][1] - corner[0][1], corner[1][2] - corner[0][2]);
-    const Vector3 e2(corner[2][0] - corner[0][0], corner[2][1] - corner[0][1], corner[2][2] - corner[0][2]);
-    const double area = 0.5 * std::sqrt(CGAL::cross_product(e1, e2).squared_length());
+  for (const detail::Triangle& t : detail::face_triangles(mesh)) {
+    const double area = detail::area_of(t);
     if (!(area > 0.0) || !std::isfinite(area)) continue;
     total_area += area;
-    triangles.push_back({corner[0], corner[1], corner[2]});
+    triangles.push_back(t);
     cumulative.push_back(total_area);
   }
   if (triangles.empty())
@@ -92,7 +78,7 @@ Expected<D2Descriptor> describe_d2(const Mesh& mesh, const D2Options& options) {
     const double target = rng.unit() * total_area;
     auto it = std::upper_bound(cumulative.begin(), cumulative.end(), target);
     if (it == cumulative.end()) --it;
-    const Triangle& t = triangles[static_cast<std::size_t>(it - cumulative.begin())];
+    const detail::Triangle& t = triangles[static_cast<std::size_t>(it - cumulative.begin())];
     const double r1 = std::sqrt(rng.unit()), r2 = rng.unit();
     const double wa = 1.0 - r1, wb = r1 * (1.0 - r2), wc = r1 * r2;
     return std::array<double, 3>{wa * t.a[0] + wb * t.b[0] + wc * t.c[0], wa * t.a[1] + wb * t.b[1] + wc * t.c[1],

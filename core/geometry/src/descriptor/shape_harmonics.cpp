@@ -8,6 +8,7 @@
 // which no rotation changes.
 #include "topomatch/descriptor/shape_harmonics.hpp"
 
+#include "face_triangles.hpp"
 #include "topomatch/mesh/mesh.hpp"
 
 #include <algorithm>
@@ -20,34 +21,11 @@ namespace topomatch {
 namespace {
 
 using Vec = std::array<double, 3>;
-
-struct Triangle {
-  Vec a, b, c;
-};
+using detail::area_of;
+using detail::Triangle;
 
 Vec sub(const Vec& p, const Vec& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
 double dot(const Vec& p, const Vec& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; }
-double area_of(const Triangle& t) {
-  const Vec u = sub(t.b, t.a), v = sub(t.c, t.a);
-  const Vec n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return 0.5 * std::sqrt(dot(n, n));
-}
-
-std::vector<Triangle> triangles_of(const Mesh& mesh) {
-  std::vector<Triangle> out;
-  out.reserve(mesh.number_of_faces());
-  for (const FaceIndex f : mesh.faces()) {
-    std::array<Vec, 3> corner{};
-    std::size_t n = 0;
-    for (const VertexIndex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      if (n == 3) break;
-      const Point3& p = mesh.point(v);
-      corner[n++] = {p.x(), p.y(), p.z()};
-    }
-    if (n == 3) out.push_back({corner[0], corner[1], corner[2]});
-  }
-  return out;
-}
 
 /// The surface's area centroid and root-mean-square distance from it (the
 /// exact integrals over each triangle).
@@ -235,7 +213,7 @@ std::array<double, shape_bands * shape_bands> legendre(double x) {
 }  // namespace
 
 std::vector<float> shape_harmonics(const Mesh& mesh) {
-  const auto triangles = triangles_of(mesh);
+  const auto triangles = detail::face_triangles(mesh);
   const Frame frame = frame_of(triangles);
   if (!(frame.rms > 0.0) || !std::isfinite(frame.rms)) return {};
   // The grid's half-width, half a grid of cells, is shape_extent_rms r_rms.
