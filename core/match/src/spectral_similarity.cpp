@@ -13,12 +13,17 @@ namespace {
 
 constexpr std::size_t point_floats = point_hks_times.size();
 
+/// The sum of |a_i - b_i| over the first n values.
+double abs_difference_sum(const std::vector<float>& a, const std::vector<float>& b, std::size_t n) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += std::fabs(static_cast<double>(a[i]) - b[i]);
+  return sum;
+}
+
 double mean_abs_difference(const std::vector<float>& a, const std::vector<float>& b) {
   const std::size_t n = std::min(a.size(), b.size());
   if (n == 0) return 0.0;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += std::fabs(static_cast<double>(a[i]) - b[i]);
-  return sum / static_cast<double>(n);
+  return abs_difference_sum(a, b, n) / static_cast<double>(n);
 }
 
 double l2(const float* a, const float* b) {
@@ -139,9 +144,7 @@ ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const
 
 double shape_distance(const std::vector<float>& a, const std::vector<float>& b) {
   if (a.empty() || b.empty() || a.size() != b.size()) return 0.0;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) sum += std::fabs(static_cast<double>(a[i]) - b[i]);
-  return sum;
+  return abs_difference_sum(a, b, a.size());
 }
 
 PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,
