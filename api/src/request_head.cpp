@@ -22,19 +22,24 @@ std::string quoted(std::string_view value) {
   for (char c : value.substr(0, 64)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
   return "'" + out + (value.size() > 64 ? "...'" : "'");
 }
-}  // namespace
 
-std::optional<Error> bare_lf_error(std::string_view bytes) {
-  for (std::size_t i = 0; i < bytes.size(); ++i)
+/// The first CR or LF of `bytes` that is not part of a CRLF, refused. With
+/// `lone_cr` false only a bare LF is looked for (a head still arriving may
+/// end in the CR of a CRLF).
+std::optional<Error> line_ending_error(std::string_view bytes, bool lone_cr) {
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    if (lone_cr && bytes[i] == '\r' && (i + 1 == bytes.size() || bytes[i + 1] != '\n'))
+      return refused("a CR not followed by LF");
     if (bytes[i] == '\n' && (i == 0 || bytes[i - 1] != '\r')) return refused("a line ended by LF without CR");
+  }
   return std::nullopt;
 }
+}  // namespace
+
+std::optional<Error> bare_lf_error(std::string_view bytes) { return line_ending_error(bytes, false); }
 
 std::optional<Error> framing_error(std::string_view head) {
-  for (std::size_t i = 0; i < head.size(); ++i) {
-    if (head[i] == '\r' && (i + 1 == head.size() || head[i + 1] != '\n')) return refused("a CR not followed by LF");
-    if (head[i] == '\n' && (i == 0 || head[i - 1] != '\r')) return refused("a line ended by LF without CR");
-  }
+  if (auto error = line_ending_error(head, true)) return error;
   std::vector<std::string_view> codings;
   bool has_transfer_encoding = false, has_content_length = false, first = true, http10 = false;
   int hosts = 0, authorizations = 0;
