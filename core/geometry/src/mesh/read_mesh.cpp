@@ -385,9 +385,15 @@ Expected<void> triangulated_soup(Points& points, Polygons& polygons, MeshReport&
 }
 
 /// Above options.simplify_above vertices, the soup simplified towards it
-/// before the costly repairs, which then run on the smaller soup.
-Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options) {
+/// before the costly repairs, which then run on the smaller soup. A soup of
+/// several parts that is to be wrapped (`may_wrap`) is left whole: edge
+/// collapse shrinks small closed parts to nothing (10,000 separate
+/// tetrahedra came out as a handful), and the wrap that replaces it has a
+/// bounded size of its own, its cost under the same CPU budget.
+Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options,
+                               bool may_wrap) {
   if (options.simplify_above == 0 || points.size() <= options.simplify_above) return {};
+  if (may_wrap && triangle_components(points.size(), polygons).second > 1) return {};
   const std::size_t before = points.size();
   simplify(points, polygons, options.simplify_above);
   // Edge collapse cannot shrink a soup of separate faces (every edge is a
@@ -514,12 +520,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
   const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
-  // A soup of several parts is not simplified first: edge collapse shrinks
-  // small closed parts to nothing (10,000 separate tetrahedra came out as a
-  // handful), and the wrap that replaces it has a bounded size of its own,
-  // its cost under the same CPU budget.
-  if (!(may_wrap && triangle_components(points.size(), polygons).second > 1))
-    if (auto ok = simplified_soup(points, polygons, report, options); !ok) return std::unexpected(ok.error());
+  if (auto ok = simplified_soup(points, polygons, report, options, may_wrap); !ok) return std::unexpected(ok.error());
 
   // Most files are oriented manifolds already: two triangles an edge at most.
   const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
