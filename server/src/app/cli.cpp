@@ -184,7 +184,7 @@ void add_eval(CLI::App& app) {
       ->delimiter(',');
   add_match_options(*cmd, settings.match);
   cmd->add_option("--spectral-terms", args->spectral_terms,
-                  "Spectral method: rank by these terms only (spectrum, shapedna, hks, points; default the first three)")
+                  "Spectral method: rank by these terms only (spectrum, shapedna, hks, points, shape; default the first three, with the shape term through its gate)")
       ->delimiter(',')
       ->check(CLI::IsMember({"spectrum", "shapedna", "hks", "points", "shape"}));
   cmd->add_flag_callback(

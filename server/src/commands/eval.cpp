@@ -55,10 +55,6 @@ Expected<SpectralCalibration> calibration_from(const fs::path& file) {
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 /// Where the extraction cache is, how big, and how to clear it: it grows with
 /// every new file, build and option, and nothing else says so.
 std::string cache_summary(const fs::path& dir) {
