@@ -39,14 +39,26 @@ bool within(double seconds, F done) {
 
 bool contains(const std::vector<int>& ids, int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); }
 
+/// A scratch folder holding the admin token's file, and the header that sends it.
+struct AdminScratch {
+  TempDir dir;
+  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
+  AdminScratch() { write_file(dir / "token", "let-me-in\n"); }
+  /// serve's arguments with admin on, then `more`.
+  std::vector<std::string> admin_args(std::vector<std::string> more) const {
+    more.insert(more.begin(), {"--admin-token-file", (dir / "token").string()});
+    return more;
+  }
+};
+
 }  // namespace
 
 TEST_CASE("serve follows ingests and deletes made by other processes on its database", "[server][serve][follow]") {
-  TempDir dir;
-  write_file(dir / "token", "let-me-in\n");
+  const AdminScratch scratch;
+  const TempDir& dir = scratch.dir;
+  const auto& bearer = scratch.bearer;
   const auto db = dir / "shared.db";
-  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
-  ServerProcess a(db, dir / "a.log", {"--admin-token-file", (dir / "token").string(), "--follow-ms", "200"});
+  ServerProcess a(db, dir / "a.log", scratch.admin_args({"--follow-ms", "200"}));
   ServerProcess b(db, dir / "b.log", {"--follow-ms", "200"});
 
   std::vector<int> ids;
@@ -83,11 +95,11 @@ TEST_CASE("serve follows ingests and deletes made by other processes on its data
 
 TEST_CASE("serve: a SIGKILL during ingests leaves prefilter and database in step after restart",
           "[server][serve][prefilter][crash]") {
-  TempDir dir;
-  write_file(dir / "token", "let-me-in\n");
+  const AdminScratch scratch;
+  const TempDir& dir = scratch.dir;
+  const auto& bearer = scratch.bearer;
   const auto db = dir / "killed.db";
-  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
-  const std::vector<std::string> args = {"--admin-token-file", (dir / "token").string(), "--prefilter-min-models", "0"};
+  const std::vector<std::string> args = scratch.admin_args({"--prefilter-min-models", "0"});
   std::vector<std::string> meshes;
   for (int pose = 0; pose < 10; ++pose) meshes.push_back(generated_off(ShapeKind::creature, pose, 1000, 3 + pose % 3));
   {
@@ -132,11 +144,11 @@ TEST_CASE("serve: a SIGKILL during ingests leaves prefilter and database in step
 }
 
 TEST_CASE("serve --follow-ms 0 never follows: another process's ingest stays unseen", "[server][serve][follow]") {
-  TempDir dir;
-  write_file(dir / "token", "let-me-in\n");
+  const AdminScratch scratch;
+  const TempDir& dir = scratch.dir;
+  const auto& bearer = scratch.bearer;
   const auto db = dir / "shared.db";
-  const std::pair<std::string, std::string> bearer{"Authorization", "Bearer let-me-in"};
-  ServerProcess a(db, dir / "a.log", {"--admin-token-file", (dir / "token").string(), "--follow-ms", "200"});
+  ServerProcess a(db, dir / "a.log", scratch.admin_args({"--follow-ms", "200"}));
   ServerProcess b(db, dir / "b.log", {"--follow-ms", "0"});  // accepted, as --help says
   auto r = http_call(a.port(), "POST", "/api/v1/admin/models?name=c0", generated_off(ShapeKind::creature, 0, 1200),
                      {bearer});

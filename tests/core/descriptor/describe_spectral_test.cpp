@@ -7,8 +7,8 @@
 #include "topomatch/mesh/matrix3.hpp"
 #include "topomatch/mesh/mesh.hpp"
 #include "topomatch/mesh/transformed.hpp"
-#include "topomatch/shapes/generate_shape.hpp"
 
+#include "generated_meshes.hpp"
 #include "test_meshes.hpp"
 
 #include <catch2/catch.hpp>
@@ -21,14 +21,7 @@ using namespace topomatch;
 namespace {
 
 Mesh test_creature(int limbs, int species, int pose, std::size_t vertices = 5000) {
-  ShapeOptions o;
-  o.limbs = limbs;
-  o.species = species;
-  o.pose = pose;
-  o.target_vertices = vertices;
-  auto shape = generate_shape(o);
-  REQUIRE(shape);
-  return std::move(shape->mesh);
+  return testing::generated_creature(limbs, species, pose, vertices);
 }
 
 struct Described {

@@ -4,7 +4,8 @@
 #include "topomatch/mesh/matrix3.hpp"
 #include "topomatch/mesh/mesh.hpp"
 #include "topomatch/mesh/transformed.hpp"
-#include "topomatch/shapes/generate_shape.hpp"
+
+#include "generated_meshes.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -15,16 +16,7 @@ using namespace topomatch;
 
 namespace {
 
-Mesh solid_creature(int limbs, int species, int pose) {
-  ShapeOptions o;
-  o.limbs = limbs;
-  o.species = species;
-  o.pose = pose;
-  o.target_vertices = 3000;
-  auto shape = generate_shape(o);
-  REQUIRE(shape);
-  return std::move(shape->mesh);
-}
+Mesh solid_creature(int limbs, int species, int pose) { return testing::generated_creature(limbs, species, pose, 3000); }
 
 }  // namespace
 

@@ -3,7 +3,8 @@
 #include "topomatch/mesh/matrix3.hpp"
 #include "topomatch/mesh/mesh.hpp"
 #include "topomatch/mesh/transformed.hpp"
-#include "topomatch/shapes/generate_shape.hpp"
+
+#include "generated_meshes.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -13,16 +14,7 @@ using namespace topomatch;
 
 namespace {
 
-Mesh posed_creature(int pose) {
-  ShapeOptions o;
-  o.limbs = 5;
-  o.species = 1;
-  o.pose = pose;
-  o.target_vertices = 4000;
-  auto shape = generate_shape(o);
-  REQUIRE(shape);
-  return std::move(shape->mesh);
-}
+Mesh posed_creature(int pose) { return testing::generated_creature(5, 1, pose, 4000); }
 
 double canonical_area(const CanonicalMesh& c) {
   double total = 0;
