@@ -1,6 +1,7 @@
 #include "topomatch/eval/evaluate.hpp"
 
 #include "topomatch/base/ms_since.hpp"
+#include "topomatch/base/run_on_threads.hpp"
 #include "topomatch/eval/labels.hpp"
 #include "topomatch/match/rank.hpp"
 #include "topomatch/match/shapedna_similarity.hpp"
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <thread>
 
 namespace topomatch::eval {
 
@@ -80,6 +82,50 @@ std::vector<RankedHit> ranked_all(Method method, std::size_t q, const RankOption
     case Method::d2: return rank_d2(d2[q], d2, options);
   }
   return {};
+}
+
+/// The diffusion graph of the collection: every model a node, itself left
+/// out of its own lists.
+DiffusionGraph collection_graph(const std::vector<SpectralSignature>& spectral, const RankOptions& options,
+                                const DiffusionOptions& diffusion) {
+  DiffusionGraph graph(diffusion);
+  const SpectralCollection collection(spectral);
+  std::vector<Neighbourhood> nodes(spectral.size());
+  run_on_threads(std::max(1u, std::thread::hardware_concurrency()), [&](unsigned t) {
+    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    for (std::size_t i = t; i < spectral.size(); i += threads) {
+      const std::size_t self[] = {i};
+      nodes[i] = spectral_neighbourhood(spectral[i], collection, diffusion.neighbours, options, self);
+    }
+  });
+  for (std::size_t i = 0; i < nodes.size(); ++i) graph.set(static_cast<std::uint32_t>(i), std::move(nodes[i]));
+  return graph;
+}
+
+/// Model q's ranking by the collection (rank_spectral_diffused) against all
+/// the others. With `upload` the query is first taken out of the graph (the
+/// nodes that named it get lists without it) and put back after.
+std::vector<RankedHit> diffused_ranking(std::size_t q, const std::vector<SpectralSignature>& spectral,
+                                        DiffusionGraph& graph, const RankOptions& options, bool upload) {
+  const SpectralCollection collection(spectral);
+  const auto node = static_cast<std::uint32_t>(q);
+  std::vector<std::pair<std::uint32_t, Neighbourhood>> saved;
+  if (upload) {
+    for (const std::uint32_t i : std::vector<std::uint32_t>(graph.pointing_to(node))) {
+      saved.emplace_back(i, graph.neighbourhood(i));
+      const std::size_t out[] = {i, q};
+      graph.set(i, spectral_neighbourhood(spectral[i], collection, graph.options().neighbours, options, out));
+    }
+    saved.emplace_back(node, graph.neighbourhood(node));
+    graph.clear(node);
+  }
+  const SpectralGraphView view{&graph, [](std::size_t i) { return static_cast<std::uint32_t>(i); },
+                               [&](std::uint32_t slot) { return slot < spectral.size() ? &spectral[slot] : nullptr; }};
+  const std::size_t self[] = {q};
+  auto hits = rank_spectral_diffused(spectral[q], collection, view, options, self, node);
+  if (upload)
+    for (auto it = saved.rbegin(); it != saved.rend(); ++it) graph.set(it->first, std::move(it->second));
+  return hits;
 }
 
 double median(std::vector<double> values) {
@@ -194,12 +240,19 @@ MethodResult evaluate(Method method, std::span<const LabeledModel> models, const
     result.weights = ranking.weights;
     result.expand = ranking.expand;
     result.shape = ranking.shape;
+    result.diffuse = ranking.diffuse && ranking.weights == product_weights;
+    result.upload_queries = ranking.upload_queries;
   }
   const auto start = Clock::now();
+  // The product's ranking only: ablations rank by their own metric alone.
+  std::optional<DiffusionGraph> graph;
+  if (method == Method::spectral && ranking.diffuse && ranking.weights == product_weights)
+    graph = collection_graph(spectral, rank_options, ranking.diffusion);
   std::unique_ptr<bool[]> relevant(new bool[models.size()]);
   for (std::size_t q = 0; q < models.size(); ++q) {
     if (class_size[models[q].label] < 2) continue;
-    const auto hits = ranked_all(method, q, rank_options, ranking.weights, signatures, spectral, shapedna, d2);
+    const auto hits = graph ? diffused_ranking(q, spectral, *graph, rank_options, ranking.upload_queries)
+                            : ranked_all(method, q, rank_options, ranking.weights, signatures, spectral, shapedna, d2);
     std::size_t n = 0;
     for (const RankedHit& h : hits) {
       if (h.index == q) continue;

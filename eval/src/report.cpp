@@ -132,7 +132,8 @@ nlohmann::json metrics_json(const EvalSettings& settings, const EvalRun& run) {
                            {{"spectrum", k.spectrum}, {"shapedna", k.shapedna}, {"hks", k.hks}, {"points", k.points}, {"shape", k.shape}}},
                           {"tau", k.tau},
                           {"weights", weights},
-                          {"expand", r.expand}, {"shape", r.shape}};
+                          {"expand", r.expand}, {"shape", r.shape}, {"diffuse", r.diffuse},
+                          {"queries", r.upload_queries ? "upload" : "stored"}};
     }
     j["methods"][r.method] = m;
   }

@@ -17,6 +17,8 @@
 #include <cmath>
 #include <limits>
 #include <thread>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace topomatch {
 
@@ -132,16 +134,16 @@ struct QueryDistances {
 
 /// Among the distances beyond copies: the one at position `rank` (the
 /// largest where there are fewer) and the median; nullopt where there is none.
-struct Neighbourhood {
+struct DistanceStats {
   double kth = 0.0, median = 0.0;
 };
-std::optional<Neighbourhood> neighbourhood(std::span<const double> distances, std::size_t rank) {
+std::optional<DistanceStats> distance_stats(std::span<const double> distances, std::size_t rank) {
   std::vector<double> beyond;
   beyond.reserve(distances.size());
   for (const double d : distances)
-    if (d > spectral_copy_distance) beyond.push_back(d);
+    if (d > spectral_copy_distance && std::isfinite(d)) beyond.push_back(d);
   if (beyond.empty()) return std::nullopt;
-  Neighbourhood out;
+  DistanceStats out;
   const auto mid = beyond.begin() + static_cast<std::ptrdiff_t>(beyond.size() / 2);
   std::nth_element(beyond.begin(), mid, beyond.end());
   out.median = *mid;
@@ -151,8 +153,10 @@ std::optional<Neighbourhood> neighbourhood(std::span<const double> distances, st
   return out;
 }
 
+/// Entries left out (spectral_neighbourhood's `exclude`) are at +infinity.
 QueryDistances query_distances(const SpectralSignature& query, const SpectralCollection& collection,
-                               const RankOptions& options) {
+                               const RankOptions& options, std::span<const std::size_t> exclude = {}) {
+  const auto excluded = [&](std::size_t i) { return std::find(exclude.begin(), exclude.end(), i) != exclude.end(); };
   const std::size_t n = collection.size();
   QueryDistances out;
   out.spectral.resize(n);
@@ -160,11 +164,12 @@ QueryDistances query_distances(const SpectralSignature& query, const SpectralCol
   const std::size_t chunk = (n + threads - 1) / threads;
   run_on_threads(threads, [&](unsigned t) {
     for (std::size_t i = std::min(n, t * chunk); i < std::min(n, (t + 1) * chunk); ++i)
-      out.spectral[i] = metric_distance(query, collection[i], options);
+      out.spectral[i] = excluded(i) ? std::numeric_limits<double>::infinity()
+                                     : metric_distance(query, collection[i], options);
   });
   // Ablations rank by their own metric alone.
   if (!options.spectral_metric && !query.shape.empty() && options.shape.rank > 0)
-    if (const auto near = neighbourhood(out.spectral, options.shape.rank))
+    if (const auto near = distance_stats(out.spectral, options.shape.rank))
       out.gate = shape_gate(near->kth, near->median, options.shape, options.spectral);
   if (!out.gate.open()) {
     out.ranked = out.spectral;
@@ -173,8 +178,24 @@ QueryDistances query_distances(const SpectralSignature& query, const SpectralCol
   out.ranked.resize(n);
   run_on_threads(threads, [&](unsigned t) {
     for (std::size_t i = std::min(n, t * chunk); i < std::min(n, (t + 1) * chunk); ++i)
-      out.ranked[i] = out.ranked_of(query, collection[i], out.spectral[i]);
+      out.ranked[i] = excluded(i) ? out.spectral[i] : out.ranked_of(query, collection[i], out.spectral[i]);
   });
+  return out;
+}
+
+/// The k smallest finite values of distance(i), ascending, ties by position.
+template <class Distance>
+std::vector<GraphEdge> nearest_edges(std::size_t n, std::size_t k, Distance distance) {
+  std::vector<std::pair<double, std::size_t>> all;
+  all.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (const double d = distance(i); std::isfinite(d)) all.emplace_back(d, i);
+  const std::size_t kept = std::min(k, all.size());
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(kept), all.end());
+  std::vector<GraphEdge> out;
+  out.reserve(kept);
+  for (std::size_t i = 0; i < kept; ++i)
+    out.push_back({static_cast<std::uint32_t>(all[i].second), static_cast<float>(all[i].first)});
   return out;
 }
 
@@ -301,6 +322,108 @@ std::vector<RankedHit> rank_spectral(const SpectralSignature& query, const Spect
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options) {
   return rank_spectral(query, SpectralCollection(collection), options);
+}
+
+namespace {
+
+/// The query's Neighbourhood (positions as nodes) from its distances.
+Neighbourhood neighbourhood_of(const SpectralSignature& query, const QueryDistances& d,
+                               const SpectralCollection& collection, std::size_t k, const RankOptions& options) {
+  Neighbourhood out;
+  out.openness = d.gate.openness;
+  out.spectral = nearest_edges(collection.size(), k, [&](std::size_t i) { return d.ranked[i]; });
+  if (!query.shape.empty() && !options.spectral_metric) {
+    const double c = options.spectral.shape;
+    out.shape = nearest_edges(collection.size(), k, [&](std::size_t i) {
+      const SpectralSignature& e = collection[i];
+      if (!std::isfinite(d.spectral[i]) || e.shape.size() != query.shape.size()) return std::numeric_limits<double>::infinity();
+      return shape_distance(query.shape, e.shape) / c;
+    });
+  }
+  return out;
+}
+
+}  // namespace
+
+Neighbourhood spectral_neighbourhood(const SpectralSignature& query, const SpectralCollection& collection,
+                                     std::size_t k, const RankOptions& options,
+                                     std::span<const std::size_t> exclude) {
+  return neighbourhood_of(query, query_distances(query, collection, options, exclude), collection, k, options);
+}
+
+std::vector<RankedHit> rank_spectral_diffused(const SpectralSignature& query, const SpectralCollection& collection,
+                                              const SpectralGraphView& view, const RankOptions& options,
+                                              std::span<const std::size_t> exclude, std::uint32_t exclude_slot) {
+  const QueryDistances d = query_distances(query, collection, options, exclude);
+  std::vector<RankedHit> direct = options.expand ? rank_spectral_expanded(query, d, collection, options)
+                                                 : rank_spectral_plain(query, d, collection, options);
+  std::erase_if(direct, [&](const RankedHit& h) { return !std::isfinite(d.spectral[h.index]); });
+  if (!view.graph) return direct;
+  const DiffusionGraph& graph = *view.graph;
+  Neighbourhood seeds = neighbourhood_of(query, d, collection, graph.options().neighbours, options);
+  for (auto* list : {&seeds.spectral, &seeds.shape})
+    for (GraphEdge& e : *list) e.node = view.slot_of(e.node);
+  std::unordered_set<std::uint32_t> described;
+  for (RankedHit& h : direct) {
+    h.index = view.slot_of(h.index);
+    described.insert(static_cast<std::uint32_t>(h.index));
+  }
+  std::erase_if(direct, [&](const RankedHit& h) { return h.index == exclude_slot; });
+  const std::size_t k = options.k;
+  std::vector<RankedHit> hits = merged_ranking(diffuse(graph, seeds, k == 0 ? 0 : k + 1, exclude_slot), direct, k);
+  for (RankedHit& h : hits) {
+    if (described.count(static_cast<std::uint32_t>(h.index))) continue;
+    const SpectralSignature* entry = view.entry_of(static_cast<std::uint32_t>(h.index));
+    if (!entry) continue;
+    const double spectral_d = metric_distance(query, *entry, options);
+    describe_hit(h, query, *entry, d.ranked_of(query, *entry, spectral_d), options);
+  }
+  std::erase_if(hits, [&](const RankedHit& h) { return !view.entry_of(static_cast<std::uint32_t>(h.index)); });
+  return hits;
+}
+
+std::vector<RankedHit> merged_ranking(std::span<const DiffusedScore> diffused, std::span<const RankedHit> direct,
+                                      std::size_t k) {
+  std::unordered_map<std::size_t, const RankedHit*> by_index;
+  by_index.reserve(direct.size());
+  for (const RankedHit& h : direct) by_index.emplace(h.index, &h);
+  const std::size_t total = k == 0 ? diffused.size() + direct.size() : k;
+  std::vector<RankedHit> out;
+  out.reserve(std::min(total, diffused.size() + direct.size()));
+  const double top = diffused.empty() ? 0.0 : diffused.front().score;
+  const double scale = direct.empty() || !(top > 0.0) ? 0.0 : direct.front().score / top;
+  std::unordered_set<std::size_t> taken;
+  for (const DiffusedScore& d : diffused) {
+    if (out.size() == total) break;
+    RankedHit h;
+    if (const auto it = by_index.find(d.node); it != by_index.end()) h = *it->second;
+    h.index = d.node;
+    h.score = d.score * scale;
+    h.via.assign(d.via.begin(), d.via.end());
+    h.diffused = true;
+    taken.insert(d.node);
+    out.push_back(std::move(h));
+  }
+  for (const RankedHit& h : direct) {
+    if (out.size() == total) break;
+    if (taken.count(h.index)) continue;
+    RankedHit rest = h;
+    rest.score = 0.0;
+    out.push_back(std::move(rest));
+  }
+  // The direct ranking's first keeps its place: the collection re-orders
+  // what follows the query's nearest model, never that model itself.
+  if (!direct.empty() && !out.empty()) {
+    const auto it = std::find_if(out.begin(), out.end(), [&](const RankedHit& h) { return h.index == direct.front().index; });
+    if (it != out.end()) {
+      it->score = std::max(it->score, out.front().score);
+      std::rotate(out.begin(), it, it + 1);
+    } else {
+      out.insert(out.begin(), direct.front());
+      if (out.size() > total) out.pop_back();
+    }
+  }
+  return out;
 }
 
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,

@@ -139,7 +139,7 @@ ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const
     return {};
   const double u = std::min(std::clamp((kth - fusion.tight) / (fusion.flat - fusion.tight), 0.0, 1.0),
                             std::clamp((kth / median - fusion.tight_ratio) / (fusion.flat_ratio - fusion.tight_ratio), 0.0, 1.0));
-  return {fusion.wide + (fusion.narrow - fusion.wide) * u, fusion.weight * u / calibration.shape};
+  return {fusion.wide + (fusion.narrow - fusion.wide) * u, fusion.weight * u / calibration.shape, u};
 }
 
 double shape_distance(const std::vector<float>& a, const std::vector<float>& b) {

@@ -193,6 +193,14 @@ void add_eval(CLI::App& app) {
   cmd->add_flag_callback(
       "--no-shape", [args] { args->settings.spectral.shape = false; },
       "Spectral method: rank by the spectral terms alone, without the gated shape term");
+  cmd->add_flag_callback(
+      "--no-diffusion", [args] { args->settings.spectral.diffuse = false; },
+      "Spectral method: rank by each query alone, without the collection's graph (diffusion)");
+  cmd->add_option_function<std::string>(
+         "--queries", [args](const std::string& q) { args->settings.spectral.upload_queries = q == "upload"; },
+         "stored: every model a query with the others stored (SHREC); upload: each query taken out of the collection and its graph first, as an upload")
+      ->check(CLI::IsMember({"stored", "upload"}))
+      ->default_str("stored");
   auto* calibrate = cmd->add_flag("--calibrate", settings.spectral.calibrate,
                                   "Spectral method: rank with the constants measured on this collection");
   cmd->add_option("--calibration", args->calibration,

@@ -8,6 +8,7 @@
 #include "topomatch/eval/retrieval_metrics.hpp"
 #include "topomatch/eval/variants.hpp"
 #include "topomatch/model/method.hpp"
+#include "topomatch/match/diffusion.hpp"
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
 
@@ -62,6 +63,14 @@ struct SpectralRanking {
   bool expand = true;
   /// The gated shape term (RankOptions::shape), as the product ranks.
   bool shape = true;
+  /// Ranking by the collection (diffusion.hpp), as the product ranks.
+  bool diffuse = true;
+  DiffusionOptions diffusion;
+  /// The upload protocol: each query is taken out of the collection and of
+  /// its graph before it is ranked, as an uploaded mesh is not in them; by
+  /// default every model is a query with the others stored (SHREC's
+  /// protocol). Only the diffused ranking tells the two apart.
+  bool upload_queries = false;
 };
 
 /// The measures of one method over one collection.
@@ -84,6 +93,8 @@ struct MethodResult {
   SpectralTermWeights weights = product_weights;
   bool expand = true;
   bool shape = true;
+  bool diffuse = true;
+  bool upload_queries = false;
 };
 
 /// `method` over `models` (each must carry the method's descriptor,

@@ -5,6 +5,7 @@
 #include "topomatch/model/d2_descriptor.hpp"
 #include "topomatch/model/method.hpp"
 #include "topomatch/model/spectral_descriptor.hpp"
+#include "topomatch/match/diffusion.hpp"
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
 
@@ -48,6 +49,12 @@ struct RankedHit {
   /// models' affine copies, which were nearer than their canonical ones
   /// (SpectralScores::affine): a stretched or sheared likeness.
   bool affine = false;
+  /// A diffused ranking (merged_ranking): the positions of the one to three
+  /// entries that carried most of the score (DiffusedScore::via).
+  std::vector<std::size_t> via;
+  /// A diffused ranking: whether the walk reached the entry (the others
+  /// follow in the direct order, at score 0).
+  bool diffused = false;
 };
 
 /// Spectral fused distances at or below this are the query's own descriptor
@@ -121,6 +128,53 @@ std::vector<RankedHit> rank_spectral(const SpectralSignature& query, const Spect
                                      const RankOptions& options = {});
 std::vector<RankedHit> rank_spectral(const SpectralSignature& query, std::span<const SpectralSignature> collection,
                                      const RankOptions& options = {});
+
+/// The query's place in a diffusion graph over `collection` (positions as
+/// nodes, diffusion.hpp): its `k` nearest entries by the distance the
+/// spectral method ranks by (through the query's shape gate), its `k`
+/// nearest by the shape term alone (d_shape / c_shape; none where the query
+/// lacks it), and its gate's openness. The entry at `exclude` (a stored
+/// query's own position, and in eval's upload protocol the query taken out)
+/// are left out of both lists and of the gate's statistics; so are entries
+/// without the shape term from the shape list.
+Neighbourhood spectral_neighbourhood(const SpectralSignature& query, const SpectralCollection& collection,
+                                     std::size_t k, const RankOptions& options = {},
+                                     std::span<const std::size_t> exclude = {});
+
+/// A diffused ranking and the direct one of the same query merged (nodes of
+/// `diffused` are positions of the collection `direct` ranks): the entries
+/// the walk reached first, by diffused score, scaled so that the best has
+/// the best direct score; then the others in the direct order, at score 0.
+/// Hits keep the direct ranking's terms, direct score and affine flag where
+/// it has the entry (a top-k one may not: those are left at 0 for the caller
+/// to describe). The direct ranking's first hit stays first: diffusion
+/// re-orders what follows the query's nearest model (it kept NN where the
+/// walk alone lost it, on faust_r5k and psb_train). k = 0: all.
+std::vector<RankedHit> merged_ranking(std::span<const DiffusedScore> diffused, std::span<const RankedHit> direct,
+                                      std::size_t k = 0);
+
+/// The graph a diffused ranking walks, and how the collection ranked maps
+/// onto it: each position's slot, and each slot's signature (nullptr for a
+/// slot whose model is gone).
+struct SpectralGraphView {
+  const DiffusionGraph* graph = nullptr;
+  std::function<std::uint32_t(std::size_t position)> slot_of;
+  std::function<const SpectralSignature*(std::uint32_t slot)> entry_of;
+};
+
+/// rank_spectral ranked by the collection (diffusion.hpp): the query's
+/// neighbourhood in `collection` seeds a walk on the graph; the nodes it
+/// reaches rank by their diffused score, the rest after them in the direct
+/// order, and the direct ranking's first stays first (merged_ranking).
+/// Hits are indexed by slot, carry `via` slots, and every hit's terms and
+/// direct score are those of the query alone. `exclude` (positions) and
+/// `exclude_slot` are a stored query's own entry: it is neither a seed nor a
+/// result. The walk may reach models outside `collection` (the prefilter's
+/// candidates are a subset); view.entry_of describes them.
+std::vector<RankedHit> rank_spectral_diffused(const SpectralSignature& query, const SpectralCollection& collection,
+                                              const SpectralGraphView& view, const RankOptions& options = {},
+                                              std::span<const std::size_t> exclude = {},
+                                              std::uint32_t exclude_slot = UINT32_MAX);
 
 /// The same with the ShapeDNA baseline (shapedna_similarity; no terms).
 std::vector<RankedHit> rank_shapedna(const ShapeDnaDescriptor& query, std::span<const ShapeDnaDescriptor> collection,

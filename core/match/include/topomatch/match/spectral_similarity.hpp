@@ -129,6 +129,7 @@ struct ShapeFusion {
 struct ShapeGate {
   double threshold = 0.0;
   double scale = 0.0;  ///< w u / c_shape; 0 where the shape term has no say
+  double openness = 0.0;  ///< u in [0, 1]: how flat the query's spectral neighbourhood is
 
   bool open() const noexcept { return scale > 0.0; }
   double operator()(double spectral, double shape) const noexcept {
