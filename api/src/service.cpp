@@ -140,7 +140,10 @@ Expected<SearchParams> search_params(const Target& target, const ServiceOptions&
   if (!candidates) return std::unexpected(candidates.error());
   auto expand = bool_param(target, "expand", true);
   if (!expand) return std::unexpected(expand.error());
+  auto diffuse = bool_param(target, "diffuse", true);
+  if (!diffuse) return std::unexpected(diffuse.error());
   params.search.rank.expand = *expand;
+  params.search.diffuse = *diffuse;
   params.search.exact = *exact;
   params.search.candidates = static_cast<std::size_t>(*candidates);
   if (auto method = target.param("method")) {
@@ -157,6 +160,9 @@ Expected<SearchParams> search_params(const Target& target, const ServiceOptions&
   if (*expand && target.param("expand") && method != Method::spectral)
     return make_error(ErrorCode::bad_parameter, "parameter 'expand' needs method spectral (" +
                                                     std::string(to_string(method)) + " has no query expansion)");
+  if (*diffuse && target.param("diffuse") && method != Method::spectral)
+    return make_error(ErrorCode::bad_parameter, "parameter 'diffuse' needs method spectral (" +
+                                                    std::string(to_string(method)) + " ranks by the query alone)");
   if (params.explain && method != Method::spectral && method != Method::paper) {
     return make_error(ErrorCode::bad_parameter,
                       "parameter 'explain' needs method spectral or paper (" + std::string(to_string(method)) +
@@ -322,7 +328,7 @@ private:
 
   Expected<Response> search(const Request& request, const Target& target) {
     auto start = Clock::now();
-    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand", "format"}); !ok) {
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand", "diffuse", "format"}); !ok) {
       return std::unexpected(ok.error());
     }
     auto params = search_params(target, options_);
@@ -338,7 +344,10 @@ private:
     if (!results) return std::unexpected(results.error());
     json body{{"query", query_summary_json(*analysis)}, {"method", std::string(to_string(params->search.method))},
               {"prefiltered", index_.prefiltered(params->search)}, {"results", std::move(*results)}};
-    if (params->search.method == Method::spectral) body["expand"] = params->search.rank.expand;
+    if (params->search.method == Method::spectral) {
+      body["expand"] = params->search.rank.expand;
+      body["diffused"] = index_.diffused(params->search);
+    }
     body["query"]["points"] = points_json(analysis->topo, analysis->spectral ? &*analysis->spectral : nullptr);
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
@@ -346,7 +355,7 @@ private:
 
   Expected<Response> similar(const Target& target, const RouteMatch& match) {
     auto start = Clock::now();
-    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand"}); !ok) return std::unexpected(ok.error());
+    if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand", "diffuse"}); !ok) return std::unexpected(ok.error());
     auto id = model_id(match);
     if (!id) return std::unexpected(id.error());
     auto params = search_params(target, options_);
@@ -387,7 +396,10 @@ private:
               {"method", std::string(to_string(params->search.method))},
               {"prefiltered", index_.prefiltered(params->search)},
               {"results", std::move(*results)}};
-    if (params->search.method == Method::spectral) body["expand"] = params->search.rank.expand;
+    if (params->search.method == Method::spectral) {
+      body["expand"] = params->search.rank.expand;
+      body["diffused"] = index_.diffused(params->search);
+    }
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
   }

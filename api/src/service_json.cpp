@@ -47,6 +47,11 @@ json hit_json(const index::SnapshotHit& hit, Method method) {
   j["id"] = hit.id;
   j["name"] = hit.name;
   j["label"] = label_json(hit.label);
+  if (method == Method::spectral) {
+    json via = json::array();
+    for (const index::ViaModel& v : hit.via) via.push_back({{"id", v.id}, {"name", v.name}});
+    j["via"] = std::move(via);
+  }
   return j;
 }
 

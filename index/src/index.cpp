@@ -1,5 +1,7 @@
 #include "topomatch/index/index.hpp"
 
+#include "collection_graph.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -18,6 +20,7 @@ struct Index::State {
   std::vector<std::string> warnings;
   std::optional<Prefilter> prefilter;
   PrefilterReport prefilter_report;
+  std::optional<CollectionGraph> graph;
   double snapshot_seconds = 0.0;
   std::int64_t followed_seq = 0;     ///< change log entries up to this one are in the snapshot
   std::int64_t data_version = -1;    ///< the writer's PRAGMA data_version when last followed
@@ -37,14 +40,19 @@ struct Index::State {
   /// Stored models enter the prefilter before the snapshot, and leave it
   /// first: a search in between finds a candidate the snapshot does not have
   /// yet (or any more) and skips it, never the reverse.
+  /// The diffusion graph follows the snapshot.
   void enter(std::vector<SnapshotEntry> entries) {
-    if (prefilter)
-      for (const auto& e : entries)
-        if (e.spectral) {
-          prefilter->add(e.id, *e.spectral);
-          ++unsaved;
-        }
+    if (entries.empty()) return;
+    std::vector<ModelId> ids;
+    for (const auto& e : entries) {
+      ids.push_back(e.id);
+      if (prefilter && e.spectral) {
+        prefilter->add(e.id, *e.spectral);
+        ++unsaved;
+      }
+    }
     snapshot.insert(std::move(entries));
+    if (graph) graph->add(*snapshot.data(), ids, prefilter ? &*prefilter : nullptr);
     save_when_due();
   }
   void leave(ModelId id) {
@@ -53,6 +61,7 @@ struct Index::State {
       ++unsaved;
     }
     snapshot.erase(id);
+    if (graph) graph->remove(*snapshot.data(), id, prefilter ? &*prefilter : nullptr);
     save_when_due();
   }
 
@@ -167,6 +176,10 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
       if (auto saved = state->prefilter->save(); !saved)
         state->warnings.push_back(saved.error().message + " (the prefilter works, but is rebuilt at the next start)");
   }
+  if (options.diffusion) {
+    state->graph.emplace(*options.diffusion);
+    state->graph->build(*state->snapshot.data(), state->prefilter ? &*state->prefilter : nullptr);
+  }
   for (const ModelId id : state->snapshot.data()->corrupt)
     state->warnings.push_back("model " + std::to_string(id) + " is left out of the index: its stored descriptor is corrupt");
   if (state->collection && state->collection->others > 0)
@@ -212,8 +225,35 @@ bool Index::prefiltered(const SearchOptions& options) const {
          state_->snapshot.size() >= state_->prefilter->options().min_models;
 }
 
+bool Index::diffused(const SearchOptions& options) const {
+  return state_->graph && options.diffuse && options.method == Method::spectral;
+}
+
+std::size_t Index::graph_size() const { return state_->graph ? state_->graph->size() : 0; }
+std::size_t Index::graph_memory_bytes() const { return state_->graph ? state_->graph->memory_bytes() : 0; }
+
 Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, const SearchOptions& options) const {
-  if (!prefiltered(options) || !query.spectral) return state_->snapshot.search(query, options);
+  const bool diffusing = diffused(options) && query.spectral;
+  if (!prefiltered(options) || !query.spectral) {
+    if (!diffusing) return state_->snapshot.search(query, options);
+    // Searched first as the query alone: that says what a collection that
+    // cannot be ranked lacks (reindex).
+    SearchOptions probe = options;
+    probe.rank.k = 1;
+    if (auto refused = state_->snapshot.search(query, probe); !refused) return refused;
+    const auto data = state_->snapshot.data();
+    std::vector<ModelId> ids;
+    SpectralCollection pool;
+    pool.reserve(data->with_spectral);
+    ids.reserve(data->with_spectral);
+    data->for_each([&](const SnapshotRef& ref) {
+      if (const SpectralSignature* s = ref.spectral()) {
+        pool.push_back(*s);
+        ids.push_back(ref.id());
+      }
+    });
+    return state_->graph->search(*data, pool, ids, *query.spectral, options.rank, options.self);
+  }
   const auto data = state_->snapshot.data();
   if (data->missing(Method::spectral) > 0) return state_->snapshot.search(query, options);  // says to reindex
   // At least twice k: re-ranking k from k candidates leaves the graph's
@@ -237,11 +277,18 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
       std::inplace_merge(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(had), candidates.end());
     }
   }
-  return rerank(candidates_in(*data, candidates), *query.spectral, options);
+  const Candidates pool = candidates_in(*data, candidates);
+  if (diffusing) {
+    std::vector<ModelId> ids;
+    ids.reserve(pool.refs.size());
+    for (const SnapshotRef& ref : pool.refs) ids.push_back(ref.id());
+    return state_->graph->search(*data, pool.signatures, ids, *query.spectral, options.rank, options.self);
+  }
+  return rerank(pool, *query.spectral, options);
 }
 
 Expected<std::vector<SnapshotHit>> Index::search_similar(ModelId id, const SearchOptions& options) const {
-  if (!prefiltered(options)) return state_->snapshot.search_similar(id, options);
+  if (!prefiltered(options) && !diffused(options)) return state_->snapshot.search_similar(id, options);
   return search_like_stored(*state_->snapshot.data(), id, options,
                             [this](const QueryDescriptors& q, const SearchOptions& o) { return search(q, o); });
 }
@@ -345,6 +392,7 @@ Expected<std::size_t> Index::reload() {
   state_->snapshot = std::move(*snapshot);
   if (state_->prefilter)
     if (auto ok = state_->prefilter->reconcile(*state_->snapshot.data()); !ok) return std::unexpected(ok.error());
+  if (state_->graph) state_->graph->build(*state_->snapshot.data(), state_->prefilter ? &*state_->prefilter : nullptr);
   state_->followed_seq = *seq;
   ++state_->reloads;
   return models;

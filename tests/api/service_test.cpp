@@ -43,11 +43,18 @@ const std::string& mesh_off(ShapeKind kind, int pose = 0, int limbs = 4) {
   return it->second;
 }
 
+index::IndexOptions diffusing() {
+  index::IndexOptions o;
+  o.diffusion = DiffusionOptions{};
+  return o;
+}
+
 struct Fixture {
-  index::Index index = *index::Index::open(":memory:");
+  index::Index index;
   Service service;
 
-  explicit Fixture(ServiceOptions options = with_token()) : service(index, std::move(options)) {}
+  explicit Fixture(ServiceOptions options = with_token(), const index::IndexOptions& index_options = diffusing())
+      : index(*index::Index::open(":memory:", index_options)), service(index, std::move(options)) {}
 
   static ServiceOptions with_token() {
     ServiceOptions options;
@@ -324,8 +331,10 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
 
   SECTION("spectral search expands the query by its nearest model unless expand=0; direct is the query's own score") {
     const std::string query = mesh_off(ShapeKind::creature, 1, 4);  // a1's mesh
-    auto expanded = json::parse(f.call("POST", "/api/v1/search?k=3", query).body);
-    auto plain = json::parse(f.call("POST", "/api/v1/search?k=3&expand=0", query).body);
+    // As the query alone ranks (diffuse=0): the collection's graph re-orders
+    // after the first.
+    auto expanded = json::parse(f.call("POST", "/api/v1/search?k=3&diffuse=0", query).body);
+    auto plain = json::parse(f.call("POST", "/api/v1/search?k=3&expand=0&diffuse=0", query).body);
     CHECK(expanded["expand"] == true);
     CHECK(plain["expand"] == false);
     REQUIRE(expanded["results"].size() == 3);
@@ -357,6 +366,40 @@ TEST_CASE("ingest, list, get, similar, search and remove a small collection", "[
     // Turning expansion off for a method that has none asks for nothing: accepted, as explain=0 is.
     CHECK(f.call("POST", "/api/v1/search?k=1&method=paper&expand=0", query).status == 200);
     CHECK_FALSE(json::parse(f.call("POST", "/api/v1/search?k=1&method=paper", query).body).contains("expand"));
+  }
+
+  SECTION("spectral search ranks by the collection unless diffuse=0; each result says via which models") {
+    const std::string query = mesh_off(ShapeKind::creature, 1, 4);  // a1's mesh
+    auto diffused = json::parse(f.call("POST", "/api/v1/search?k=3", query).body);
+    auto alone = json::parse(f.call("POST", "/api/v1/search?k=3&diffuse=0&expand=0", query).body);
+    CHECK(diffused["diffused"] == true);
+    CHECK(alone["diffused"] == false);
+    REQUIRE(diffused["results"].size() == 3);
+    CHECK(diffused["results"][0]["id"] == a1);  // the direct first stays first
+    bool any_via = false;
+    for (const auto& r : diffused["results"]) {
+      REQUIRE(r["via"].is_array());
+      for (const auto& v : r["via"]) {
+        CHECK(v["id"] != r["id"]);
+        CHECK(v["name"].is_string());
+        any_via = true;
+      }
+    }
+    CHECK(any_via);
+    for (const auto& r : alone["results"]) {
+      CHECK(r["via"].empty());
+      CHECK(r["score"].get<double>() == r["direct"].get<double>());
+    }
+    auto similar = json::parse(f.call("GET", "/api/v1/models/" + std::to_string(a1) + "/similar?k=2").body);
+    CHECK(similar["diffused"] == true);
+    for (const auto& r : similar["results"])
+      for (const auto& v : r["via"]) CHECK(v["id"] != a1);
+    CHECK(f.call("GET", "/api/v1/models/" + std::to_string(a1) + "/similar?diffuse=yes").status == 200);
+    auto bad = f.call("GET", "/api/v1/models/" + std::to_string(a1) + "/similar?diffuse=2");
+    CHECK(bad.status == 400);
+    CHECK(bad.body.find("diffuse") != std::string::npos);
+    CHECK(f.call("POST", "/api/v1/search?k=1&method=d2&diffuse=1", query).status == 400);
+    CHECK(f.call("POST", "/api/v1/search?k=1&method=d2&diffuse=0", query).status == 200);
   }
 
   SECTION("search by multipart upload, with wt/ws and the format named") {

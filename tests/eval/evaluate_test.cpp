@@ -111,6 +111,7 @@ TEST_CASE("evaluate spectral: query expansion is on by default, off on request, 
   // ablation path (which ranks by its metric alone, without the shape gate).
   SpectralRanking spectral_only;
   spectral_only.shape = false;
+  spectral_only.diffuse = false;  // ablations rank by their metric alone
   const MethodResult product = evaluate(Method::spectral, c.models, MatchOptions{}, spectral_only);
   CHECK_FALSE(product.shape);
   SpectralRanking doubled;
@@ -123,6 +124,7 @@ TEST_CASE("evaluate spectral: query expansion is on by default, off on request, 
   SpectralRanking plain;
   plain.expand = false;
   plain.shape = false;
+  plain.diffuse = false;
   const MethodResult alone = evaluate(Method::spectral, c.models, MatchOptions{}, plain);
   CHECK_FALSE(alone.expand);
   doubled.expand = false;

@@ -510,3 +510,75 @@ TEST_CASE("prefilter recall on the shared sets' real models inside a synthetic 2
   INFO("recall@10 over " << real_ids.size() << " real queries: " << recall);
   CHECK(recall >= 0.99);
 }
+
+TEST_CASE("diffused search: the graph follows put and remove, hits say via which models, never the query",
+          "[storage][diffusion]") {
+  TempDir dir;
+  write_scale_collection(dir / "graph.db", 6, 5);
+  for (const bool prefiltered : {false, true}) {
+    IndexOptions o = prefiltered ? prefilter_options() : IndexOptions{};
+    o.diffusion = DiffusionOptions{};
+    auto opened = Index::open(dir / "graph.db", o);
+    REQUIRE(opened);
+    Index& index = *opened;
+    CHECK(index.graph_size() == 30);
+    CHECK(index.graph_memory_bytes() > 0);
+    SearchOptions options = top_k(10, false);
+    CHECK(index.diffused(options));
+    CHECK(index.prefiltered(options) == prefiltered);
+    const auto data = index.snapshot();
+    const auto ids = data->ids();
+    auto hits = index.search_similar(ids.front(), options);
+    REQUIRE(hits);
+    REQUIRE(hits->size() == 10);
+    const std::string label = *data->find(ids.front())->label();
+    bool any_via = false;
+    for (const SnapshotHit& h : *hits) {
+      CHECK(h.id != ids.front());
+      CHECK(h.direct > 0.0);
+      for (const ViaModel& v : h.via) {
+        CHECK(v.id != ids.front());
+        CHECK(v.id != h.id);
+        CHECK(data->find(v.id));
+        any_via = true;
+      }
+    }
+    CHECK(any_via);
+    // The class's four other members lead.
+    for (std::size_t r = 0; r < 4; ++r) CHECK((*hits)[r].label == label);
+
+    // diffuse off: the direct ranking, as the snapshot ranks.
+    options.diffuse = false;
+    CHECK_FALSE(index.diffused(options));
+    auto direct = index.search_similar(ids.front(), options);
+    REQUIRE(direct);
+    for (const SnapshotHit& h : *direct) {
+      CHECK(h.via.empty());
+      CHECK_FALSE(h.diffused);
+    }
+    options.diffuse = true;
+
+    // A new class of two: each other's first, and in the graph.
+    auto a = index.put(topomatch::testing::synthetic_scale_model(creature_bases()[1], 999, 1));
+    auto b = index.put(topomatch::testing::synthetic_scale_model(creature_bases()[1], 999, 2));
+    REQUIRE(a);
+    REQUIRE(b);
+    CHECK(index.graph_size() == 32);
+    auto twin = index.search_similar(a->record.id, options);
+    REQUIRE(twin);
+    REQUIRE_FALSE(twin->empty());
+    CHECK(twin->front().id == b->record.id);
+    // Removed: neither a result nor a via of anyone's.
+    REQUIRE(index.remove(b->record.id));
+    CHECK(index.graph_size() == 31);
+    for (const ModelId q : {a->record.id, ids.front(), ids.back()}) {
+      auto after = index.search_similar(q, top_k(31, false));
+      REQUIRE(after);
+      for (const SnapshotHit& h : *after) {
+        CHECK(h.id != b->record.id);
+        for (const ViaModel& v : h.via) CHECK(v.id != b->record.id);
+      }
+    }
+    REQUIRE(index.remove(a->record.id));
+  }
+}

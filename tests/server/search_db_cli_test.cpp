@@ -32,7 +32,7 @@ TEST_CASE("search --db ranks the stored models", "[server][search_db]") {
   }
 
   // Without expansion each score is the query's own (the direct score).
-  auto alone = run_topomatch(dir, "search " + quoted(files[2]) + " --db " + quoted(db) + " -k 0 --json --no-expansion");
+  auto alone = run_topomatch(dir, "search " + quoted(files[2]) + " --db " + quoted(db) + " -k 0 --json --no-expansion --no-diffusion");
   REQUIRE(alone.exit_code == 0);
   const auto ja = nlohmann::json::parse(alone.out);
   CHECK(ja["options"]["expand"] == false);

@@ -384,6 +384,10 @@ std::vector<RankedHit> rank_spectral_diffused(const SpectralSignature& query, co
 
 std::vector<RankedHit> merged_ranking(std::span<const DiffusedScore> diffused, std::span<const RankedHit> direct,
                                       std::size_t k) {
+  if (diffused.empty()) {  // nothing reached (no seed in the graph): the query alone
+    const std::size_t n = k == 0 ? direct.size() : std::min(k, direct.size());
+    return std::vector<RankedHit>(direct.begin(), direct.begin() + static_cast<std::ptrdiff_t>(n));
+  }
   std::unordered_map<std::size_t, const RankedHit*> by_index;
   by_index.reserve(direct.size());
   for (const RankedHit& h : direct) by_index.emplace(h.index, &h);

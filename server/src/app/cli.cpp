@@ -151,6 +151,8 @@ void add_search(CLI::App& app) {
                 "Spectral method: rank by the query alone, without query expansion by its nearest model");
   cmd->add_flag("--no-shape", args->no_shape,
                 "Spectral method: rank by the spectral terms alone, without the gated shape term");
+  cmd->add_flag("--no-diffusion", args->no_diffusion,
+                "Spectral method, --db: rank by the query alone, without the collection's graph (diffusion)");
   cmd->add_option("--candidates", args->candidates, "--db: candidates the prefilter gives to re-rank exactly")
       ->check(CLI::Range(std::size_t{10}, std::size_t{10000}));
   cmd->add_option("--jobs", args->jobs, "Files extracted at the same time")->check(CLI::Range(1u, 256u))->capture_default_str();

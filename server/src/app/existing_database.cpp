@@ -23,10 +23,12 @@ Expected<storage::Store> existing_store(const std::filesystem::path& path, bool 
   return storage::Store::open(path, existing(read_only));
 }
 
-Expected<index::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter) {
+Expected<index::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter,
+                                      bool diffusion) {
   if (auto ok = database_file(path); !ok) return std::unexpected(ok.error());
   index::IndexOptions options;
   if (prefilter) options.prefilter = index::PrefilterOptions{};
+  if (diffusion) options.diffusion = DiffusionOptions{};
   options.store = existing(read_only);
   options.readers = 0;  // a command runs its reads one at a time: the writer connection serves them
   return index::Index::open(path, options);

@@ -18,6 +18,9 @@ Expected<storage::Store> existing_store(const std::filesystem::path& path, bool 
 /// that rank; with `prefilter`, the spectral prefilter too (loaded from its
 /// file, or built and saved when it can be). Errors: io_error, those of
 /// Index::open.
-Expected<index::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter = false);
+/// `search` opens with the prefilter and the diffusion graph; commands that
+/// only write or list need neither.
+Expected<index::Index> existing_index(const std::filesystem::path& path, bool read_only, bool prefilter = false,
+                                      bool diffusion = false);
 
 }  // namespace topomatch::cli

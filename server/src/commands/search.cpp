@@ -133,6 +133,7 @@ void print_hits(const SearchArgs& args, Method method, std::size_t count, HitJso
     if (method == Method::spectral) {
       j["options"]["expand"] = !args.no_expansion;
       j["options"]["shape"] = !args.no_shape;
+      j["options"]["diffuse"] = !args.no_diffusion && !args.db.empty();
     }
     extra(j);
     auto& results = j["results"] = nlohmann::json::array();
@@ -226,7 +227,7 @@ int search_files(const SearchArgs& args, Method method) {
 }
 
 int search_db(const SearchArgs& args, Method method) {
-  auto index = existing_index(args.db, true, true);
+  auto index = existing_index(args.db, true, true, method == Method::spectral && !args.no_diffusion);
   if (!index) return refuse(args.db, index.error());
   for (const std::string& warning : index->warnings()) warn(args.db, warning);
   const auto data = index->snapshot();
@@ -247,6 +248,7 @@ int search_db(const SearchArgs& args, Method method) {
   options.rank.expand = !args.no_expansion;
   options.rank.shape.enabled = !args.no_shape;
   options.rank.match = args.match;
+  options.diffuse = !args.no_diffusion;
   options.exact = args.exact;
   options.candidates = args.candidates;
   auto hits = index->search(index::query_descriptors(*query), options);
@@ -257,6 +259,10 @@ int search_db(const SearchArgs& args, Method method) {
     hit["id"] = h.id;
     hit["name"] = h.name;
     hit["label"] = h.label ? nlohmann::json(*h.label) : nlohmann::json(nullptr);
+    if (method == Method::spectral) {
+      hit["via"] = nlohmann::json::array();
+      for (const index::ViaModel& v : h.via) hit["via"].push_back({{"id", v.id}, {"name", v.name}});
+    }
   }, [&](std::size_t r) { return (*hits)[r].score; }, [&](std::size_t r) { return (*hits)[r].terms; },
      [&](std::size_t r) {
        const index::SnapshotHit& h = (*hits)[r];

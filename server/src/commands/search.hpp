@@ -25,6 +25,7 @@ struct SearchArgs {
   bool exact = false;                          ///< db: rank every model, not the prefilter's candidates
   bool no_expansion = false;                   ///< spectral: RankOptions::expand off
   bool no_shape = false;                       ///< spectral: RankOptions::shape off
+  bool no_diffusion = false;                   ///< spectral, --db: rank by the query alone (SearchOptions::diffuse off)
   std::size_t candidates = 0;                  ///< db: prefilter candidates; 0 = the default
 };
 

@@ -162,6 +162,7 @@ int run_serve(ServeArgs args) {
   const auto opening = std::chrono::steady_clock::now();
   index::IndexOptions index_options;
   index_options.prefilter = args.prefilter;
+  index_options.diffusion = DiffusionOptions{};
   auto index = index::Index::open(args.db, index_options);
   if (!index) {
     spdlog::error("cannot open {}: {}", args.db.string(), index.error().message);

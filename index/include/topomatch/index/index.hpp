@@ -18,6 +18,7 @@
 #include "topomatch/index/prefilter.hpp"
 #include "topomatch/index/snapshot.hpp"
 #include "topomatch/index/store_types.hpp"
+#include "topomatch/match/diffusion.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -40,6 +41,10 @@ struct IndexOptions {
   /// nothing is built (what one-off commands that only write want).
   std::optional<PrefilterOptions> prefilter;
   std::filesystem::path prefilter_file;
+  /// The collection's diffusion graph (collection_graph.hpp), built at open
+  /// and kept current; none: searches rank by the query alone (what one-off
+  /// commands that only write want).
+  std::optional<DiffusionOptions> diffusion;
 };
 
 /// What put() made of a model: its row as now stored, and whether it was
@@ -125,6 +130,11 @@ public:
   Expected<void> save_prefilter();
   /// Whether a search with these options would use the prefilter.
   bool prefiltered(const SearchOptions& options) const;
+  /// Whether a search with these options ranks by the collection.
+  bool diffused(const SearchOptions& options) const;
+  /// Models in the diffusion graph (0 without one), and its bytes.
+  std::size_t graph_size() const;
+  std::size_t graph_memory_bytes() const;
 
 private:
   /// follow() without its catch.

@@ -145,6 +145,18 @@ struct SearchOptions {
   /// Index only: how many candidates the prefilter returns for the exact
   /// re-ranking; 0 = the index's setting.
   std::size_t candidates = 0;
+  /// Index only, spectral method: rank by the collection (diffusion over the
+  /// index's graph, collection_graph.hpp) where the index keeps one.
+  bool diffuse = true;
+  /// The stored model searched with (search_like_stored sets it), 0 for an
+  /// upload: a stored query is neither a seed of its own walk nor a result.
+  ModelId self = 0;
+};
+
+/// A stored model a diffused hit was reached through.
+struct ViaModel {
+  ModelId id = 0;
+  std::string name;
 };
 
 struct SnapshotHit {
@@ -155,6 +167,11 @@ struct SnapshotHit {
   TermScores terms{};  ///< RankedHit::terms, named by term_names(method)
   double direct = 0.0;            ///< RankedHit::direct
   bool affine = false;            ///< RankedHit::affine
+  /// Ranked by the collection (SearchOptions::diffuse): the stored models
+  /// that carried most of the score (RankedHit::via), and whether the walk
+  /// reached this model at all.
+  std::vector<ViaModel> via;
+  bool diffused = false;
 };
 
 /// Best first, ties by ascending id: the order of every ranking.
@@ -175,6 +192,7 @@ Expected<std::vector<SnapshotHit>> search_like_stored(const SnapshotData& data, 
   auto query = query_of_stored(data, id, options.method);
   if (!query) return std::unexpected(query.error());
   SearchOptions inner = options;
+  inner.self = id;
   if (options.exclude_self && inner.rank.k != 0) ++inner.rank.k;
   auto hits = search(*query, inner);
   if (!hits) return hits;
