@@ -26,6 +26,7 @@ paths:
         - $ref: '#/components/parameters/exact'
         - $ref: '#/components/parameters/candidates'
         - $ref: '#/components/parameters/expand'
+        - $ref: '#/components/parameters/diffuse'
         - $ref: '#/components/parameters/format'
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
@@ -56,6 +57,7 @@ paths:
         - $ref: '#/components/parameters/exact'
         - $ref: '#/components/parameters/candidates'
         - $ref: '#/components/parameters/expand'
+        - $ref: '#/components/parameters/diffuse'
       responses:
         '200':
           description: The query model and the ranked results
@@ -274,6 +276,7 @@ components:
     ws: {name: ws, in: query, description: W_s of section 4, schema: {type: number, minimum: 0, maximum: 1, default: 0.5}}
     method: {name: method, in: query, description: 'spectral (the default), paper (topo is its former name), shapedna or d2', schema: {type: string, enum: [spectral, paper, topo, shapedna, d2], default: spectral}}
     exact: {name: exact, in: query, description: 'rank every stored model rather than re-rank the prefilter''s candidates (1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
+    diffuse: {name: diffuse, in: query, description: 'spectral method: rank by the collection, a walk over the stored models'' nearest-neighbour graph (boolean like expand; docs/api.md)', schema: {type: boolean, default: true}}
     expand: {name: expand, in: query, description: 'spectral method: query expansion by the nearest stored model (1/true/yes/on or 0/false/no/off; docs/api.md)', schema: {type: boolean, default: true}}
     candidates: {name: candidates, in: query, description: 'candidates the spectral prefilter gives this search to re-rank exactly (default the server''s --candidates)', schema: {type: integer, minimum: 10, maximum: 10000}}
     explain: {name: explain, in: query, description: 'add each result''s point pairs (methods spectral and paper; 1/true/yes/on or 0/false/no/off)', schema: {type: boolean, default: false}}
@@ -383,7 +386,11 @@ components:
         name: {type: string}
         label: {type: string, nullable: true}
         score: {type: number, minimum: 0, maximum: 1}
-        direct: {type: number, minimum: 0, maximum: 1, description: 'spectral method only: the score before query expansion'}
+        direct: {type: number, minimum: 0, maximum: 1, description: 'spectral method only: the score of the query alone, before query expansion and diffusion'}
+        via:
+          type: array
+          description: 'spectral method only: the stored models that carried most of a diffused score (at most three)'
+          items: {type: object, properties: {id: {type: integer}, name: {type: string}}}
         affine: {type: boolean, description: 'spectral method only: the terms are those of the two models'' affine-normalised copies (a stretched or sheared likeness)'}
         terms:
           type: object
@@ -398,6 +405,7 @@ components:
         query: {type: object, description: 'POST /search: the mesh report, maxima, saddles, read_ms, extraction_ms and points (the query''s topological points, always); /similar: id, name, label'}
         method: {type: string}
         expand: {type: boolean, description: 'spectral method only: whether query expansion was asked for (with no other stored model it changes nothing)'}
+        diffused: {type: boolean, description: 'spectral method only: whether the results were ranked by the collection (diffuse on and the server keeps the graph)'}
         prefiltered: {type: boolean, description: 'the results are the exact ranking of the prefilter''s candidates (spectral method, large collections, exact not set)'}
         results: {type: array, items: {$ref: '#/components/schemas/Hit'}}
         took_ms: {type: number}
