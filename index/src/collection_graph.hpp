@@ -15,12 +15,15 @@
 // under the Index's write mutex) take it exclusively.
 #pragma once
 
+#include "topomatch/base/error.hpp"
 #include "topomatch/index/prefilter.hpp"
 #include "topomatch/index/snapshot.hpp"
 #include "topomatch/match/diffusion.hpp"
 #include "topomatch/match/rank.hpp"
 
 #include <cstdint>
+#include <filesystem>
+#include <string>
 #include <shared_mutex>
 #include <span>
 #include <unordered_map>
@@ -50,6 +53,26 @@ public:
   std::size_t size() const;
   std::size_t memory_bytes() const;
 
+  /// What a load or reconcile did.
+  struct Report {
+    bool loaded = false;        ///< the file was read and used
+    std::string why_not;        ///< where it was not: missing, damaged, other options
+    std::size_t added = 0;      ///< models the file lacked (or a build's snapshot did)
+    std::size_t removed = 0;    ///< nodes of models no longer stored
+    std::size_t refreshed = 0;  ///< models whose signature changed (reindex), re-listed
+  };
+  /// Reads `file` (save's) and reconciles it with `data`. Where the file is
+  /// missing, damaged or of other options the graph is left empty and
+  /// Report::loaded is false: the caller builds.
+  Report load(const std::filesystem::path& file, const SnapshotData& data, const Prefilter* prefilter);
+  /// Makes the graph hold exactly `data`'s models with their current
+  /// signatures: gone models leave, new ones enter, changed ones are
+  /// re-listed (each with the models near it, as add and remove do).
+  Report reconcile(const SnapshotData& data, const Prefilter* prefilter);
+  /// Writes the graph to `file` (a temporary file renamed over it).
+  /// Errors: io_error.
+  Expected<void> save(const std::filesystem::path& file) const;
+
 private:
   /// Where a model's lists are looked for: every model with a spectral
   /// signature, or the prefilter's candidates for it.
@@ -67,10 +90,15 @@ private:
   void refresh(const SnapshotData& data, std::span<const std::uint32_t> slots, const Prefilter* prefilter,
                const Pool* all);
 
+  /// add, remove and reconcile's work; the caller holds the lock.
+  void add_locked(const SnapshotData& data, std::span<const ModelId> ids, const Prefilter* prefilter);
+  void remove_locked(const SnapshotData& data, ModelId id, const Prefilter* prefilter);
+
   mutable std::shared_mutex mutex_;
   DiffusionGraph graph_;
   std::unordered_map<ModelId, std::uint32_t> slot_of_;
   std::vector<ModelId> id_of_;  ///< by slot; 0 = free
+  std::vector<std::uint64_t> print_of_;  ///< by slot: signature_print of the signature listed with
   std::vector<std::uint32_t> free_;
 };
 

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <thread>
 
 namespace topomatch::index {
 
@@ -20,18 +21,93 @@ struct Index::State {
   std::vector<std::string> warnings;
   std::optional<Prefilter> prefilter;
   PrefilterReport prefilter_report;
-  std::optional<CollectionGraph> graph;
+  /// The diffusion graph, once built or loaded (null before: searches then
+  /// rank by the query alone); a background build swaps it in whole.
+  std::shared_ptr<CollectionGraph> graph_ptr;
+  mutable std::mutex graph_ptr_mutex;
+  std::optional<DiffusionOptions> diffusion;
+  std::filesystem::path graph_file;
+  std::thread graph_builder;
+  std::size_t graph_unsaved = 0;
+  std::string graph_report;
+
+  std::shared_ptr<CollectionGraph> graph() const {
+    const std::lock_guard lock(graph_ptr_mutex);
+    return graph_ptr;
+  }
+  void set_graph(std::shared_ptr<CollectionGraph> g) {
+    const std::lock_guard lock(graph_ptr_mutex);
+    graph_ptr = std::move(g);
+  }
+  /// Saves the graph where it has a file; false when that failed.
+  bool save_graph() {
+    const auto g = graph();
+    if (!g || graph_file.empty()) return true;
+    if (!g->save(graph_file)) return false;
+    graph_unsaved = 0;
+    return true;
+  }
+  void graph_changed(std::size_t n) {
+    graph_unsaved += n;
+    const auto g = graph();
+    if (g && graph_unsaved >= std::max(prefilter_save_changes, g->size() / 16)) (void)save_graph();
+  }
   double snapshot_seconds = 0.0;
   std::int64_t followed_seq = 0;     ///< change log entries up to this one are in the snapshot
   std::int64_t data_version = -1;    ///< the writer's PRAGMA data_version when last followed
   std::atomic<std::size_t> reloads{0};  ///< follow() fell behind the change log and read everything again
 
   ~State() {
+    if (graph_builder.joinable()) graph_builder.join();
     if (prefilter) (void)prefilter->save();
+    if (graph_unsaved > 0) (void)save_graph();
   }
 
   State(Store w, std::vector<Store> r, Snapshot s)
       : writer(std::move(w)), readers(std::move(r)), snapshot(std::move(s)) {}
+
+  /// Loads the graph's file and reconciles it with the snapshot; without a
+  /// usable file, builds it: here for a small collection, on a thread of
+  /// its own for a larger one (searches rank by the query alone until it
+  /// is swapped in, reconciled with what changed meanwhile, under the
+  /// write mutex).
+  void open_graph(const DiffusionOptions& options, std::filesystem::path file, std::size_t build_limit) {
+    diffusion = options;
+    graph_file = std::move(file);
+    const Prefilter* p = prefilter ? &*prefilter : nullptr;
+    auto g = std::make_shared<CollectionGraph>(options);
+    const auto data = snapshot.data();
+    if (!graph_file.empty()) {
+      const auto r = g->load(graph_file, *data, p);
+      if (r.loaded) {
+        graph_report = "diffusion graph loaded (" + std::to_string(r.added) + " added, " +
+                       std::to_string(r.removed) + " removed, " + std::to_string(r.refreshed) + " re-listed)";
+        set_graph(std::move(g));
+        if (r.added + r.removed + r.refreshed > 0 && !save_graph())
+          warnings.push_back("cannot save the diffusion graph to " + graph_file.string());
+        return;
+      }
+      graph_report = "diffusion graph built: " + r.why_not;
+    }
+    if (data->with_spectral <= build_limit) {
+      g->build(*data, p);
+      set_graph(std::move(g));
+      if (!save_graph()) warnings.push_back("cannot save the diffusion graph to " + graph_file.string());
+      return;
+    }
+    graph_report += " (in the background)";
+    graph_builder = std::thread([this, g = std::move(g), data, p] {
+      try {
+        g->build(*data, p);
+        const std::lock_guard lock(write_mutex);
+        g->reconcile(*snapshot.data(), p);
+        set_graph(g);
+        (void)save_graph();
+      } catch (const std::exception&) {
+        // Out of memory: searches go on ranking by the query alone.
+      }
+    });
+  }
 
   /// Where a whole snapshot is read: a reader when there is one, so that a
   /// long scan never holds the writer's connection.
@@ -52,7 +128,10 @@ struct Index::State {
       }
     }
     snapshot.insert(std::move(entries));
-    if (graph) graph->add(*snapshot.data(), ids, prefilter ? &*prefilter : nullptr);
+    if (const auto g = graph()) {
+      g->add(*snapshot.data(), ids, prefilter ? &*prefilter : nullptr);
+      graph_changed(ids.size());
+    }
     save_when_due();
   }
   void leave(ModelId id) {
@@ -61,7 +140,10 @@ struct Index::State {
       ++unsaved;
     }
     snapshot.erase(id);
-    if (graph) graph->remove(*snapshot.data(), id, prefilter ? &*prefilter : nullptr);
+    if (const auto g = graph()) {
+      g->remove(*snapshot.data(), id, prefilter ? &*prefilter : nullptr);
+      graph_changed(1);
+    }
     save_when_due();
   }
 
@@ -176,10 +258,10 @@ Expected<Index> Index::open(const std::filesystem::path& path, const IndexOption
       if (auto saved = state->prefilter->save(); !saved)
         state->warnings.push_back(saved.error().message + " (the prefilter works, but is rebuilt at the next start)");
   }
-  if (options.diffusion) {
-    state->graph.emplace(*options.diffusion);
-    state->graph->build(*state->snapshot.data(), state->prefilter ? &*state->prefilter : nullptr);
-  }
+  if (options.diffusion) state->open_graph(*options.diffusion, options.graph_file.empty()
+                                                                   ? graph_file_for(state->writer.path())
+                                                                   : options.graph_file,
+                                            options.graph_build_limit);
   for (const ModelId id : state->snapshot.data()->corrupt)
     state->warnings.push_back("model " + std::to_string(id) + " is left out of the index: its stored descriptor is corrupt");
   if (state->collection && state->collection->others > 0)
@@ -226,11 +308,29 @@ bool Index::prefiltered(const SearchOptions& options) const {
 }
 
 bool Index::diffused(const SearchOptions& options) const {
-  return state_->graph && options.diffuse && options.method == Method::spectral;
+  return state_->graph() && options.diffuse && options.method == Method::spectral;
 }
 
-std::size_t Index::graph_size() const { return state_->graph ? state_->graph->size() : 0; }
-std::size_t Index::graph_memory_bytes() const { return state_->graph ? state_->graph->memory_bytes() : 0; }
+std::size_t Index::graph_size() const {
+  const auto g = state_->graph();
+  return g ? g->size() : 0;
+}
+std::size_t Index::graph_memory_bytes() const {
+  const auto g = state_->graph();
+  return g ? g->memory_bytes() : 0;
+}
+const std::string& Index::graph_report() const noexcept { return state_->graph_report; }
+Expected<void> Index::save_graph() {
+  if (!state_->save_graph()) return make_error(ErrorCode::io_error, "cannot save the diffusion graph to " + state_->graph_file.string());
+  return {};
+}
+
+std::filesystem::path graph_file_for(const std::filesystem::path& database) {
+  if (database.empty()) return {};
+  auto p = database;
+  p += ".graph";
+  return p;
+}
 
 Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, const SearchOptions& options) const {
   const bool diffusing = diffused(options) && query.spectral;
@@ -252,7 +352,9 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
         ids.push_back(ref.id());
       }
     });
-    return state_->graph->search(*data, pool, ids, *query.spectral, options.rank, options.self);
+    const auto graph = state_->graph();
+    if (!graph) return state_->snapshot.search(query, options);
+    return graph->search(*data, pool, ids, *query.spectral, options.rank, options.self);
   }
   const auto data = state_->snapshot.data();
   if (data->missing(Method::spectral) > 0) return state_->snapshot.search(query, options);  // says to reindex
@@ -278,11 +380,11 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
     }
   }
   const Candidates pool = candidates_in(*data, candidates);
-  if (diffusing) {
+  if (const auto graph = diffusing ? state_->graph() : nullptr) {
     std::vector<ModelId> ids;
     ids.reserve(pool.refs.size());
     for (const SnapshotRef& ref : pool.refs) ids.push_back(ref.id());
-    return state_->graph->search(*data, pool.signatures, ids, *query.spectral, options.rank, options.self);
+    return graph->search(*data, pool.signatures, ids, *query.spectral, options.rank, options.self);
   }
   return rerank(pool, *query.spectral, options);
 }
@@ -392,7 +494,10 @@ Expected<std::size_t> Index::reload() {
   state_->snapshot = std::move(*snapshot);
   if (state_->prefilter)
     if (auto ok = state_->prefilter->reconcile(*state_->snapshot.data()); !ok) return std::unexpected(ok.error());
-  if (state_->graph) state_->graph->build(*state_->snapshot.data(), state_->prefilter ? &*state_->prefilter : nullptr);
+  if (const auto g = state_->graph()) {
+    const auto r = g->reconcile(*state_->snapshot.data(), state_->prefilter ? &*state_->prefilter : nullptr);
+    state_->graph_changed(r.added + r.removed + r.refreshed);
+  }
   state_->followed_seq = *seq;
   ++state_->reloads;
   return models;

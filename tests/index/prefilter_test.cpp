@@ -582,3 +582,101 @@ TEST_CASE("diffused search: the graph follows put and remove, hits say via which
     REQUIRE(index.remove(a->record.id));
   }
 }
+
+TEST_CASE("diffusion graph file: saved, loaded and reconciled with the database, rebuilt when damaged",
+          "[storage][diffusion]") {
+  TempDir dir;
+  const auto db = dir / "kept.db";
+  write_scale_collection(db, 4, 4);
+  IndexOptions o;
+  o.diffusion = DiffusionOptions{};
+  std::vector<SnapshotHit> before;
+  ModelId query = 0;
+  {
+    auto index = Index::open(db, o);
+    REQUIRE(index);
+    CHECK(index->graph_report().find("built") != std::string::npos);
+    query = index->snapshot()->ids().front();
+    auto hits = index->search_similar(query, top_k(8, false));
+    REQUIRE(hits);
+    before = *hits;
+  }
+  REQUIRE(std::filesystem::exists(graph_file_for(db)));
+  {
+    auto index = Index::open(db, o);
+    REQUIRE(index);
+    CHECK(index->graph_report() == "diffusion graph loaded (0 added, 0 removed, 0 re-listed)");
+    CHECK(index->graph_size() == 16);
+    auto hits = index->search_similar(query, top_k(8, false));
+    REQUIRE(hits);
+    REQUIRE(hits->size() == before.size());
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      CHECK((*hits)[i].id == before[i].id);
+      CHECK((*hits)[i].score == Approx(before[i].score).epsilon(1e-6));
+    }
+  }
+  // Changed while no index had it open: one model gone, one new.
+  ModelId gone = 0;
+  {
+    auto store = Store::open(db);
+    REQUIRE(store);
+    gone = before.front().id;
+    REQUIRE(store->remove(gone));
+    REQUIRE(store->put(topomatch::testing::synthetic_scale_model(creature_bases()[5], 77, 0)));
+  }
+  {
+    auto index = Index::open(db, o);
+    REQUIRE(index);
+    CHECK(index->graph_report() == "diffusion graph loaded (1 added, 1 removed, 0 re-listed)");
+    CHECK(index->graph_size() == 16);
+    auto hits = index->search_similar(query, top_k(16, false));
+    REQUIRE(hits);
+    for (const SnapshotHit& h : *hits) {
+      CHECK(h.id != gone);
+      for (const ViaModel& v : h.via) CHECK(v.id != gone);
+    }
+  }
+  // Damaged: built again.
+  {
+    std::fstream f(graph_file_for(db), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(40);
+    f.put('\x5a');
+  }
+  {
+    auto index = Index::open(db, o);
+    REQUIRE(index);
+    CHECK(index->graph_report().find("checksum") != std::string::npos);
+    CHECK(index->graph_size() == 16);
+  }
+  {
+    std::ofstream(graph_file_for(db), std::ios::binary | std::ios::trunc) << "TMDIFF";
+    auto index = Index::open(db, o);
+    REQUIRE(index);
+    CHECK(index->graph_report().find("truncated") != std::string::npos);
+    CHECK(index->graph_size() == 16);
+  }
+}
+
+TEST_CASE("diffusion graph: a large collection's build runs in the background and catches up with changes",
+          "[storage][diffusion]") {
+  TempDir dir;
+  const auto db = dir / "late.db";
+  write_scale_collection(db, 6, 6);
+  IndexOptions o;
+  o.diffusion = DiffusionOptions{};
+  o.graph_build_limit = 0;  // every collection is "large"
+  auto index = Index::open(db, o);
+  REQUIRE(index);
+  CHECK(index->graph_report().find("in the background") != std::string::npos);
+  // Searches work meanwhile, ranked by the query alone until the graph is in.
+  const ModelId query = index->snapshot()->ids().front();
+  REQUIRE(index->search_similar(query, top_k(5, false)));
+  auto put = index->put(topomatch::testing::synthetic_scale_model(creature_bases()[2], 88, 0));
+  REQUIRE(put);
+  for (int i = 0; i < 600 && index->graph_size() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  REQUIRE(index->graph_size() == 37);
+  CHECK(index->diffused(top_k(5, false)));
+  auto hits = index->search_similar(put->record.id, top_k(5, false));
+  REQUIRE(hits);
+  CHECK(std::any_of(hits->begin(), hits->end(), [](const SnapshotHit& h) { return h.diffused; }));
+}

@@ -82,6 +82,7 @@ void log_opening(const index::Index& index, const std::filesystem::path& db, dou
       spdlog::info("prefilter: loaded {} models in {:.1f} s (reconciled: {} added, {} removed, {} replaced)",
                    prefilter->size(), r.seconds, r.added, r.removed, r.replaced);
   }
+  if (!index.graph_report().empty()) spdlog::info("{}", index.graph_report());
   spdlog::info("opened {} in {:.1f} s (snapshot {:.1f} s)", db.string(), seconds, index.snapshot_seconds());
 }
 

@@ -45,7 +45,17 @@ struct IndexOptions {
   /// and kept current; none: searches rank by the query alone (what one-off
   /// commands that only write want).
   std::optional<DiffusionOptions> diffusion;
+  /// Where the graph is kept between runs (default graph_file_for(path));
+  /// an in-memory database keeps none.
+  std::filesystem::path graph_file;
+  /// Without a usable file, a collection of more models than this builds its
+  /// graph on a thread of its own (searches rank by the query alone until
+  /// it is ready): an open at a million models does not wait for it.
+  std::size_t graph_build_limit = 2048;
 };
+
+/// The diffusion graph's file beside a database: `<database>.graph`.
+std::filesystem::path graph_file_for(const std::filesystem::path& database);
 
 /// What put() made of a model: its row as now stored, and whether it was
 /// there already (identical bytes: nothing was written).
@@ -135,6 +145,12 @@ public:
   /// Models in the diffusion graph (0 without one), and its bytes.
   std::size_t graph_size() const;
   std::size_t graph_memory_bytes() const;
+  /// What opening did with the graph (loaded and reconciled, or built and
+  /// why; "in the background" for a large collection without a file), for
+  /// the start-up log.
+  const std::string& graph_report() const noexcept;
+  /// Writes the graph to its file (nothing to do without one). Errors: io_error.
+  Expected<void> save_graph();
 
 private:
   /// follow() without its catch.
