@@ -3,6 +3,7 @@
 // < 15 ms), for the paper's Sim_model and the spectral method. Synthetic
 // signatures with the point mix of real models (about 60% maxima), 20
 // curvature bands as in the paper, 60 eigenvalues.
+#include "topomatch/match/diffusion.hpp"
 #include "topomatch/match/rank.hpp"
 #include "topomatch/match/model_similarity.hpp"
 #include "topomatch/match/spectral_similarity.hpp"
@@ -177,6 +178,61 @@ BENCHMARK(BM_rank_spectral_10000)
     ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// A graph of `nodes` models, each listing 7 random others by each view at
+/// random distances, half of them with an open shape gate: the walk's cost
+/// depends on the lists' shape, not on what the models are.
+DiffusionGraph random_graph(std::size_t nodes, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> distance(0.1f, 1.0f);
+  DiffusionGraph g;
+  const auto list = [&] {
+    std::vector<GraphEdge> out;
+    for (int i = 0; i < 7; ++i) out.push_back({static_cast<std::uint32_t>(rng() % nodes), distance(rng)});
+    std::sort(out.begin(), out.end(), [](const GraphEdge& a, const GraphEdge& b) { return a.distance < b.distance; });
+    return out;
+  };
+  for (std::size_t i = 0; i < nodes; ++i)
+    g.set(static_cast<std::uint32_t>(i), Neighbourhood{list(), list(), (i % 2) ? 1.0 : 0.0});
+  return g;
+}
+
+/// A query's walk alone (diffuse, k = 10 results): bounded by reach, so
+/// about the same at 10,000 and at 200,000 nodes.
+void BM_diffuse(benchmark::State& state) {
+  const auto nodes = static_cast<std::size_t>(state.range(0));
+  const DiffusionGraph g = random_graph(nodes, 11);
+  std::mt19937_64 rng(12);
+  std::vector<Neighbourhood> queries;
+  for (int q = 0; q < 16; ++q) queries.push_back(g.neighbourhood(static_cast<std::uint32_t>(rng() % nodes)));
+  std::size_t q = 0;
+  for (auto _ : state) {
+    auto hits = diffuse(g, queries[q++ % queries.size()], 10);
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
+}
+BENCHMARK(BM_diffuse)->Arg(10'000)->Arg(200'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The product's ranking of 10,000 models by the collection, one thread:
+/// rank_spectral's pass, the query's lists and the walk.
+void BM_rank_spectral_diffused_10000(benchmark::State& state) {
+  const auto stored = spectral_collection(10'000, 20, 7);
+  const auto queries = spectral_collection(16, 20, 8);
+  const DiffusionGraph g = random_graph(stored.size(), 13);
+  const SpectralGraphView view{&g, [](std::size_t i) { return static_cast<std::uint32_t>(i); },
+                               [&](std::uint32_t slot) { return &stored[slot]; }};
+  RankOptions options;
+  options.k = 10;
+  options.threads = 1;
+  std::size_t q = 0;
+  const SpectralCollection collection(stored);
+  for (auto _ : state) {
+    auto hits = rank_spectral_diffused(queries[q++ % queries.size()], collection, view, options);
+    benchmark::DoNotOptimize(hits.data());
+  }
+}
+BENCHMARK(BM_rank_spectral_diffused_10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

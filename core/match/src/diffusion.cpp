@@ -24,22 +24,49 @@ void truncate(SparseVector& v, std::size_t reach) {
   v.resize(reach);
 }
 
-SparseVector collect(const std::unordered_map<std::uint32_t, double>& acc) {
-  SparseVector out;
-  out.reserve(acc.size());
-  for (const auto& [node, value] : acc) out.push_back({node, value});
-  return out;
+/// A sum of sparse contributions over the graph's slots: a dense array
+/// reused from call to call (one per thread) and the list of slots touched,
+/// so that each product costs what it touches, not the graph's size.
+class Accumulator {
+public:
+  void reset(std::size_t slots) {
+    if (value_.size() < slots) value_.resize(slots, 0.0);
+  }
+  void add(std::uint32_t node, double v) {
+    if (value_[node] == 0.0) touched_.push_back(node);
+    value_[node] += v;
+  }
+  /// The sum as a sparse vector (kept to `reach` entries); the array is
+  /// left zeroed for the next use.
+  SparseVector take(std::size_t reach) {
+    SparseVector out;
+    out.reserve(touched_.size());
+    for (const std::uint32_t node : touched_) {
+      if (value_[node] != 0.0) out.push_back({node, value_[node]});
+      value_[node] = 0.0;
+    }
+    touched_.clear();
+    truncate(out, reach);
+    return out;
+  }
+
+private:
+  std::vector<double> value_;
+  std::vector<std::uint32_t> touched_;
+};
+
+Accumulator& accumulator(const DiffusionGraph& g) {
+  thread_local Accumulator acc;
+  acc.reset(g.slots());
+  return acc;
 }
 
 /// v P: where the walk goes from v in one step.
 SparseVector forward(const DiffusionGraph& g, const SparseVector& v) {
-  std::unordered_map<std::uint32_t, double> acc;
-  acc.reserve(v.size() * (2 * g.options().neighbours + 1));
+  Accumulator& acc = accumulator(g);
   for (const Transition& e : v)
-    for (const Transition& t : g.row(e.node)) acc[t.node] += e.p * t.p;
-  SparseVector out = collect(acc);
-  truncate(out, g.options().reach);
-  return out;
+    for (const Transition& t : g.row(e.node)) acc.add(t.node, e.p * t.p);
+  return acc.take(g.options().reach);
 }
 
 /// P_xj: the probability of the step x -> j (0 when there is no edge).
@@ -51,15 +78,13 @@ double step(const DiffusionGraph& g, std::uint32_t x, std::uint32_t j) {
 
 /// P u: each node's expectation of u one step ahead.
 SparseVector backward(const DiffusionGraph& g, const SparseVector& u) {
-  std::unordered_map<std::uint32_t, double> acc;
-  acc.reserve(u.size() * (2 * g.options().neighbours + 1));
+  Accumulator& acc = accumulator(g);
   for (const Transition& e : u) {
-    if (const double p = step(g, e.node, e.node); p > 0.0) acc[e.node] += p * e.p;
-    for (const std::uint32_t x : g.pointing_to(e.node)) acc[x] += step(g, x, e.node) * e.p;
+    if (const double p = step(g, e.node, e.node); p > 0.0) acc.add(e.node, p * e.p);
+    for (const std::uint32_t x : g.pointing_to(e.node))
+      if (const double p = step(g, x, e.node); p > 0.0) acc.add(x, p * e.p);
   }
-  SparseVector out = collect(acc);
-  truncate(out, g.options().reach);
-  return out;
+  return acc.take(g.options().reach);
 }
 
 }  // namespace
@@ -182,15 +207,17 @@ std::vector<DiffusedScore> diffuse(const DiffusionGraph& graph, const Neighbourh
   SparseVector v = diffusion_seeds(graph, query);
   if (v.empty()) return {};
   // r = sum_t P^(t-1) v_t, v_t = y P^(t-1).
-  std::unordered_map<std::uint32_t, double> r;
+  std::vector<SparseVector> terms;
   for (std::size_t t = 1; t <= std::max<std::size_t>(o.steps, 1); ++t) {
     SparseVector u = v;
     for (std::size_t s = 1; s < t; ++s) u = backward(graph, u);
-    for (const Transition& e : u) r[e.node] += e.p;
+    terms.push_back(std::move(u));
     if (t < o.steps) v = forward(graph, v);
   }
-  SparseVector rv = collect(r);
-  truncate(rv, o.reach);
+  Accumulator& sum = accumulator(graph);
+  for (const SparseVector& u : terms)
+    for (const Transition& e : u) sum.add(e.node, e.p);
+  const SparseVector rv = sum.take(o.reach);
   std::unordered_map<std::uint32_t, double> r_kept;
   r_kept.reserve(rv.size());
   for (const Transition& e : rv) r_kept[e.node] = e.p;

@@ -36,7 +36,7 @@ struct DiffusionOptions {
   std::size_t steps = 5;        ///< T
   double self_weight = 1.0;     ///< the self loop's affinity
   double shape_weight = 0.5;    ///< the shape list's weight per unit of gate openness
-  std::size_t reach = 4096;     ///< entries kept in each propagated vector
+  std::size_t reach = 512;     ///< entries kept in each propagated vector
 };
 
 /// One neighbour of a node or query: a node (its slot) and its distance.
