@@ -269,6 +269,20 @@ try {
     const shown = Number(await page.$eval(".explain-canvas", (c) => c.dataset.unmatched));
     check(lone > 0 && shown === lone, `unmatched shown ${shown}, from the API ${lone}`);
     await page.screenshot({ path: join(outputDir, "explain-other.png") });
+
+    // Ranked by the collection: a result reached through stored models shows
+    // them, on its card and as thumbnails in its explain view.
+    check(apiTop.diffused === true, "the search was not diffused");
+    const reached = apiTop.results.findIndex((r) => r.via.length > 0);
+    check(reached >= 0, "no result has via models");
+    const via = apiTop.results[reached].via;
+    await page.goto(base + "/#/explain/" + reached);
+    await page.waitForSelector('.stage[data-ready="1"]');
+    const strip = await page.$$eval(".via-strip li a", (a) => a.map((e) => e.textContent));
+    check(JSON.stringify(strip) === JSON.stringify(via.map((v) => v.name)), `via strip ${strip} vs API ${via.map((v) => v.name)}`);
+    await page.waitForFunction(() => [...document.querySelectorAll(".via-strip canvas.thumb")].every((c) => Number(c.dataset.drawn) > 0), { timeout: 20000 });
+    check(await variance(".via-strip li:first-child canvas.thumb") > 20, "the first via thumbnail looks blank");
+    await page.screenshot({ path: join(outputDir, "explain-via.png") });
     check(consoleErrors.length === 0, "console errors: " + consoleErrors.join(" | "));
   });
 

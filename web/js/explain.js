@@ -4,7 +4,7 @@
 // the points left unmatched drawn hollow.
 import * as api from "./api.js";
 import { h, fill, fixed } from "./dom.js";
-import { detailVertices, storedMesh, notice, viewTools } from "./previews.js";
+import { detailVertices, preview, previewVertices, storedMesh, notice, viewTools } from "./previews.js";
 import { last } from "./search.js";
 import { Links, Placed, View, colours, marker, similarityColour } from "./viewer.js";
 
@@ -21,6 +21,19 @@ function legend(pairing) {
 
 function unmatched(points, used) {
   return points.map((p, i) => ({ ...p, index: i })).filter((p) => !used.has(p.index));
+}
+
+/// The stored models through which the collection reached the result (its
+/// `via`), as thumbnails; nothing for a result ranked by the query alone.
+function viaStrip(result) {
+  const via = result.via ?? [];
+  if (!via.length) return null;
+  return h("section", { class: "via-strip", "aria-labelledby": "via-title" },
+    h("h2", { id: "via-title" }, "Reached through"),
+    h("p", { class: "via-why" }, "The collection ranked this result by these stored models: each is near the query's nearest models and near the result."),
+    h("ul", {}, via.map((v) => h("li", {},
+      preview(storedMesh(v.id, previewVertices), { label: "Preview of " + v.name }).box,
+      h("a", { href: "#/model/" + v.id }, v.name)))));
 }
 
 export async function showExplain(main, rank) {
@@ -48,7 +61,7 @@ export async function showExplain(main, rank) {
       rank > 0 ? h("a", { href: "#/explain/" + (rank - 1) }, "← result " + rank) : null,
       rank + 1 < search.answer.results.length ? h("a", { href: "#/explain/" + (rank + 1) }, "result " + (rank + 2) + " →") : null,
       h("a", { href: "#/similar/" + result.id }, "more like this"), h("a", { href: "#/model/" + result.id }, "model page")),
-    errorBox, h("div", { class: "explain-layout" }, stage, side));
+    errorBox, h("div", { class: "explain-layout" }, stage, side), viaStrip(result));
   fill(main, section);
 
   const view = new View(canvas, { label: "The query (first) and the result (second), turned together", distance: 3.6, background: "#f7f7f5" });

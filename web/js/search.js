@@ -109,7 +109,7 @@ function barLows(rows) {
 
 /// A result or a browsed model as a card with a preview. `actions` are extra
 /// elements (buttons, links) for the card's foot.
-export function card(model, { rank = null, score = null, terms = [], lows = {}, note = null, actions = [] } = {}) {
+export function card(model, { rank = null, score = null, terms = [], lows = {}, note = null, via = [], actions = [] } = {}) {
   const { box } = preview(storedMesh(model.id, previewVertices), { label: "Preview of " + model.name });
   const element = h("article", { class: "card", dataset: { id: model.id } },
     box,
@@ -119,7 +119,8 @@ export function card(model, { rank = null, score = null, terms = [], lows = {}, 
       h("p", { class: "label" }, model.label ?? "no label"),
       score !== null ? h("p", { class: "score" }, h("span", { class: "visually-hidden" }, "score "), fixed(score, 3)) : null,
       terms.length ? h("div", { class: "terms" }, terms.map(([n, v]) => bar(n, v, lows[n] ?? 0))) : null,
-      note ? h("p", { class: "note" }, note) : null),
+      note ? h("p", { class: "note" }, note) : null,
+      via.length ? h("p", { class: "via" }, "via ", via.flatMap((v, i) => [i ? ", " : "", h("a", { href: "#/model/" + v.id }, v.name)])) : null),
     h("div", { class: "actions" }, actions));
   // Bar widths through the CSSOM: the policy forbids inline style attributes.
   for (const f of element.querySelectorAll(".term-fill")) f.style.width = Number(f.dataset.w) * 100 + "%";
@@ -160,6 +161,8 @@ function results(search) {
       // (a stretched copy scores about 0.97, another pose of its class 0.92;
       // a far model whose affine copy merely came out nearer is no likeness).
       note: r.affine === true && r.direct >= affineNoteScore ? "a stretched or sheared likeness: scored by the affine copies" : null,
+      // Ranked by the collection: the stored models that carried its score.
+      via: r.via ?? [],
       actions: [explain, h("a", { href: "#/similar/" + r.id }, "More like this")],
     })));
   });
