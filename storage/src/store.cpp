@@ -45,15 +45,27 @@ IndexRow index_row_of(StatementUse& use) {
 std::optional<MeshFormat> format_from_column(std::string_view text) noexcept { return mesh_format_from_name(text); }
 
 /// Makes `path` a file of `bytes` allocated bytes, if it is not one already;
-/// best effort: without room, no (or a partial, removed) file.
-void ensure_reserve(const std::filesystem::path& path, std::uint64_t bytes) {
+/// without room, no (or a partial, removed) file. True when the reserve is
+/// there afterwards.
+bool ensure_reserve(const std::filesystem::path& path, std::uint64_t bytes) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && static_cast<std::uint64_t>(st.st_blocks) * 512 >= bytes) return;
+  if (::stat(path.c_str(), &st) == 0 && static_cast<std::uint64_t>(st.st_blocks) * 512 >= bytes) return true;
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0600);
-  if (fd < 0) return;
+  if (fd < 0) return false;
   const bool made = ::posix_fallocate(fd, 0, static_cast<off_t>(bytes)) == 0;
   ::close(fd);
   if (!made) ::unlink(path.c_str());
+  return made;
+}
+
+/// A write that would use the room a delete needs is refused while the
+/// reserve cannot be made again (after a delete on a full disk gave it
+/// back): so the next delete works too.
+Expected<void> reserve_kept(const std::string& reserve, std::uint64_t bytes) {
+  if (reserve.empty() || ensure_reserve(reserve, bytes)) return {};
+  return make_error(ErrorCode::disk_full,
+                    "the disk has no room for new models: the " + std::to_string(bytes >> 20) +
+                        " MiB kept free for deletes cannot be set aside again (delete models or free disk space)");
 }
 
 }  // namespace
@@ -178,6 +190,7 @@ Expected<PutResult> Store::Impl::put_locked(const NewModel& model) {
 
 Expected<PutResult> Store::put(const NewModel& model) {
   std::lock_guard lock(impl_->mutex);
+  if (auto kept = reserve_kept(impl_->reserve, impl_->options.reserve_bytes); !kept) return std::unexpected(kept.error());
   auto tx = Transaction::begin(impl_->db, true);
   if (!tx) return std::unexpected(tx.error());
   auto put = impl_->put_locked(model);
@@ -188,6 +201,7 @@ Expected<PutResult> Store::put(const NewModel& model) {
 
 Expected<std::vector<PutResult>> Store::put_all(std::span<const NewModel> models) {
   std::lock_guard lock(impl_->mutex);
+  if (auto kept = reserve_kept(impl_->reserve, impl_->options.reserve_bytes); !kept) return std::unexpected(kept.error());
   auto tx = Transaction::begin(impl_->db, true);
   if (!tx) return std::unexpected(tx.error());
   std::vector<PutResult> out;

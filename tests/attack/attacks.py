@@ -336,10 +336,20 @@ def case_full_disk(binary, scratch):
         check(server.request("GET", "/api/v1/models/1")[0] == 404, "the model is gone")
         check(server.request("GET", "/api/v1/healthz")[0] == 200, "the server is healthy")
         check(not os.path.exists(db + "-reserve"), "the reserve was given back for it")
+        # Without room to set the reserve aside again, ingests are refused, so
+        # the room the first delete freed is there for the next.
+        for i in range(3):
+            status, body = server.request("POST", "/api/v1/admin/models?name=after%d" % i, torus_off(30 + 2 * i, 20), auth)
+            check(status == 507 and json.loads(body)["error"]["code"] == "disk_full",
+                  "an ingest while the reserve cannot be remade is 507 disk_full (%d %s)" % (status, body[:160]))
+        status, body = server.request("DELETE", "/api/v1/admin/models/3", headers=auth)
+        check(status == 200, "a second DELETE on the full disk works (%d %s)" % (status, body[:200]))
         os.remove(os.path.join(disk, "filler"))
         status, _ = server.request("DELETE", "/api/v1/admin/models/2", headers=auth)
         check(status == 200, "with room again, the next delete works")
         check(os.path.exists(db + "-reserve"), "and makes the reserve again")
+        status, body = server.request("POST", "/api/v1/admin/models?name=room", torus_off(36, 20), auth)
+        check(status == 201, "with the reserve back, ingests are accepted again (%d %s)" % (status, body[:160]))
         server.stop()
         connection = sqlite3.connect(db)
         check(connection.execute("PRAGMA integrity_check").fetchone()[0] == "ok", "the database is intact")

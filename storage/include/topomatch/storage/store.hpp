@@ -60,7 +60,9 @@ struct StoreOptions {
   /// database, so that a delete still has room for its journal when the disk
   /// is full: remove() gives the reserve back to the file system and retries
   /// when SQLite reports a full disk, and the reserve is made again by a
-  /// later open or remove once there is room. 0: no reserve.
+  /// later open, remove or put once there is room; put and put_all refuse
+  /// (disk_full) while it cannot be, so that the next delete works too.
+  /// 0: no reserve.
   std::uint64_t reserve_bytes = 8ull << 20;
 };
 
