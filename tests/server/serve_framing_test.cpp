@@ -103,6 +103,31 @@ TEST_CASE("serve: a head of LF-only lines is refused at once, not at the read ti
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("serve: a chunk-size or trailer line ending in a bare LF is refused at once", "[server][serve][smuggling]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log");
+  const std::string head = "POST /api/v1/describe HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
+  // What a client that never sends a CR would send: Beast waits for one.
+  for (const std::string& body : {std::string("3\nOF"), std::string("3\r\nOFF\r\n4\nOFF "),
+                                  std::string("3\r\nOFF\r\n0\r\nX-T: 1\n")}) {
+    INFO(body);
+    Connection c(server.port(), std::chrono::seconds(5));
+    const auto start = std::chrono::steady_clock::now();
+    REQUIRE(c.send_all(head + body));
+    const auto reply = c.read_reply();
+    CHECK(reply.status == 400);
+    CHECK(reply.body.find("LF without CR") != std::string::npos);
+    CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+  }
+  // Chunk data may hold any bytes, LF included.
+  Connection ok(server.port(), std::chrono::seconds(10));
+  REQUIRE(ok.send_all(head + "5\r\na\nb\nc\r\n0\r\n\r\n"));
+  const auto reply = ok.read_reply();
+  CHECK(reply.status != 400);
+  CHECK(reply.body.find("LF without CR") == std::string::npos);
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("serve: a path with a %-escape is refused, so a proxy rule on the raw prefix holds",
           "[server][serve][smuggling]") {
   TempDir dir;

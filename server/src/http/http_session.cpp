@@ -228,8 +228,68 @@ void Session::on_header(beast::error_code ec) {
 }
 
 void Session::read_body() {
+  if (parser_->chunked()) return read_chunks();
   bhttp::async_read(socket_, buffer_, *parser_,
                    [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_body(ec); });
+}
+
+namespace {
+
+/// Whether bytes the parser left unread while it waits for a chunk-size line
+/// or the trailer end a line with an LF that has no CR before it. A '\n'
+/// first in them may follow a consumed '\r', so it is not counted.
+bool bare_lf_in_pending(std::string_view pending) {
+  for (std::size_t i = 1; i < pending.size(); ++i)
+    if (pending[i] == '\n' && pending[i - 1] != '\r') return true;
+  return false;
+}
+
+}  // namespace
+
+void Session::read_chunks() {
+  if (!chunk_callbacks_) {
+    chunk_callbacks_ = true;
+    // The chunk data is kept as the body would keep it; what is left of the
+    // current chunk says whether the unread bytes are data or a line.
+    on_chunk_header_ = [this](std::uint64_t size, beast::string_view, beast::error_code&) { chunk_left_ = size; };
+    on_chunk_body_ = [this](std::uint64_t remain, beast::string_view data, beast::error_code&) -> std::size_t {
+      parser_->get().body().append(data.data(), data.size());
+      chunk_left_ = remain - data.size();
+      return data.size();
+    };
+    parser_->on_chunk_header(on_chunk_header_);
+    parser_->on_chunk_body(on_chunk_body_);
+  }
+  // The parser is fed by hand: Beast's own read keeps reading while the
+  // parser waits for a CRLF, which a bare LF line never brings.
+  for (;;) {
+    if (parser_->is_done()) return on_body({});
+    if (buffer_.size() == 0) break;
+    beast::error_code ec;
+    const std::size_t used = parser_->put(buffer_.data(), ec);
+    buffer_.consume(used);
+    if (ec == bhttp::error::need_more) break;
+    if (ec) return fail_read(ec);
+    if (used == 0) break;
+  }
+  const auto pending = buffer_.data();
+  if (chunk_left_ == 0 &&
+      bare_lf_in_pending(std::string_view(static_cast<const char*>(pending.data()), pending.size()))) {
+    disarm();
+    return send(api::error_response(Error{ErrorCode::bad_parameter,
+                                          "malformed HTTP request: a chunk-size or trailer line ends with an LF "
+                                          "without CR"}),
+                true);
+  }
+  const std::size_t room = buffer_.max_size() - buffer_.size();
+  if (room == 0) return fail_read(bhttp::error::buffer_overflow);
+  socket_.async_read_some(buffer_.prepare(std::min<std::size_t>(room, 16 * 1024)),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                            if (ec == net::error::eof && n == 0) return self->fail_read(bhttp::error::partial_message);
+                            if (ec) return self->fail_read(ec);
+                            self->buffer_.commit(n);
+                            self->read_chunks();
+                          });
 }
 
 void Session::on_body(beast::error_code ec) {

@@ -21,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -125,6 +126,13 @@ private:
   void on_header(beast::error_code ec);
 
   void read_body();
+  /// A chunked body, read a piece at a time so that a bare LF ending a
+  /// chunk-size or trailer line is refused as soon as it arrives.
+  void read_chunks();
+  bool chunk_callbacks_ = false;
+  std::uint64_t chunk_left_ = 0;  ///< octets of the current chunk not yet parsed
+  std::function<void(std::uint64_t, beast::string_view, beast::error_code&)> on_chunk_header_;
+  std::function<std::size_t(std::uint64_t, beast::string_view, beast::error_code&)> on_chunk_body_;
 
   void on_body(beast::error_code ec);
 
