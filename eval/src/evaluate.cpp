@@ -98,7 +98,9 @@ DiffusionGraph collection_graph(const std::vector<SpectralSignature>& spectral, 
       nodes[i] = spectral_neighbourhood(spectral[i], collection, diffusion.neighbours, options, self);
     }
   });
+  graph.begin_batch();
   for (std::size_t i = 0; i < nodes.size(); ++i) graph.set(static_cast<std::uint32_t>(i), std::move(nodes[i]));
+  graph.end_batch();
   return graph;
 }
 

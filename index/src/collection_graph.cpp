@@ -152,12 +152,14 @@ void CollectionGraph::build(const SnapshotData& data, const Prefilter* prefilter
   data.for_each([&](const SnapshotRef& ref) {
     if (ref.spectral()) slots.push_back(slot_for(ref.id()));
   });
+  graph_.begin_batch();
   if (exact(data, prefilter)) {
     const Pool all = everything(data);
     refresh(data, slots, prefilter, &all);
   } else {
     refresh(data, slots, prefilter, nullptr);
   }
+  graph_.end_batch();
 }
 
 void CollectionGraph::add(const SnapshotData& data, std::span<const ModelId> ids, const Prefilter* prefilter) {
@@ -396,6 +398,7 @@ CollectionGraph::Report CollectionGraph::load(const std::filesystem::path& file,
     print_of_.clear();
     free_.clear();
     for (const Record& rec : records) slot_for(rec.id);
+    graph_.begin_batch();
     for (const Record& rec : records) {
       Neighbourhood n;
       n.openness = rec.openness;
@@ -406,6 +409,7 @@ CollectionGraph::Report CollectionGraph::load(const std::filesystem::path& file,
       graph_.set(slot, std::move(n));
       print_of_[slot] = rec.print;
     }
+    graph_.end_batch();
   }
   r = reconcile(data, prefilter);
   r.loaded = true;

@@ -120,7 +120,7 @@ void DiffusionGraph::rebuild_row(std::uint32_t slot) {
   node.row.clear();
   if (!node.used) return;
   std::unordered_map<std::uint32_t, double> w;
-  const double shape_w = options_.shape_weight * node.n.openness;
+  const double shape_w = options_.shape_weight * node.n.openness * row_mean_;
   // The self loop grows with the shape list, so that a node's own share of
   // its row stays that of its spectral neighbours.
   w[slot] += options_.self_weight * (1.0 + shape_w);
@@ -140,7 +140,11 @@ void DiffusionGraph::rebuild_row(std::uint32_t slot) {
 void DiffusionGraph::set(std::uint32_t slot, Neighbourhood n) {
   if (slot >= nodes_.size()) nodes_.resize(static_cast<std::size_t>(slot) + 1);
   Node& node = nodes_[slot];
-  if (node.used) link(slot, node.n, false);
+  if (node.used) {
+    link(slot, node.n, false);
+    openness_sum_ -= node.n.openness;
+    --used_;
+  }
   if (n.spectral.size() > options_.neighbours) n.spectral.resize(options_.neighbours);
   if (n.shape.size() > options_.neighbours) n.shape.resize(options_.neighbours);
   const double spectral_scale = neighbourhood_scale(n.spectral, options_);
@@ -150,21 +154,42 @@ void DiffusionGraph::set(std::uint32_t slot, Neighbourhood n) {
   node.n = std::move(n);
   node.spectral_scale = spectral_scale;
   node.shape_scale = shape_scale;
+  openness_sum_ += node.n.openness;
+  ++used_;
   link(slot, node.n, true);  // may grow nodes_: `node` is not used after it
+  if (batch_) return;
   rebuild_row(slot);
   // The affinities of edges into this node use its scale.
   if (rescaled)
     for (const std::uint32_t x : std::vector<std::uint32_t>(nodes_[slot].in)) rebuild_row(x);
+  follow_mean();
 }
 
 void DiffusionGraph::clear(std::uint32_t slot) {
   if (!used(slot)) return;
   Node& node = nodes_[slot];
   link(slot, node.n, false);
+  openness_sum_ -= node.n.openness;
+  --used_;
   node.used = false;
   node.n = {};
   node.row.clear();
+  if (batch_) return;
   for (const std::uint32_t x : std::vector<std::uint32_t>(node.in)) rebuild_row(x);
+  follow_mean();
+}
+
+void DiffusionGraph::follow_mean() {
+  const double mean = used_ ? std::max(0.0, openness_sum_) / static_cast<double>(used_) : 0.0;
+  if (std::fabs(mean - row_mean_) <= 0.01) return;
+  row_mean_ = mean;
+  for (std::uint32_t s = 0; s < nodes_.size(); ++s) rebuild_row(s);
+}
+
+void DiffusionGraph::end_batch() {
+  batch_ = false;
+  row_mean_ = used_ ? std::max(0.0, openness_sum_) / static_cast<double>(used_) : 0.0;
+  for (std::uint32_t s = 0; s < nodes_.size(); ++s) rebuild_row(s);
 }
 
 std::size_t DiffusionGraph::memory_bytes() const noexcept {
@@ -191,7 +216,7 @@ std::vector<Transition> diffusion_seeds(const DiffusionGraph& graph, const Neigh
     }
   };
   add(query.spectral, 1.0, false);
-  add(query.shape, o.shape_weight * query.openness, true);
+  add(query.shape, o.shape_weight * query.openness * graph.mean_openness(), true);
   double total = 0.0;
   for (const auto& [node, a] : w) total += a;
   std::vector<Transition> seeds;

@@ -5,10 +5,13 @@
 // the spectral method's ranked distance (its own shape gate applied) and by
 // the shape term alone. The affinity of an edge i -> j is
 // exp(-d^2 / (s_i s_j)), s the distance to the node's scale_rank-th
-// neighbour (local scaling); the shape list counts with the node's gate
-// openness u_i times shape_weight, so the extrinsic view joins only where the
-// spectral neighbourhood is flat (the shape gate's own rule, per node and per
-// query: no per-set weight). Every node also keeps a self loop of weight 1.
+// neighbour (local scaling); the shape list counts with weight
+// shape_weight * u_i * u_mean, u_i the node's gate openness and u_mean the
+// mean over the collection: the extrinsic view joins where the node's
+// spectral neighbourhood is flat, and the more so the more of the collection
+// is like that (a web collection rather than a pose collection). No per-set
+// weight: both factors are measured. Every node also keeps a self loop of
+// weight 1 plus the shape list's weight.
 // Rows are normalised into the transition matrix P.
 //
 // A query (stored or uploaded: it need not be a node) is seeded by the same
@@ -35,7 +38,7 @@ struct DiffusionOptions {
   std::size_t scale_rank = 4;   ///< s = the distance to this neighbour (at most `neighbours`)
   std::size_t steps = 5;        ///< T
   double self_weight = 1.0;     ///< the self loop's affinity
-  double shape_weight = 0.5;    ///< the shape list's weight per unit of gate openness
+  double shape_weight = 2.0;    ///< the shape list's weight per unit of u_i * u_mean
   std::size_t reach = 512;     ///< entries kept in each propagated vector
 };
 
@@ -85,6 +88,13 @@ public:
   const std::vector<std::uint32_t>& pointing_to(std::uint32_t slot) const { return nodes_[slot].in; }
   std::span<const Transition> row(std::uint32_t slot) const { return nodes_[slot].row; }
   std::size_t memory_bytes() const noexcept;
+  /// The mean gate openness u_mean the rows were last built with.
+  double mean_openness() const noexcept { return row_mean_; }
+  /// Between begin_batch() and end_batch() set() and clear() leave the rows
+  /// alone; end_batch() builds every row once (a build of n nodes then costs
+  /// O(n) rows, not a row per change of the mean).
+  void begin_batch() noexcept { batch_ = true; }
+  void end_batch();
 
 private:
   struct Node {
@@ -96,8 +106,15 @@ private:
   };
   void rebuild_row(std::uint32_t slot);
   void link(std::uint32_t from, const Neighbourhood& n, bool add);
+  /// Every row again when the mean has moved by more than a hundredth since
+  /// they were built.
+  void follow_mean();
   DiffusionOptions options_;
   std::vector<Node> nodes_;
+  double openness_sum_ = 0.0;
+  std::size_t used_ = 0;
+  double row_mean_ = 0.0;
+  bool batch_ = false;
 };
 
 /// One node's diffused score for a query, and the out-neighbours of the node
@@ -111,7 +128,7 @@ struct DiffusedScore {
 
 /// The weights a query's seeds start the walk with (normalised to sum 1):
 /// each list's entries by affinity exp(-d^2 / (s_q s_j)), the shape list's
-/// times u_q * shape_weight. Entries that are not used nodes are ignored.
+/// times shape_weight * u_q * u_mean. Entries that are not used nodes are ignored.
 std::vector<Transition> diffusion_seeds(const DiffusionGraph& graph, const Neighbourhood& query);
 
 /// The `k` best-scored nodes (0: every node reached), best first, ties by
