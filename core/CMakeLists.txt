@@ -9,7 +9,7 @@
 # tests/layering checks what CMake cannot (which headers may reach CGAL).
 
 add_library(topomatch_base STATIC base/src/cpu_budget.cpp base/src/error.cpp base/src/read_file.cpp base/src/sha256.cpp
-            base/src/write_file.cpp)
+            base/src/worker_pool.cpp base/src/write_file.cpp)
 target_include_directories(topomatch_base PUBLIC base/include)
 target_link_libraries(topomatch_base PUBLIC Threads::Threads)
 

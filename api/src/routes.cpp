@@ -8,18 +8,18 @@ namespace topomatch::api {
 
 namespace {
 constexpr std::array<Route, 12> route_table{{
-    {RouteId::search, "POST", "/api/v1/search", "search", true},
-    {RouteId::similar, "GET", "/api/v1/models/{id}/similar", "similar", true},
-    {RouteId::describe, "POST", "/api/v1/describe", "describe", true},
-    {RouteId::mesh, "POST", "/api/v1/mesh", "mesh", true},
-    {RouteId::list_models, "GET", "/api/v1/models", "list_models", false},
-    {RouteId::labels, "GET", "/api/v1/labels", "labels", false},
-    {RouteId::get_model, "GET", "/api/v1/models/{id}", "get_model", false},
-    {RouteId::model_mesh, "GET", "/api/v1/models/{id}/mesh", "model_mesh", true},
-    {RouteId::admin_ingest, "POST", "/api/v1/admin/models", "admin_ingest", true},
-    {RouteId::admin_remove, "DELETE", "/api/v1/admin/models/{id}", "admin_remove", false},
-    {RouteId::healthz, "GET", "/api/v1/healthz", "healthz", false},
-    {RouteId::metrics, "GET", "/api/v1/metrics", "metrics", false},
+    {RouteId::search, "POST", "/api/v1/search", "search", true, true},
+    {RouteId::similar, "GET", "/api/v1/models/{id}/similar", "similar", true, false},
+    {RouteId::describe, "POST", "/api/v1/describe", "describe", true, true},
+    {RouteId::mesh, "POST", "/api/v1/mesh", "mesh", true, true},
+    {RouteId::list_models, "GET", "/api/v1/models", "list_models", false, false},
+    {RouteId::labels, "GET", "/api/v1/labels", "labels", false, false},
+    {RouteId::get_model, "GET", "/api/v1/models/{id}", "get_model", false, false},
+    {RouteId::model_mesh, "GET", "/api/v1/models/{id}/mesh", "model_mesh", true, true},
+    {RouteId::admin_ingest, "POST", "/api/v1/admin/models", "admin_ingest", true, true},
+    {RouteId::admin_remove, "DELETE", "/api/v1/admin/models/{id}", "admin_remove", false, false},
+    {RouteId::healthz, "GET", "/api/v1/healthz", "healthz", false, false},
+    {RouteId::metrics, "GET", "/api/v1/metrics", "metrics", false, false},
 }};
 
 /// Segment-wise match; "{id}" takes any one non-empty segment. A trailing '/'

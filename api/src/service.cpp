@@ -191,11 +191,11 @@ Response display_mesh_response(const DisplayMesh& mesh) {
 RequestClass classify(std::string_view method, std::string_view target) {
   auto parsed = parse_target(target);
   if (!parsed) return {};
-  if (!parsed->path.starts_with("/api/")) return {"static", false};
+  if (!parsed->path.starts_with("/api/")) return {"static", false, false};
   auto match = match_route(method, parsed->path);
   if (!match) return {};
   const bool admin = match->route->id == RouteId::admin_ingest || match->route->id == RouteId::admin_remove;
-  return {match->route->name, match->route->heavy, admin};
+  return {match->route->name, match->route->heavy, match->route->extracts, admin};
 }
 
 Service::Service(index::Index& index, ServiceOptions options)

@@ -339,7 +339,7 @@ def case_full_disk(binary, scratch):
         # Without room to set the reserve aside again, ingests are refused, so
         # the room the first delete freed is there for the next.
         for i in range(3):
-            status, body = server.request("POST", "/api/v1/admin/models?name=after%d" % i, torus_off(30 + 2 * i, 20), auth)
+            status, body = server.request("POST", "/api/v1/admin/models?name=after%d" % i, torus_off(31 + 2 * i, 21), auth)
             check(status == 507 and json.loads(body)["error"]["code"] == "disk_full",
                   "an ingest while the reserve cannot be remade is 507 disk_full (%d %s)" % (status, body[:160]))
         status, body = server.request("DELETE", "/api/v1/admin/models/3", headers=auth)

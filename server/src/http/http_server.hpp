@@ -5,7 +5,7 @@
 #pragma once
 
 #include "serve_config.hpp"
-#include "worker_pool.hpp"
+#include "topomatch/base/worker_pool.hpp"
 
 #include "topomatch/api/service.hpp"
 #include "topomatch/base/error.hpp"

@@ -322,7 +322,7 @@ void Session::on_body(beast::error_code ec) {
       self->send(std::move(response), false);
     });
   };
-  if (!context_.pool.try_submit(std::move(job))) {
+  if (!context_.pool.try_submit(std::move(job), kind.extracts ? WorkerPool::Lane::slow : WorkerPool::Lane::fast)) {
     context_.service.metrics().record_rejected();
     return send(api::error_response(Error{ErrorCode::busy, "the extraction queue is full; retry later"}), true);
   }

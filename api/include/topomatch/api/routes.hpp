@@ -33,6 +33,10 @@ struct Route {
   std::string_view pattern;  ///< full path; "{id}" stands for one path segment
   std::string_view name;     ///< the `endpoint` label in /metrics
   bool heavy;                ///< CPU-bound (extraction or ranking): runs on the worker pool
+  /// Reads a mesh (an upload's extraction, a stored mesh's display copy):
+  /// tens of ms to seconds, where a ranking by stored id takes about one.
+  /// Such jobs may not fill every worker (WorkerPool's slow lane).
+  bool extracts;
 };
 
 /// Every route, in the order docs/api.md lists them.

@@ -64,6 +64,7 @@ struct ServiceOptions {
 struct RequestClass {
   std::string_view endpoint = "unmatched";  ///< Route::name; "static" outside /api/; or "unmatched"
   bool heavy = false;                       ///< run it on the worker pool
+  bool extracts = false;                    ///< Route::extracts: the pool's slow lane
   /// An admin route: the server checks its token before reading (or
   /// continuing) the body, so that an anonymous client cannot make it read one.
   bool admin = false;

@@ -1,0 +1,80 @@
+#include "topomatch/base/worker_pool.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace topomatch {
+
+WorkerPool::WorkerPool(unsigned threads, std::size_t capacity, unsigned slow_threads)
+    : capacity_(capacity),
+      slow_threads_(std::clamp(slow_threads ? slow_threads : threads - (threads > 1 ? 1u : 0u), 1u, threads)) {
+  assert(threads >= 1 && capacity >= 1);
+  threads_.reserve(threads);
+  for (unsigned i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
+}
+
+WorkerPool::~WorkerPool() { stop(); }
+
+bool WorkerPool::try_submit(std::function<void()> job, Lane lane) {
+  {
+    std::lock_guard lock(mutex_);
+    auto& queue = lane == Lane::slow ? slow_ : fast_;
+    if (stopping_ || queue.size() >= capacity_) return false;
+    queue.push_back(std::move(job));
+  }
+  // Every worker: the one woken might be barred from the slow lane.
+  wake_.notify_all();
+  return true;
+}
+
+void WorkerPool::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  for (auto& thread : threads_) {
+    if (thread.joinable()) thread.join();
+  }
+  threads_.clear();
+}
+
+void WorkerPool::work() {
+  for (;;) {
+    std::function<void()> job;
+    bool slow = false;
+    {
+      std::unique_lock lock(mutex_);
+      const auto slow_allowed = [this] { return !slow_.empty() && running_slow_ < slow_threads_; };
+      wake_.wait(lock, [&] { return !fast_.empty() || slow_allowed() || (stopping_ && slow_.empty()); });
+      if (!fast_.empty()) {
+        job = std::move(fast_.front());
+        fast_.pop_front();
+      } else if (slow_allowed()) {
+        job = std::move(slow_.front());
+        slow_.pop_front();
+        slow = true;
+        ++running_slow_;
+      } else {
+        return;  // stopping and drained
+      }
+      ++running_;
+    }
+    job();  // jobs catch their own failures: Service::handle_request never throws
+    {
+      std::lock_guard lock(mutex_);
+      --running_;
+      if (slow) --running_slow_;
+    }
+    // A slow job waiting for this one's lane.
+    if (slow) wake_.notify_all();
+  }
+}
+
+std::size_t WorkerPool::depth() const {
+  std::lock_guard lock(mutex_);
+  return fast_.size() + slow_.size() + running_;
+}
+
+}  // namespace topomatch
