@@ -5,10 +5,10 @@
 
 namespace topomatch {
 
-WorkerPool::WorkerPool(unsigned threads, std::size_t capacity, unsigned slow_threads)
-    : capacity_(capacity),
-      slow_threads_(std::clamp(slow_threads ? slow_threads : threads - (threads > 1 ? 1u : 0u), 1u, threads)) {
-  assert(threads >= 1 && capacity >= 1);
+WorkerPool::WorkerPool(unsigned workers, std::size_t capacity, unsigned fast_workers)
+    : capacity_(capacity), slow_threads_(workers) {
+  assert(workers >= 1 && capacity >= 1);
+  const unsigned threads = workers + fast_workers;
   threads_.reserve(threads);
   for (unsigned i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
 }

@@ -305,9 +305,10 @@ void add_serve(CLI::App& app) {
   cmd->add_option("--threads", config.workers, "worker threads for extraction and ranking (0 = all cores)")
       ->envname("TOPOMATCH_THREADS")
       ->capture_default_str();
-  cmd->add_option("--mesh-workers", config.mesh_workers,
-                  "workers that uploads and display meshes may hold at once (0 = --threads - 1, at least 1): searches by stored id never wait behind them")
-      ->envname("TOPOMATCH_MESH_WORKERS")
+  cmd->add_option("--fast-workers", config.fast_workers,
+                  "threads beside --threads for requests that read no mesh (searches by stored id), which then never wait behind uploads")
+      ->envname("TOPOMATCH_FAST_WORKERS")
+      ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_option("--io-threads", config.io_threads, "threads for sockets and cheap endpoints")
       ->envname("TOPOMATCH_IO_THREADS")

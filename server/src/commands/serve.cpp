@@ -180,7 +180,7 @@ int run_serve(ServeArgs args) {
   std::jthread follower = follow_database(*index, args.follow);
 
   api::Service service(*index, options);
-  WorkerPool pool(config.workers, config.queue_capacity, config.mesh_workers);
+  WorkerPool pool(config.workers, config.queue_capacity, config.fast_workers);
   boost::asio::io_context io(static_cast<int>(config.io_threads));
   http::HttpServer server(io, service, pool, config);
   auto endpoint = server.listen();
@@ -191,10 +191,10 @@ int run_serve(ServeArgs args) {
   if (!options.admin_token) {
     spdlog::warn("admin endpoints are disabled (no --admin-token-file): POST/DELETE /api/v1/admin/... answer 403");
   }
-  spdlog::info("listening on http://{}:{} ({} models from {}, {} io threads, {} workers ({} for meshes), queue {}, "
-               "at most {} connections)",
+  spdlog::info("listening on http://{}:{} ({} models from {}, {} io threads, {} workers and {} for searches by id, "
+               "queue {}, at most {} connections)",
                endpoint->address().to_string(), endpoint->port(), index->size(), args.db.string(), config.io_threads,
-               config.workers, pool.slow_threads(), config.queue_capacity, server.max_connections());
+               config.workers, config.fast_workers, config.queue_capacity, server.max_connections());
 
   run_until_signalled(io, server, config);
   pool.stop();

@@ -15,10 +15,10 @@ struct ServeConfig {
   unsigned io_threads = 2;              ///< --io-threads, TOPOMATCH_IO_THREADS: socket reads and writes, cheap endpoints
   unsigned workers = 0;                 ///< --threads, TOPOMATCH_THREADS: extraction/ranking workers; 0 = hardware concurrency
   std::size_t queue_capacity = 64;      ///< --queue, TOPOMATCH_QUEUE: heavy requests waiting in each lane; more get 503
-  /// --mesh-workers, TOPOMATCH_MESH_WORKERS: workers that requests reading a
-  /// mesh (uploads, display meshes) may hold at once; 0 = workers - 1 (at
-  /// least 1), so that a search by stored id never waits behind them.
-  unsigned mesh_workers = 0;
+  /// --fast-workers, TOPOMATCH_FAST_WORKERS: threads beside the workers that
+  /// take only requests that read no mesh (searches by stored id), so that
+  /// those never wait behind uploads.
+  unsigned fast_workers = 1;
   std::uint32_t max_header_bytes = 16 * 1024;  ///< request line plus headers; more is 431 (no big cookies here)
   std::size_t max_header_count = 64;           ///< header fields per request; more is 431
   /// --max-connections, TOPOMATCH_MAX_CONNECTIONS: client connections open at

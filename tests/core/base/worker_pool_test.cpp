@@ -20,9 +20,10 @@ bool eventually(const std::atomic<bool>& done) {
 
 }  // namespace
 
-TEST_CASE("worker pool: slow jobs never hold every worker; fast jobs pass them", "[server][pool]") {
-  WorkerPool pool(2, 8);
+TEST_CASE("worker pool: slow jobs never hold the fast workers; fast jobs pass them", "[base][pool]") {
+  WorkerPool pool(1, 8, 1);
   CHECK(pool.slow_threads() == 1);
+  CHECK(pool.threads() == 2);
   std::promise<void> release;
   const std::shared_future<void> released = release.get_future().share();
   std::atomic<int> slow_started{0};
@@ -36,7 +37,7 @@ TEST_CASE("worker pool: slow jobs never hold every worker; fast jobs pass them",
         WorkerPool::Lane::slow));
   for (int i = 0; i < 100 && slow_started.load() == 0; ++i) std::this_thread::sleep_for(10ms);
   REQUIRE(slow_started.load() == 1);
-  // The second worker is kept for fast jobs: the other slow ones wait.
+  // The fast worker takes no slow job: the other slow ones wait.
   REQUIRE(pool.try_submit([&] { fast_done = true; }, WorkerPool::Lane::fast));
   CHECK(eventually(fast_done));
   std::this_thread::sleep_for(50ms);
@@ -48,7 +49,7 @@ TEST_CASE("worker pool: slow jobs never hold every worker; fast jobs pass them",
   CHECK(pool.depth() == 0);
 }
 
-TEST_CASE("worker pool: each lane's queue is bounded; one worker serves both lanes", "[server][pool]") {
+TEST_CASE("worker pool: each lane's queue is bounded; one worker serves both lanes", "[base][pool]") {
   WorkerPool pool(1, 2);
   CHECK(pool.slow_threads() == 1);
   std::promise<void> release;
@@ -69,9 +70,21 @@ TEST_CASE("worker pool: each lane's queue is bounded; one worker serves both lan
   CHECK_FALSE(pool.try_submit([] {}));  // stopped
 }
 
-TEST_CASE("worker pool: more slow workers on request", "[server][pool]") {
-  WorkerPool pool(3, 4, 3);
-  CHECK(pool.slow_threads() == 3);
-  CHECK(WorkerPool(3, 4).slow_threads() == 2);
-  CHECK(WorkerPool(2, 4, 9).slow_threads() == 2);  // never more than the workers
+TEST_CASE("worker pool: slow jobs use every worker, fast ones every thread", "[base][pool]") {
+  WorkerPool pool(2, 8, 1);
+  CHECK(pool.slow_threads() == 2);
+  CHECK(pool.threads() == 3);
+  std::promise<void> release;
+  const std::shared_future<void> released = release.get_future().share();
+  std::atomic<int> slow_started{0};
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(pool.try_submit([&, released] { ++slow_started; released.wait(); }, WorkerPool::Lane::slow));
+  for (int i = 0; i < 200 && slow_started.load() < 2; ++i) std::this_thread::sleep_for(10ms);
+  CHECK(slow_started.load() == 2);  // both workers, not the fast one
+  std::atomic<bool> fast{false};
+  REQUIRE(pool.try_submit([&] { fast = true; }));
+  CHECK(eventually(fast));
+  release.set_value();
+  pool.stop();
+  CHECK(slow_started.load() == 3);
 }

@@ -1,9 +1,10 @@
 // A fixed set of threads for CPU-heavy requests (extraction, ranking), kept
 // apart from the I/O threads so that a slow upload never stalls accepts or
 // cheap requests. Two lanes: slow jobs (extractions, tens of ms to seconds)
-// may run on at most `slow_threads` workers at once, so that with two or more
-// workers one is always free for fast jobs (a ranking by stored id, about a
-// millisecond), which a worker takes before any slow one. Each lane's queue is
+// run on at most `workers` threads at once; `fast_workers` more threads take
+// only fast jobs (a ranking by stored id, about a millisecond), so those never
+// wait behind slow ones, and every thread takes a fast job before a slow one.
+// A fast thread costs a core little: its jobs are short. Each lane's queue is
 // bounded: when it is full, try_submit refuses at once and the caller answers
 // 503 instead of letting work pile up.
 #pragma once
@@ -20,10 +21,10 @@ namespace topomatch {
 
 class WorkerPool {
 public:
-  /// `threads` >= 1 workers; at most `capacity` >= 1 jobs waiting in each
-  /// lane (not counting running ones); slow jobs on at most `slow_threads`
-  /// workers at once (0: threads - 1, and at least 1).
-  WorkerPool(unsigned threads, std::size_t capacity, unsigned slow_threads = 0);
+  /// `workers` >= 1 threads for either lane plus `fast_workers` for fast jobs
+  /// only; at most `capacity` >= 1 jobs waiting in each lane (not counting
+  /// running ones).
+  WorkerPool(unsigned workers, std::size_t capacity, unsigned fast_workers = 0);
   /// Finishes every queued job, then joins the threads.
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
@@ -33,8 +34,9 @@ public:
   /// Queues `job` in its lane; false (and `job` is dropped) when that lane's
   /// queue is full or the pool is stopping.
   bool try_submit(std::function<void()> job, Lane lane = Lane::fast);
-  /// Workers slow jobs may hold at once.
+  /// Threads slow jobs may hold at once, and threads in all.
   unsigned slow_threads() const noexcept { return slow_threads_; }
+  unsigned threads() const noexcept { return static_cast<unsigned>(threads_.size()); }
   /// Stops taking jobs, finishes the queued ones and joins the threads. Idempotent.
   void stop();
   /// Jobs waiting or running: the queue depth /metrics shows.
