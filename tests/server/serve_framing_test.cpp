@@ -128,6 +128,53 @@ TEST_CASE("serve: a chunk-size or trailer line ending in a bare LF is refused at
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("serve: request bodies in flight are bounded by --max-body-memory, not by the connection count",
+          "[server][serve][memory]") {
+  TempDir dir;
+  ServerProcess server(dir / "models.db", dir / "serve.log", {"--max-body-memory", "1000000"});
+  const auto head = [](std::size_t length) {
+    return "POST /api/v1/search HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(length) + "\r\n\r\n";
+  };
+  // One client holds 700,000 bytes of the budget with an unfinished body.
+  auto holder = std::make_unique<Connection>(server.port(), std::chrono::seconds(10));
+  REQUIRE(holder->send_all(head(700'000) + std::string(1000, 'x')));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  {
+    // A second body that would pass the budget is refused before it is read.
+    Connection c(server.port(), std::chrono::seconds(5));
+    REQUIRE(c.send_all(head(700'000)));
+    const auto reply = c.read_reply();
+    CHECK(reply.status == 503);
+    CHECK(reply.headers.count("retry-after") == 1);
+    CHECK(reply.body.find("--max-body-memory") != std::string::npos);
+  }
+  {
+    // So is a chunked one, as soon as it grows past it.
+    Connection c(server.port(), std::chrono::seconds(5));
+    std::string chunked = "POST /api/v1/search HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
+    for (int i = 0; i < 8; ++i) chunked += "10000\r\n" + std::string(0x10000, 'y') + "\r\n";
+    c.send_all(chunked);  // the server may close before it has all of it
+    const auto reply = c.read_reply();
+    CHECK(reply.status == 503);
+  }
+  {
+    // A small one still fits.
+    Connection c(server.port(), std::chrono::seconds(10));
+    REQUIRE(c.send_all(head(5) + "hello"));
+    const auto reply = c.read_reply();
+    CHECK(reply.status != 503);
+  }
+  // The holder gives up: its bytes are free again.
+  holder.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  Connection c(server.port(), std::chrono::seconds(10));
+  REQUIRE(c.send_all(head(700'000) + std::string(700'000, 'z')));
+  const auto reply = c.read_reply();
+  CHECK(reply.status != 503);
+  CHECK(reply.status == 415);  // read whole, and not a mesh
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("serve: a path with a %-escape is refused, so a proxy rule on the raw prefix holds",
           "[server][serve][smuggling]") {
   TempDir dir;

@@ -320,6 +320,11 @@ void add_serve(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--admin-token-file", args->admin_token_file, "file holding the admin bearer token")
       ->envname("TOPOMATCH_ADMIN_TOKEN_FILE");
+  cmd->add_option("--max-body-memory", config.max_body_memory,
+                  "bytes of request bodies held at once over all connections; a body past it is 503 before it is read")
+      ->envname("TOPOMATCH_MAX_BODY_MEMORY")
+      ->check(CLI::Range(std::size_t{1} << 16, std::size_t{1} << 40))
+      ->capture_default_str();
   cmd->add_option("--max-body-bytes", service.max_body_bytes, "largest request body")
       ->envname("TOPOMATCH_MAX_BODY_BYTES")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))

@@ -90,7 +90,8 @@ bool due(const std::optional<std::chrono::steady_clock::time_point>& last, std::
 HttpServer::HttpServer(net::io_context& io, api::Service& service, WorkerPool& pool, const ServeConfig& config)
     : io_(io),
       config_(config),
-      context_{service, pool, config, stopping_},
+      bodies_(config.max_body_memory),
+      context_{service, pool, bodies_, config, stopping_},
       acceptor_(net::make_strand(io)),
       accept_timer_(acceptor_.get_executor()),
       evict_timer_(acceptor_.get_executor()),

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "serve_config.hpp"
+#include "body_budget.hpp"
 #include "topomatch/base/worker_pool.hpp"
 
 #include "topomatch/api/service.hpp"
@@ -54,6 +55,7 @@ private:
 struct SessionContext {
   api::Service& service;
   WorkerPool& pool;
+  BodyBudget& bodies;
   const ServeConfig& config;
   const std::atomic<bool>& stopping;  ///< the server is shutting down: no keep-alive, no new request
 };
@@ -91,6 +93,7 @@ private:
   boost::asio::io_context& io_;
   const ServeConfig& config_;
   std::atomic<bool> stopping_{false};
+  BodyBudget bodies_;
   SessionContext context_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer accept_timer_;

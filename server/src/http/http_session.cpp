@@ -217,6 +217,7 @@ void Session::on_header(beast::error_code ec) {
       return send(api::error_response(ok.error()), true);
     }
   }
+  if (length && *length > 0 && !hold_body(static_cast<std::size_t>(*length))) return;
   if (expects_continue) {
     continue_.emplace(bhttp::status::continue_, header.version());
     return bhttp::async_write(socket_, *continue_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
@@ -272,6 +273,7 @@ void Session::read_chunks() {
     if (ec) return fail_read(ec);
     if (used == 0) break;
   }
+  if (!hold_body(parser_->get().body().size() + buffer_.size())) return;
   const auto pending = buffer_.data();
   if (chunk_left_ == 0 &&
       bare_lf_in_pending(std::string_view(static_cast<const char*>(pending.data()), pending.size()))) {
@@ -381,8 +383,28 @@ void Session::send(api::Response answer, bool close_after) {
   });
 }
 
+bool Session::hold_body(std::size_t n) {
+  if (n <= body_held_) return true;
+  if (context_.bodies.take(n - body_held_)) {
+    body_held_ = n;
+    return true;
+  }
+  disarm();
+  send(api::error_response(Error{ErrorCode::busy, "request bodies in flight are at the server's budget of " +
+                                                      std::to_string(context_.bodies.limit()) +
+                                                      " bytes (--max-body-memory); retry later"}),
+       true);
+  return false;
+}
+
+void Session::release_body() noexcept {
+  context_.bodies.give(body_held_);
+  body_held_ = 0;
+}
+
 void Session::on_write(beast::error_code ec, std::size_t bytes) {
   disarm();
+  release_body();
   const double seconds = ms_since(start_) / 1000.0;
   const std::string_view method = method_.empty() ? "-" : std::string_view(method_);
   if (ec) {

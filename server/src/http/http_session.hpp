@@ -52,6 +52,8 @@ public:
   /// unknown length, or awaiting 100 Continue) is refused before its body.
   static constexpr std::uint64_t early_refusal_bytes = 1 << 20;
   ~Session() {
+    // A job that outlived its connection held the body until now.
+    release_body();
     // The socket closes first, so that the descriptor is free when the listener resumes.
     beast::error_code ignored;
     socket_.close(ignored);
@@ -129,6 +131,11 @@ private:
   /// A chunked body, read a piece at a time so that a bare LF ending a
   /// chunk-size or trailer line is refused as soon as it arrives.
   void read_chunks();
+  /// Holds `n` bytes of the body budget in all for this request (more as a
+  /// chunked body grows); false past the budget, and the 503 is sent.
+  bool hold_body(std::size_t n);
+  void release_body() noexcept;
+  std::size_t body_held_ = 0;
   bool chunk_callbacks_ = false;
   std::uint64_t chunk_left_ = 0;  ///< octets of the current chunk not yet parsed
   std::function<void(std::uint64_t, beast::string_view, beast::error_code&)> on_chunk_header_;

@@ -19,6 +19,10 @@ struct ServeConfig {
   /// take only requests that read no mesh (searches by stored id), so that
   /// those never wait behind uploads.
   unsigned fast_workers = 1;
+  /// --max-body-memory, TOPOMATCH_MAX_BODY_MEMORY: bytes of request bodies
+  /// held at once over every connection (read, queued or handled); a body
+  /// past it is 503 busy before it is read (BodyBudget).
+  std::size_t max_body_memory = std::size_t{1} << 30;
   std::uint32_t max_header_bytes = 16 * 1024;  ///< request line plus headers; more is 431 (no big cookies here)
   std::size_t max_header_count = 64;           ///< header fields per request; more is 431
   /// --max-connections, TOPOMATCH_MAX_CONNECTIONS: client connections open at
