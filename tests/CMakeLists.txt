@@ -52,6 +52,16 @@ set(suites
   "api|api|topomatch_api SQLite::SQLite3"
   "server|server|topomatch_test_sqlite topomatch_api")
 
+# catch_discover_tests splits a name at ';' into a filter that matches no case,
+# and a filter that matches nothing passes: such a case would never run.
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${test_sources})
+  file(STRINGS ${source} named_with_semicolon REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(named_with_semicolon)
+    message(FATAL_ERROR "${source}: a TEST_CASE name holds a ';', which ctest cannot run: ${named_with_semicolon}")
+  endif()
+endforeach()
+
 foreach(suite ${suites})
   string(REPLACE "|" ";" parts "${suite}")
   list(GET parts 0 name)

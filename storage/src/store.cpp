@@ -451,6 +451,17 @@ Expected<void> Store::replace_descriptors(ModelId id, const NewModel& model) {
     if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "delete descriptors");
   }
   if (auto ok = s.write_descriptors(id, model); !ok) return ok;
+  {
+    // The stored mesh read again: its report too (which also repairs a
+    // report that no longer decodes).
+    StatementUse use(s.update_report);
+    use.bind(1, id);
+    use.bind(2, to_string(model.report.format));
+    use.bind(3, static_cast<std::int64_t>(model.report.vertices));
+    use.bind(4, static_cast<std::int64_t>(model.report.faces));
+    use.bind_blob(5, encode_mesh_report(model.report));
+    if (use.step() != SQLITE_DONE) return sqlite_error(s.db, "update mesh report");
+  }
   return tx->commit();
 }
 

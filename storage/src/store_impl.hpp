@@ -31,7 +31,7 @@ struct Store::Impl {
   std::mutex mutex;
   std::filesystem::path reserve;  ///< the reserve file; empty: none (":memory:", read-only, reserve_bytes 0)
 
-  Statement find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
+  Statement update_report, find_sha, insert_model, insert_descriptor, insert_mesh, select_model, list_all, list_label,
       count_all, count_label, count_named, select_labels, delete_model, select_mesh, model_exists, select_descriptor,
       descriptor_infos, delete_descriptors, insert_ranking, select_ids, scan, scan_one, select_changes, last_change,
       data_version;
@@ -45,6 +45,7 @@ struct Store::Impl {
     };
     const Item items[] = {
         {&find_sha, "SELECT id FROM models WHERE sha256 = ?1"},
+        {&update_report, "UPDATE models SET format = ?2, vertices = ?3, faces = ?4, report = ?5 WHERE id = ?1"},
         {&insert_model,
          "INSERT INTO models(name, label, metadata, format, sha256, vertices, faces, report) "
          "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"},

@@ -603,7 +603,7 @@ TEST_CASE("a parameter given twice is refused, naming it", "[api][service]") {
   }
 }
 
-TEST_CASE("HEAD is routed as GET; Allow lists it", "[api][service]") {
+TEST_CASE("HEAD is routed as GET, Allow lists it", "[api][service]") {
   Fixture f;
   const auto id = f.ingest(mesh_off(ShapeKind::torus), "torus", "ring");
   const auto get = f.call("GET", "/api/v1/models/" + std::to_string(id));
@@ -686,7 +686,7 @@ TEST_CASE("a query over query_simplify_vertices is simplified, answered, and say
   CHECK(body["results"][0]["score"].get<double>() > body["results"][1]["score"].get<double>());
 }
 
-TEST_CASE("a 6-vertex query is refined and ranked; unrefined it is a 422 naming the query", "[api][service]") {
+TEST_CASE("a 6-vertex query is refined and ranked, unrefined it is a 422 naming the query", "[api][service]") {
   const std::string tiny(topomatch::testing::octahedron_off);  // 6 vertices: 5 eigenvalues, not 60
   {
     Fixture f(Fixture::with_token());
@@ -755,7 +755,7 @@ TEST_CASE("every answer, JSON and errors alike, says X-Content-Type-Options: nos
   CHECK(f.call("POST", "/api/v1/search", "not a mesh").header("X-Content-Type-Options") == "nosniff");
 }
 
-TEST_CASE("a long method or path is not echoed whole; booleans say every spelling they take", "[api][service]") {
+TEST_CASE("a long method or path is not echoed whole, booleans say every spelling they take", "[api][service]") {
   Fixture f(Fixture::with_token());
   const std::string method(10000, 'X');
   const auto refused = f.call(method, "/api/v1/healthz");

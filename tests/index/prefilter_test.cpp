@@ -100,7 +100,7 @@ TEST_CASE("prefilter vector: its distance is three times the spectral method's D
   CHECK_FALSE(prefilter_vector(short_one));
 }
 
-TEST_CASE("prefilter vector: D is the nearer copy's; without an affine copy on either side, the canonical one's",
+TEST_CASE("prefilter vector: D is the nearer copy's, without an affine copy on either side, the canonical one's",
           "[storage][prefilter]") {
   const auto a = spectral_signature(*creature_bases()[1].spectral, creature_bases()[1].topo);
   const auto b = spectral_signature(*creature_bases()[4].spectral, creature_bases()[4].topo);

@@ -51,7 +51,7 @@ TEST_CASE("describe --json prints the points of a generated creature", "[server]
   CHECK(count(" 30 60 230\n") == 2);
 }
 
-TEST_CASE("describe --plain-lsd finds at least as many points; text mode", "[server][describe]") {
+TEST_CASE("describe --plain-lsd finds at least as many points, text mode", "[server][describe]") {
   TempDir dir;
   const auto mesh = dir / "c.off";
   REQUIRE(run_topomatch(dir, "generate --limbs 3 --vertices 2000 -o " + quoted(mesh)).exit_code == 0);

@@ -20,7 +20,7 @@ TEST_CASE("help: generate's numeric options read INT, not TEXT", "[server][cli][
     CHECK(help.out.find(option) == std::string::npos);
 }
 
-TEST_CASE("help: search's targets sentence ends; reindex says --plain-lsd as describe and eval do", "[server][cli][help]") {
+TEST_CASE("help: search's targets sentence ends, reindex says --plain-lsd as describe and eval do", "[server][cli][help]") {
   TempDir dir;
   const auto search = run_topomatch(dir, "search --help");
   REQUIRE(search.exit_code == 0);

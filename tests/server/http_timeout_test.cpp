@@ -39,7 +39,7 @@ TEST_CASE("http: a client sending headers one byte a second is cut off with 408"
   CHECK(server.log_text().find(" 408 ") != std::string::npos);
 }
 
-TEST_CASE("http: an idle keep-alive connection is closed; an active one is kept", "[server][http_timeout]") {
+TEST_CASE("http: an idle keep-alive connection is closed, an active one is kept", "[server][http_timeout]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log", {"--idle-timeout-ms", "500"});
   Connection c(server.port());

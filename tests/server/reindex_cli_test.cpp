@@ -82,7 +82,7 @@ TEST_CASE("after reindex --bands, search --db describes the query like the store
   CHECK(run.err.find("other options") == std::string::npos);
 }
 
-TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on such a model", "[server][reindex]") {
+TEST_CASE("reindex rebuilds rows that do not decode, get and similar agree on such a model", "[server][reindex]") {
   TempDir dir;
   generated_meshes(dir / "meshes", 3);
   const auto db = dir / "models.db";
@@ -91,6 +91,8 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
   // a topo descriptor too, whose read fails on every GET.
   exec_sql(db, "UPDATE ranking SET signature = x'00' WHERE model_id = 2");
   exec_sql(db, "UPDATE descriptors SET blob = x'00' WHERE model_id = 3 AND method = 'topo'");
+  // And a mesh report that no longer decodes.
+  exec_sql(db, "UPDATE models SET report = x'deadbeef' WHERE id = 1");
   {
     ServerProcess server(db, dir / "serve.log");
     const int port = server.port();
@@ -105,6 +107,7 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
     CHECK(http_call(port, "GET", "/api/v1/models/404/similar").status == 404);
     // A server-side failure: 500, and logged at error level, not info.
     CHECK(http_call(port, "GET", "/api/v1/models/3").status == 500);
+    CHECK(http_call(port, "GET", "/api/v1/models/1").status == 500);
     CHECK(server.stop() == 0);
     const std::string log = server.log_text();
     CHECK(log.find(" error GET /api/v1/models/3 500 ") != std::string::npos);
@@ -117,7 +120,7 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
   std::vector<std::string> rebuilt;
   for (const auto& line : ingest_lines(run.out, "rebuilt")) rebuilt.push_back(line[1]);
   std::sort(rebuilt.begin(), rebuilt.end());  // lines come in completion order
-  CHECK(rebuilt == std::vector<std::string>{"2", "3"});
+  CHECK(rebuilt == std::vector<std::string>{"1", "2", "3"});
   {
     auto store = st::Store::open(db);
     REQUIRE(store);
@@ -129,6 +132,10 @@ TEST_CASE("reindex rebuilds rows that do not decode; get and similar agree on su
   ServerProcess server(db, dir / "serve2.log");
   CHECK(server.log_text().find("left out of the index") == std::string::npos);
   CHECK(http_call(server.port(), "GET", "/api/v1/models/3").status == 200);
+  const auto repaired = http_call(server.port(), "GET", "/api/v1/models/1");
+  REQUIRE(repaired.status == 200);
+  CHECK(nlohmann::json::parse(repaired.body)["mesh"]["vertices"].get<int>() > 0);
+  CHECK(http_call(server.port(), "GET", "/api/v1/models/1/mesh").status == 200);
   const auto similar = http_call(server.port(), "GET", "/api/v1/models/2/similar");
   REQUIRE(similar.status == 200);
   CHECK(nlohmann::json::parse(similar.body)["results"].size() == 2);

@@ -205,7 +205,7 @@ TEST_CASE("serve: runs with glibc's heaps on huge pages unless told otherwise", 
   CHECK(http_call(server.port(), "GET", "/api/v1/healthz").status == 200);
 }
 
-TEST_CASE("serve: limits on bodies, meshes and headers; malformed HTTP", "[server][serve]") {
+TEST_CASE("serve: limits on bodies, meshes and headers, malformed HTTP", "[server][serve]") {
   TempDir dir;
   ServerProcess server(dir / "models.db", dir / "serve.log",
                        {"--max-body-bytes", "1000000", "--max-vertices", "2000", "--max-header-count", "20"});
@@ -300,7 +300,7 @@ TEST_CASE("serve: a full worker queue answers 503 with Retry-After at once", "[s
         std::string::npos);
 }
 
-TEST_CASE("serve: SIGTERM finishes the request in flight; a restart keeps every model", "[server][serve]") {
+TEST_CASE("serve: SIGTERM finishes the request in flight, a restart keeps every model", "[server][serve]") {
   TempDir dir;
   write_file(dir / "token", "let-me-in");
   std::vector<std::string> args = {"--admin-token-file", (dir / "token").string()};

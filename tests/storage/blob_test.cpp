@@ -476,7 +476,7 @@ TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads with
   CHECK(spectral_refusal(short_one).find("affine HKS quantiles") != std::string::npos);
 }
 
-TEST_CASE("spectral signature blobs: the affine vectors round-trip; rows written before them read without",
+TEST_CASE("spectral signature blobs: the affine vectors round-trip, rows written before them read without",
           "[storage][blob]") {
   SpectralSignature s;
   for (int i = 1; i <= 60; ++i) s.log_spectrum.push_back(std::log(2.0f * static_cast<float>(i)));

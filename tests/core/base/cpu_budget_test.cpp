@@ -34,7 +34,7 @@ TEST_CASE("CpuBudget counts the creating thread's CPU time, not sleep", "[core][
   CHECK(refused.error().message.find("the sweep") != std::string::npos);
 }
 
-TEST_CASE("CpuBudget: another thread reads the creator's clock; 0 is no limit", "[core][base][cpu_budget]") {
+TEST_CASE("CpuBudget: another thread reads the creator's clock, 0 is no limit", "[core][base][cpu_budget]") {
   CpuBudget budget(5ms);
   std::atomic<bool> seen{true};
   // A helper that burns its own CPU does not use up the creator's budget.

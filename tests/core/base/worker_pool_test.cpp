@@ -20,7 +20,7 @@ bool eventually(const std::atomic<bool>& done) {
 
 }  // namespace
 
-TEST_CASE("worker pool: slow jobs never hold the fast workers; fast jobs pass them", "[base][pool]") {
+TEST_CASE("worker pool: slow jobs never hold the fast workers, fast jobs pass them", "[base][pool]") {
   WorkerPool pool(1, 8, 1);
   CHECK(pool.slow_threads() == 1);
   CHECK(pool.threads() == 2);
@@ -49,7 +49,7 @@ TEST_CASE("worker pool: slow jobs never hold the fast workers; fast jobs pass th
   CHECK(pool.depth() == 0);
 }
 
-TEST_CASE("worker pool: each lane's queue is bounded; one worker serves both lanes", "[base][pool]") {
+TEST_CASE("worker pool: each lane's queue is bounded, one worker serves both lanes", "[base][pool]") {
   WorkerPool pool(1, 2);
   CHECK(pool.slow_threads() == 1);
   std::promise<void> release;

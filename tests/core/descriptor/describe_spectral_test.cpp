@@ -76,7 +76,7 @@ TEST_CASE("describe_spectral: the same for a rotated, moved or scaled copy", "[c
   CHECK(spectral_points_match(a.signature, b.signature).score > 0.999);
 }
 
-TEST_CASE("describe_spectral: two poses of a creature score above two creatures; decimation moves little",
+TEST_CASE("describe_spectral: two poses of a creature score above two creatures, decimation moves little",
           "[core][describe_spectral]") {
   const Described a = described(test_creature(4, 0, 1)), pose = described(test_creature(4, 0, 9));
   const Described other = described(test_creature(6, 3, 1));
@@ -132,7 +132,7 @@ TEST_CASE("describe_spectral: slivers and needles, a mesh smaller than the copy,
   CHECK(describe_spectral(m, *topo, few).error().code == ErrorCode::bad_parameter);
 }
 
-TEST_CASE("describe_shapedna: 30 eigenvalues; a sphere's are 4 pi l(l+1)", "[core][describe_shapedna]") {
+TEST_CASE("describe_shapedna: 30 eigenvalues, a sphere's are 4 pi l(l+1)", "[core][describe_shapedna]") {
   const auto s = describe_shapedna(topomatch::testing::icosphere(4));
   REQUIRE(s);
   REQUIRE(s->eigenvalues.size() == 30);

@@ -30,7 +30,7 @@ TEST_CASE("shape_harmonics: one non-negative norm per shell and degree", "[core]
   CHECK(shape_harmonics(Mesh{}).empty());
 }
 
-TEST_CASE("shape_harmonics: the same up to the grid for a rotated, mirrored, moved and scaled copy; "
+TEST_CASE("shape_harmonics: the same up to the grid for a rotated, mirrored, moved and scaled copy, "
           "another creature and another pose are farther",
           "[core][shape_harmonics]") {
   const Mesh m = solid_creature(4, 0, 1);

@@ -66,7 +66,7 @@ TEST_CASE("topological_points: sphere and ellipsoid give 2 maxima, no saddle", "
   }
 }
 
-TEST_CASE("topological_points: a noisy sphere still gives 2 maxima; plain LSD does not", "[core][topological_points]") {
+TEST_CASE("topological_points: a noisy sphere still gives 2 maxima, plain LSD does not", "[core][topological_points]") {
   const Swept s = sweep(noisy_sphere(4, 0.3));
   CHECK(count(s.checked, PointKind::maximum) == 2);
   CHECK(count(s.checked, PointKind::saddle) == 0);

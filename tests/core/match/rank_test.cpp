@@ -135,7 +135,7 @@ SpectralSignature flat_signature(float hks) {
 
 }  // namespace
 
-TEST_CASE("rank_spectral expands the query by its nearest entry; a stored copy keeps score 1", "[core][rank]") {
+TEST_CASE("rank_spectral expands the query by its nearest entry, a stored copy keeps score 1", "[core][rank]") {
   const auto q = flat_signature(0.0f);
   // x1 is nearer the query than x2, x2 nearer the query's nearest entry n.
   const std::vector<SpectralSignature> collection{flat_signature(-0.15f), flat_signature(0.1f), flat_signature(0.2f),

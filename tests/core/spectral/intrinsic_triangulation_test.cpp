@@ -56,7 +56,7 @@ TEST_CASE("intrinsic_triangulation: flips to Delaunay, keeping area and vertices
   }
 }
 
-TEST_CASE("intrinsic_triangulation: a Delaunay mesh is left alone; scale and mollification", "[core][intrinsic_triangulation]") {
+TEST_CASE("intrinsic_triangulation: a Delaunay mesh is left alone, scale and mollification", "[core][intrinsic_triangulation]") {
   const Mesh m = icosphere(2);
   const auto t = intrinsic_triangulation(*canonical_mesh(m));
   CHECK(t.flips == 0);

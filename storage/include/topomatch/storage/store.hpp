@@ -252,8 +252,9 @@ public:
   /// for it), corrupt_record.
   Expected<SpectralDescriptor> spectral(ModelId id);
 
-  /// Replaces every descriptor of the model in one transaction (reindex):
-  /// those of `model` (its other fields are not used). Errors: not_found,
+  /// Replaces every descriptor of the model and its mesh report (format,
+  /// counts) in one transaction (reindex): those of `model`, made from the
+  /// stored mesh again (its other fields are not used). Errors: not_found,
   /// descriptor_failed (as put).
   Expected<void> replace_descriptors(ModelId id, const NewModel& model);
 
