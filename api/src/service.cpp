@@ -247,17 +247,25 @@ public:
   }
 
 private:
+  /// The CPU-time budget of a query's work, which also stops it once its
+  /// client has gone (Request::cancelled); nullopt when there is neither.
+  std::optional<CpuBudget> query_budget(const Request& request) const {
+    if (options_.query_cpu_budget.count() <= 0 && !request.cancelled) return std::nullopt;
+    std::optional<CpuBudget> budget(std::in_place, options_.query_cpu_budget);
+    budget->cancel_on(request.cancelled.get());
+    return budget;
+  }
+
   /// The extraction of an upload. A query (search, describe: stored nowhere,
-  /// open to anyone) is held to the query limits and the CPU-time budget.
-  Expected<Analysis> analyzed(const Upload& upload, AnalyzeOptions options, bool query) {
+  /// open to anyone) is held to the query limits and the CPU-time budget, and
+  /// stops when its client goes.
+  Expected<Analysis> analyzed(const Upload& upload, AnalyzeOptions options, bool query, const Request& request) {
     Execution execution = options_.extraction;
     std::optional<CpuBudget> budget;
     if (query) {
       options.read = query_read_options(options.read);
-      if (options_.query_cpu_budget.count() > 0) {
-        budget.emplace(options_.query_cpu_budget);
-        execution.budget = &*budget;
-      }
+      budget = query_budget(request);
+      if (budget) execution.budget = &*budget;
     }
     auto start = Clock::now();
     auto analysis = analyze(std::as_bytes(std::span(upload.bytes.data(), upload.bytes.size())), upload.format, options,
@@ -335,7 +343,7 @@ private:
     if (!params) return std::unexpected(params.error());
     auto upload = upload_of(request, target);
     if (!upload) return std::unexpected(upload.error());
-    auto analysis = analyzed(*upload, analyze_options_for(params->search.method, options_.analyze), true);
+    auto analysis = analyzed(*upload, analyze_options_for(params->search.method, options_.analyze), true, request);
     if (!analysis) return std::unexpected(analysis.error());
     const index::QueryDescriptors query = index::query_descriptors(*analysis);
     auto hits = index_.search(query, params->search);
@@ -412,7 +420,7 @@ private:
     // ShapeDNA solves on the whole mesh: a baseline only ingest pays for.
     AnalyzeOptions options = options_.analyze;
     options.with_shapedna = false;
-    auto analysis = analyzed(*upload, options, true);
+    auto analysis = analyzed(*upload, options, true, request);
     if (!analysis) return std::unexpected(analysis.error());
     json body = analysis_json(*analysis);
     body["took_ms"] = ms_since(start);
@@ -425,8 +433,11 @@ private:
     if (!max_vertices) return std::unexpected(max_vertices.error());
     auto upload = upload_of(request, target);
     if (!upload) return std::unexpected(upload.error());
-    // Open to anyone and sent the same file as a search: the query limits.
-    const ReadOptions read = query_read_options(options_.analyze.read);
+    // Open to anyone and sent the same file as a search: the query limits,
+    // and the query's CPU-time budget.
+    ReadOptions read = query_read_options(options_.analyze.read);
+    auto budget = query_budget(request);
+    if (budget) read.budget = &*budget;
     auto shown = display_mesh(std::as_bytes(std::span(upload->bytes.data(), upload->bytes.size())), upload->format,
                               read, *max_vertices);
     if (!shown) {
@@ -560,7 +571,7 @@ private:
       return json_response(200, body);
     }
 
-    auto analysis = analyzed(*upload, options_.analyze, false);
+    auto analysis = analyzed(*upload, options_.analyze, false, request);
     if (!analysis) return std::unexpected(analysis.error());
     std::string name;
     if (auto given = target.param("name"); given && !given->empty()) {

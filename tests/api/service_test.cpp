@@ -658,6 +658,27 @@ TEST_CASE("search and describe uploads have their own vertex limit and CPU-time 
   CHECK(error_code(costly) == "budget_exceeded");
   CHECK(json::parse(costly.body)["error"]["message"].get<std::string>().find("1 ms") != std::string::npos);
   CHECK(tight.admin("POST", "/api/v1/admin/models?name=t", big).status == 201);
+
+  // A query whose client has gone stops at its first check, on every
+  // endpoint that reads an upload; an ingest is never cut short.
+  Fixture plain;
+  const auto gone = std::make_shared<std::atomic<bool>>(true);
+  for (const char* target : {"/api/v1/search", "/api/v1/describe", "/api/v1/mesh"}) {
+    INFO(target);
+    Request request{"POST", target, {}, big};
+    request.cancelled = gone;
+    const auto stopped = plain.service.handle_request(request);
+    CHECK(error_code(stopped) == "budget_exceeded");
+    CHECK(json::parse(stopped.body)["error"]["message"].get<std::string>().find("the client closed the connection") !=
+          std::string::npos);
+  }
+  Request ingest{"POST", "/api/v1/admin/models?name=kept", {{"Authorization", "Bearer tok"}}, big};
+  ingest.cancelled = gone;
+  CHECK(plain.service.handle_request(ingest).status == 201);
+  // Not gone: answered.
+  Request kept{"POST", "/api/v1/describe", {}, big};
+  kept.cancelled = std::make_shared<std::atomic<bool>>(false);
+  CHECK(plain.service.handle_request(kept).status == 200);
 }
 
 TEST_CASE("a query over query_simplify_vertices is simplified, answered, and says so", "[api][service]") {

@@ -83,8 +83,9 @@ TEST_CASE("serve: a client that closes while its 5k upload is described is dropp
     }
     CHECK(metric_reaching(port, closed_series, 1) == 1);
     CHECK(metric_reaching(port, depth_series, 0) == 0);  // the job ended (or was skipped)
-    // The extraction under way runs to its end (core cannot be interrupted),
-    // then its answer is dropped (the log check below: no 200 for it).
+    // The extraction under way stops at its next budget check (the client's
+    // close cancels it), and nothing is answered (the log check below: no 200
+    // for it).
     const double extractions = metric_value(port, extractions_series);
     CHECK((extractions == 0 || extractions == 1));
     if (extractions == 0) WARN("the worker had not taken the job when the client left: it was skipped, not dropped");

@@ -24,10 +24,13 @@ CpuBudget::CpuBudget(std::chrono::milliseconds limit) : limit_(limit) {
 
 std::chrono::nanoseconds CpuBudget::used() const noexcept { return cpu_now(clock_) - start_; }
 
-bool CpuBudget::exceeded() const noexcept { return limit_.count() > 0 && used() > limit_; }
+bool CpuBudget::exceeded() const noexcept { return cancelled() || (limit_.count() > 0 && used() > limit_); }
 
 Expected<void> CpuBudget::check(std::string_view stage) const {
   if (!exceeded()) return {};
+  if (cancelled())
+    return make_error(ErrorCode::budget_exceeded,
+                      "stopped during " + std::string(stage) + ": the client closed the connection");
   return make_error(ErrorCode::budget_exceeded,
                     "the mesh costs more than the CPU-time budget of " + std::to_string(limit_.count()) +
                         " ms (used up during " + std::string(stage) + "); send a smaller mesh");

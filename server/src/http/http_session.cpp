@@ -313,6 +313,7 @@ void Session::on_body(beast::error_code ec) {
   if (!kind.heavy) return send(context_.service.handle_request(request), false);
 
   abandoned_ = std::make_shared<std::atomic<bool>>(false);
+  request.cancelled = abandoned_;  // a query's extraction stops once its client has gone
   // The work guard keeps io_context::run() alive while the job is away, so a
   // shutdown waits for it instead of dropping its answer. A job whose client
   // has gone before a worker took it is not run: nobody would read the answer.

@@ -60,3 +60,22 @@ TEST_CASE("check_budget: no budget always passes, a spent one names the stage", 
   CHECK(spent.error().code == ErrorCode::budget_exceeded);
   CHECK(spent.error().message.find("during parsing") != std::string::npos);
 }
+
+TEST_CASE("CpuBudget: a cancelled budget stops the work at its next check, with or without a limit",
+          "[core][base][cpu_budget]") {
+  std::atomic<bool> gone{false};
+  CpuBudget unlimited(0ms);
+  unlimited.cancel_on(&gone);
+  CHECK(unlimited.check("parsing"));
+  gone = true;
+  CHECK(unlimited.cancelled());
+  CHECK(unlimited.exceeded());
+  const auto stopped = unlimited.check("repairing");
+  REQUIRE_FALSE(stopped);
+  CHECK(stopped.error().code == ErrorCode::budget_exceeded);
+  CHECK(stopped.error().message.find("repairing") != std::string::npos);
+  CHECK(stopped.error().message.find("the client closed the connection") != std::string::npos);
+  CpuBudget roomy(10'000ms);
+  roomy.cancel_on(&gone);
+  CHECK_FALSE(roomy.check("describing"));
+}

@@ -6,6 +6,7 @@
 
 #include "topomatch/base/error.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <string_view>
@@ -19,8 +20,13 @@ public:
 
   /// CPU time the creating thread has used since construction. Callable from any thread.
   std::chrono::nanoseconds used() const noexcept;
-  /// Whether used() is over the limit (never, without a limit).
+  /// Whether used() is over the limit (never, without a limit), or the work
+  /// was cancelled.
   bool exceeded() const noexcept;
+  /// Stops the work at its next check once `*flag` is true (the client that
+  /// asked for it has gone); the flag must outlive the budget.
+  void cancel_on(const std::atomic<bool>* flag) noexcept { cancelled_ = flag; }
+  bool cancelled() const noexcept { return cancelled_ && cancelled_->load(std::memory_order_relaxed); }
   std::chrono::milliseconds limit() const noexcept { return limit_; }
 
   /// budget_exceeded naming `stage` and the limit, when exceeded(); else success.
@@ -28,6 +34,7 @@ public:
 
 private:
   std::chrono::milliseconds limit_;
+  const std::atomic<bool>* cancelled_ = nullptr;
   clockid_t clock_{};
   std::chrono::nanoseconds start_{};
 };
