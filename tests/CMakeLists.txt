@@ -133,7 +133,7 @@ add_dependencies(bench_server topomatch)
 
 # The slow cases of the attack on the server (tests/attack/attacks.py), each a
 # few seconds under a short timeout; full-disk skips unless run as root.
-foreach(case fd-exhaustion connection-cap big-upload full-disk)
+foreach(case fd-exhaustion connection-cap big-upload fans full-disk)
   add_test(NAME "attack: ${case}" COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/attack/attacks.py $<TARGET_FILE:topomatch> ${case})
   set_tests_properties("attack: ${case}" PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 endforeach()

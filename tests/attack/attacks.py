@@ -13,6 +13,10 @@ CASE is one of:
   big-upload      a 200k-vertex mesh sent to search costs a worker well under a
                   second (413 naming the limit), as does one just under the
                   query limit (answered, or 422 once the CPU budget is gone)
+  fans            240,000 triangles on one edge and 120,000 at one vertex, sent
+                  to /search, /describe and /mesh: each refused (422, naming
+                  the fan) for well under a second of server CPU, whatever
+                  the CPU budget
   full-disk       DELETE on a full disk succeeds (root only: a private mount
                   namespace with a small tmpfs; skipped otherwise)
 
@@ -289,6 +293,44 @@ def case_big_upload(binary, scratch):
     server.stop()
 
 
+def edge_fan_off(n):
+    """n triangles sharing the edge (0, 1): no surface, and quadratic to orient or simplify."""
+    lines = ["OFF", "%d %d 0" % (n + 2, n), "0 0 0", "1 0 0"]
+    lines += ["0.5 %f %f" % ((k % 100) / 100.0, 1 + k / 1000.0) for k in range(n)]
+    lines += ["3 0 1 %d" % (k + 2) for k in range(n)]
+    return ("\n".join(lines) + "\n").encode()
+
+
+def bow_tie_off(n):
+    """n triangles meeting only at vertex 0: a fan at one vertex."""
+    lines = ["OFF", "%d %d 0" % (2 * n + 1, n), "0 0 0"]
+    for k in range(n):
+        a = 2 * math.pi * k / n
+        b = a + math.pi / n * 0.5
+        lines.append("%f %f %f" % (math.cos(a), math.sin(a), (k % 7) * 0.01))
+        lines.append("%f %f %f" % (math.cos(b), math.sin(b), (k % 5) * 0.01))
+    lines += ["3 0 %d %d" % (2 * k + 1, 2 * k + 2) for k in range(n)]
+    return ("\n".join(lines) + "\n").encode()
+
+
+def case_fans(binary, scratch):
+    # The budget is 10 s here: the fans must be refused by what they are, not
+    # by running out of it (240k on one edge took 32 s of CPU before).
+    server = Server(binary, os.path.join(scratch, "m.db"), os.path.join(scratch, "serve.log"),
+                    ["--threads", "1", "--query-cpu-ms", "10000"])
+    for name, mesh, says in [("240k triangles on one edge", edge_fan_off(240000), "share one edge"),
+                             ("120k triangles at one vertex", bow_tie_off(120000), "meet at one vertex")]:
+        for target in ("/api/v1/search", "/api/v1/describe", "/api/v1/mesh"):
+            before = server.cpu_seconds()
+            status, body = server.request("POST", target, mesh, {"Content-Type": "model/off"})
+            used = server.cpu_seconds() - before
+            print("%s to %s: %d, %.2f s server CPU" % (name, target, status, used))
+            check(status == 422 and says in body.decode(errors="replace"),
+                  "refused as a fan (%d %s)" % (status, body[:160]))
+            check(used < 1.0, "for well under a second of CPU (%.2f s)" % used)
+    server.stop()
+
+
 def case_full_disk(binary, scratch):
     if os.geteuid() != 0 or shutil.which("unshare") is None:
         print("skipped: needs root and unshare for a private tmpfs mount")
@@ -363,6 +405,7 @@ CASES = {
     "fd-exhaustion": case_fd_exhaustion,
     "connection-cap": case_connection_cap,
     "big-upload": case_big_upload,
+    "fans": case_fans,
     "full-disk": case_full_disk,
 }
 

@@ -384,32 +384,6 @@ Expected<void> triangulated_soup(Points& points, Polygons& polygons, MeshReport&
   return {};
 }
 
-/// Above options.simplify_above vertices, the soup simplified towards it
-/// before the costly repairs, which then run on the smaller soup. A soup of
-/// several parts that is to be wrapped (`may_wrap`) is left whole: edge
-/// collapse shrinks small closed parts to nothing (10,000 separate
-/// tetrahedra came out as a handful), and the wrap that replaces it has a
-/// bounded size of its own, its cost under the same CPU budget.
-Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options,
-                               bool may_wrap) {
-  if (options.simplify_above == 0 || points.size() <= options.simplify_above) return {};
-  if (may_wrap && triangle_components(points.size(), polygons).second > 1) return {};
-  const std::size_t before = points.size();
-  simplify(points, polygons, options.simplify_above);
-  // Edge collapse cannot shrink a soup of separate faces (every edge is a
-  // border): refuse it rather than repair hundreds of thousands of pieces.
-  if (points.size() > 2 * options.simplify_above)
-    return make_error(ErrorCode::mesh_too_large,
-                      std::to_string(before) + " vertices could be simplified only to " +
-                          std::to_string(points.size()) + ", over twice the limit of " +
-                          std::to_string(options.simplify_above) +
-                          " (are the faces separate pieces rather than one surface?)");
-  report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
-                            " vertices before repair and extraction (over the limit for queries, --query-simplify-vertices)");
-  if (auto ok = check_budget(options.budget, "simplifying"); !ok) return std::unexpected(ok.error());
-  return {};
-}
-
 /// The most triangles that share one edge (2 in a manifold): past 2 no
 /// orientation makes the soup a manifold, and orienting a fan of many
 /// triangles on one edge costs the square of their number.
@@ -434,6 +408,51 @@ std::size_t most_triangles_on_an_edge(std::size_t point_count, const Polygons& t
 /// tests every fan triangle at every step near the edge (seconds per
 /// thousand), and CGAL's search tree over it overflowed the stack at 60,000.
 constexpr std::size_t max_triangles_on_an_edge = 64;
+
+/// More triangles than this at one vertex make edge collapse quadratic
+/// (meshoptimizer updates every triangle around the vertex at each collapse
+/// near it: 120,000 triangles at one vertex took 4 s); a query that is to be
+/// simplified is refused past it, before the cost is paid.
+constexpr std::size_t max_triangles_at_a_vertex = 8192;
+
+std::size_t most_triangles_at_a_vertex(std::size_t point_count, const Polygons& triangles) {
+  std::vector<std::uint32_t> count(point_count, 0);
+  std::uint32_t most = 0;
+  for (const auto& t : triangles)
+    for (const std::size_t v : t) most = std::max(most, ++count[v]);
+  return most;
+}
+
+/// Above options.simplify_above vertices, the soup simplified towards it
+/// before the costly repairs, which then run on the smaller soup. A soup of
+/// several parts that is to be wrapped (`may_wrap`) is left whole: edge
+/// collapse shrinks small closed parts to nothing (10,000 separate
+/// tetrahedra came out as a handful), and the wrap that replaces it has a
+/// bounded size of its own, its cost under the same CPU budget.
+Expected<void> simplified_soup(Points& points, Polygons& polygons, MeshReport& report, const ReadOptions& options,
+                               bool may_wrap) {
+  if (options.simplify_above == 0 || points.size() <= options.simplify_above) return {};
+  if (may_wrap && triangle_components(points.size(), polygons).second > 1) return {};
+  if (const std::size_t hub = most_triangles_at_a_vertex(points.size(), polygons); hub > max_triangles_at_a_vertex)
+    return make_error(ErrorCode::unrepairable_mesh,
+                      std::to_string(hub) + " triangles meet at one vertex (at most " +
+                          std::to_string(max_triangles_at_a_vertex) +
+                          " in a query that is simplified): a fan of faces, not a surface");
+  const std::size_t before = points.size();
+  simplify(points, polygons, options.simplify_above);
+  // Edge collapse cannot shrink a soup of separate faces (every edge is a
+  // border): refuse it rather than repair hundreds of thousands of pieces.
+  if (points.size() > 2 * options.simplify_above)
+    return make_error(ErrorCode::mesh_too_large,
+                      std::to_string(before) + " vertices could be simplified only to " +
+                          std::to_string(points.size()) + ", over twice the limit of " +
+                          std::to_string(options.simplify_above) +
+                          " (are the faces separate pieces rather than one surface?)");
+  report.warnings.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(points.size()) +
+                            " vertices before repair and extraction (over the limit for queries, --query-simplify-vertices)");
+  if (auto ok = check_budget(options.budget, "simplifying"); !ok) return std::unexpected(ok.error());
+  return {};
+}
 
 /// Orients a soup that is not already a consistently oriented manifold
 /// (the costliest repair, so the caller runs it only then), splitting
@@ -520,6 +539,13 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
   const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
+  // A fan is refused before anything costly (the simplification of a fan is
+  // quadratic in its size too).
+  if (points.size() > options.simplify_above && options.simplify_above > 0)
+    if (const std::size_t fan = most_triangles_on_an_edge(points.size(), polygons); fan > max_triangles_on_an_edge)
+      return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
+                                                          std::to_string(max_triangles_on_an_edge) +
+                                                          "): a fan of faces, not a surface");
   if (auto ok = simplified_soup(points, polygons, report, options, may_wrap); !ok) return std::unexpected(ok.error());
 
   // Most files are oriented manifolds already: two triangles an edge at most.
