@@ -8,7 +8,10 @@ the budget can be read off.
 
 Usage: tests/bench/budget_overrun.py BINARY
 """
-B=sys.argv[1]; port=18531
+import http.client, json, os, shutil, subprocess, sys, tempfile, time
+
+B = sys.argv[1]
+port = 18531
 def torus_off(R, r_):
     import math
     v=[];f=[]
