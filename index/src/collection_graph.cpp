@@ -141,13 +141,17 @@ void CollectionGraph::refresh(const SnapshotData& data, std::span<const std::uin
   for (std::size_t i = 0; i < slots.size(); ++i) graph_.set(slots[i], std::move(lists[i]));
 }
 
-void CollectionGraph::build(const SnapshotData& data, const Prefilter* prefilter) {
-  const std::unique_lock lock(mutex_);
+void CollectionGraph::clear_locked() {
   graph_ = DiffusionGraph(graph_.options());
   slot_of_.clear();
   id_of_.clear();
   print_of_.clear();
   free_.clear();
+}
+
+void CollectionGraph::build(const SnapshotData& data, const Prefilter* prefilter) {
+  const std::unique_lock lock(mutex_);
+  clear_locked();
   std::vector<std::uint32_t> slots;
   data.for_each([&](const SnapshotRef& ref) {
     if (ref.spectral()) slots.push_back(slot_for(ref.id()));
@@ -339,11 +343,7 @@ CollectionGraph::Report CollectionGraph::load(const std::filesystem::path& file,
   }
   const auto damaged = [&](std::string why) {
     const std::unique_lock lock(mutex_);
-    graph_ = DiffusionGraph(graph_.options());
-    slot_of_.clear();
-    id_of_.clear();
-    print_of_.clear();
-    free_.clear();
+    clear_locked();
     r = Report{};
     r.why_not = std::move(why);
     return r;
@@ -392,11 +392,7 @@ CollectionGraph::Report CollectionGraph::load(const std::filesystem::path& file,
   }
   {
     const std::unique_lock lock(mutex_);
-    graph_ = DiffusionGraph(graph_.options());
-    slot_of_.clear();
-    id_of_.clear();
-    print_of_.clear();
-    free_.clear();
+    clear_locked();
     for (const Record& rec : records) slot_for(rec.id);
     graph_.begin_batch();
     for (const Record& rec : records) {

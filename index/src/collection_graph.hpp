@@ -93,6 +93,8 @@ private:
   /// add, remove and reconcile's work; the caller holds the lock.
   void add_locked(const SnapshotData& data, std::span<const ModelId> ids, const Prefilter* prefilter);
   void remove_locked(const SnapshotData& data, ModelId id, const Prefilter* prefilter);
+  /// No node at all.
+  void clear_locked();
 
   mutable std::shared_mutex mutex_;
   DiffusionGraph graph_;
