@@ -4,7 +4,8 @@
 // (every model below the prefilter's min_models, the prefilter's candidates
 // from there on, so that an ingest stays cheap at a million models).
 //
-// Built when the Index opens and after a reload; each put adds the model and
+// Loaded or built when the Index opens (in the background for a large
+// collection), reconciled after a reload; each put adds the model and
 // gives new lists to the models its own lists name (the models it is most
 // likely to enter the lists of); each remove gives new lists to the models
 // that named it. So a model's lists are exact after any change near it and

@@ -66,17 +66,35 @@ struct Index::State {
   State(Store w, std::vector<Store> r, Snapshot s)
       : writer(std::move(w)), readers(std::move(r)), snapshot(std::move(s)) {}
 
-  /// Loads the graph's file and reconciles it with the snapshot; without a
-  /// usable file, builds it: here for a small collection, on a thread of
-  /// its own for a larger one (searches rank by the query alone until it
-  /// is swapped in, reconciled with what changed meanwhile, under the
-  /// write mutex).
+  /// Loads the graph's file and reconciles it with the snapshot, or without a
+  /// usable file builds it: here for a small collection, on a thread of its
+  /// own for a larger one (searches rank by the query alone until it is
+  /// swapped in, reconciled with what changed meanwhile, under the write
+  /// mutex).
   void open_graph(const DiffusionOptions& options, std::filesystem::path file, std::size_t build_limit) {
     diffusion = options;
     graph_file = std::move(file);
     const Prefilter* p = prefilter ? &*prefilter : nullptr;
     auto g = std::make_shared<CollectionGraph>(options);
     const auto data = snapshot.data();
+    if (data->with_spectral > build_limit) {
+      // A large collection's graph is read (or built) on a thread of its own:
+      // the open does not wait for it (at a million models the file alone is
+      // hundreds of MB).
+      graph_report = "diffusion graph: loading in the background";
+      graph_builder = std::thread([this, g = std::move(g), data, p] {
+        try {
+          if (graph_file.empty() || !g->load(graph_file, *data, p).loaded) g->build(*data, p);
+          const std::lock_guard lock(write_mutex);
+          g->reconcile(*snapshot.data(), p);
+          set_graph(g);
+          (void)save_graph();
+        } catch (const std::exception&) {
+          // Out of memory: searches go on ranking by the query alone.
+        }
+      });
+      return;
+    }
     if (!graph_file.empty()) {
       const auto r = g->load(graph_file, *data, p);
       if (r.loaded) {
@@ -89,24 +107,9 @@ struct Index::State {
       }
       graph_report = "diffusion graph built: " + r.why_not;
     }
-    if (data->with_spectral <= build_limit) {
-      g->build(*data, p);
-      set_graph(std::move(g));
-      if (!save_graph()) warnings.push_back("cannot save the diffusion graph to " + graph_file.string());
-      return;
-    }
-    graph_report += " (in the background)";
-    graph_builder = std::thread([this, g = std::move(g), data, p] {
-      try {
-        g->build(*data, p);
-        const std::lock_guard lock(write_mutex);
-        g->reconcile(*snapshot.data(), p);
-        set_graph(g);
-        (void)save_graph();
-      } catch (const std::exception&) {
-        // Out of memory: searches go on ranking by the query alone.
-      }
-    });
+    g->build(*data, p);
+    set_graph(std::move(g));
+    if (!save_graph()) warnings.push_back("cannot save the diffusion graph to " + graph_file.string());
   }
 
   /// Where a whole snapshot is read: a reader when there is one, so that a

@@ -665,9 +665,11 @@ TEST_CASE("diffusion graph: a large collection's build runs in the background an
   IndexOptions o;
   o.diffusion = DiffusionOptions{};
   o.graph_build_limit = 0;  // every collection is "large"
-  auto index = Index::open(db, o);
-  REQUIRE(index);
+  auto opened = Index::open(db, o);
+  REQUIRE(opened);
+  std::optional<Index> index(std::move(*opened));
   CHECK(index->graph_report().find("in the background") != std::string::npos);
+  // (A second open, below, finds the file the build saved, in the background too.)
   // Searches work meanwhile, ranked by the query alone until the graph is in.
   const ModelId query = index->snapshot()->ids().front();
   REQUIRE(index->search_similar(query, top_k(5, false)));
@@ -679,4 +681,10 @@ TEST_CASE("diffusion graph: a large collection's build runs in the background an
   auto hits = index->search_similar(put->record.id, top_k(5, false));
   REQUIRE(hits);
   CHECK(std::any_of(hits->begin(), hits->end(), [](const SnapshotHit& h) { return h.diffused; }));
+  index.reset();
+  REQUIRE(std::filesystem::exists(graph_file_for(db)));
+  auto again = Index::open(db, o);
+  REQUIRE(again);
+  for (int i = 0; i < 600 && again->graph_size() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  CHECK(again->graph_size() == 37);
 }

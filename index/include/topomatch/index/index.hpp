@@ -48,9 +48,10 @@ struct IndexOptions {
   /// Where the graph is kept between runs (default graph_file_for(path));
   /// an in-memory database keeps none.
   std::filesystem::path graph_file;
-  /// Without a usable file, a collection of more models than this builds its
-  /// graph on a thread of its own (searches rank by the query alone until
-  /// it is ready): an open at a million models does not wait for it.
+  /// A collection of more models than this reads (or, without a usable
+  /// file, builds) its graph on a thread of its own (searches rank by the
+  /// query alone until it is ready): an open at a million models does not
+  /// wait for it.
   std::size_t graph_build_limit = 2048;
 };
 
