@@ -11,6 +11,7 @@ Expected<PolygonSoup> obj_soup(std::string_view text, const ReadOptions& options
   Lines lines(text, 0, '#');
   std::string_view line;
   while (lines.next(line)) {
+    if (auto ok = parse_budget(options, lines.line_number()); !ok) return std::unexpected(ok.error());
     Tokens tokens(line);
     const std::string_view keyword = tokens.next();
     if (keyword == "v") {

@@ -53,6 +53,7 @@ Expected<PolygonSoup> off_soup(std::string_view text, const ReadOptions& options
 
   soup.points.reserve(static_cast<std::size_t>(vertex_count));
   for (std::int64_t i = 0; i < vertex_count; ++i) {
+    if (auto ok = parse_budget(options, static_cast<std::uint64_t>(i) + 1); !ok) return std::unexpected(ok.error());
     if (!lines.next(line))
       return make_error(ErrorCode::parse_error, "unexpected end of file after " + std::to_string(i) + " of " +
                                                     std::to_string(vertex_count) + " vertices");
@@ -63,6 +64,7 @@ Expected<PolygonSoup> off_soup(std::string_view text, const ReadOptions& options
   }
   soup.polygons.reserve(static_cast<std::size_t>(face_count));
   for (std::int64_t i = 0; i < face_count; ++i) {
+    if (auto ok = parse_budget(options, static_cast<std::uint64_t>(i) + 1); !ok) return std::unexpected(ok.error());
     if (!lines.next(line))
       return make_error(ErrorCode::parse_error, "unexpected end of file after " + std::to_string(i) + " of " +
                                                     std::to_string(face_count) + " faces");

@@ -319,6 +319,7 @@ Expected<PolygonSoup> ply_soup(std::string_view bytes, const ReadOptions& option
     if (element.properties.empty()) continue;
 
     for (std::uint64_t i = 0; i < element.count; ++i) {
+      if (auto ok = parse_budget(options, i + 1); !ok) return std::unexpected(ok.error());
       std::array<double, 3> point{};
       std::vector<std::size_t> polygon;
       for (std::size_t k = 0; k < element.properties.size(); ++k) {

@@ -72,6 +72,7 @@ Expected<PolygonSoup> binary_stl_soup(std::string_view bytes, const ReadOptions&
   merger.reserve(static_cast<std::size_t>(count / 2 + 1));
   soup.polygons.reserve(static_cast<std::size_t>(count));
   for (std::uint64_t t = 0; t < count; ++t) {
+    if (auto ok = parse_budget(options, t + 1); !ok) return std::unexpected(ok.error());
     const std::size_t base = stl_header_bytes + static_cast<std::size_t>(t) * stl_triangle_bytes + 12;
     std::vector<std::size_t> triangle;
     triangle.reserve(3);

@@ -5,11 +5,20 @@
 
 #include "polygon_soup.hpp"
 
+#include "topomatch/base/cpu_budget.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
 namespace topomatch::detail {
+
+/// The CPU budget, checked once every 65,536 items a parser reads (about 10
+/// ms of parsing): a 7 MB text takes longer to parse than a small budget.
+inline Expected<void> parse_budget(const ReadOptions& options, std::uint64_t item) {
+  if ((item & 0xFFFF) != 0) return {};
+  return check_budget(options.budget, "parsing");
+}
 
 /// "[ST][C][N][4][n]OFF": the first token of an OFF file.
 bool is_off_keyword(std::string_view token);
