@@ -24,7 +24,7 @@ struct Request {
   std::string body;              ///< whole body; the server has already applied its size limit
   /// Set by the server once the client has gone: a query's extraction stops
   /// at its next budget check (CpuBudget::cancel_on). Null: never.
-  std::shared_ptr<const std::atomic<bool>> cancelled;
+  std::shared_ptr<const std::atomic<bool>> cancelled{};
 
   /// The first header named `name` (ASCII case-insensitive), or nullopt.
   std::optional<std::string_view> header(std::string_view name) const noexcept;

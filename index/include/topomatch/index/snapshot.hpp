@@ -170,7 +170,7 @@ struct SnapshotHit {
   /// Ranked by the collection (SearchOptions::diffuse): the stored models
   /// that carried most of the score (RankedHit::via), and whether the walk
   /// reached this model at all.
-  std::vector<ViaModel> via;
+  std::vector<ViaModel> via{};
   bool diffused = false;
 };
 

@@ -111,7 +111,7 @@ struct PutResult {
 /// A page of the model list, ordered by ascending id.
 struct ModelQuery {
   std::optional<std::string> label;  ///< only models with exactly this label
-  std::optional<std::string> name;   ///< only models whose name contains this (ASCII case-insensitive)
+  std::optional<std::string> name{};   ///< only models whose name contains this (ASCII case-insensitive)
   std::uint64_t offset = 0;          ///< rows skipped (after `after`): O(offset) for SQLite
   /// Only ids above this one: the page after the one that ended at `after`,
   /// found through the primary key (or the label index) however deep.

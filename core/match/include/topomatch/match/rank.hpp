@@ -51,7 +51,7 @@ struct RankedHit {
   bool affine = false;
   /// A diffused ranking (merged_ranking): the positions of the one to three
   /// entries that carried most of the score (DiffusedScore::via).
-  std::vector<std::size_t> via;
+  std::vector<std::size_t> via{};
   /// A diffused ranking: whether the walk reached the entry (the others
   /// follow in the direct order, at score 0).
   bool diffused = false;
