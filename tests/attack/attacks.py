@@ -286,9 +286,13 @@ def case_big_upload(binary, scratch):
 
     status, body, wall, used = timed_search(server, torus_off(240, 240))  # 57,600 vertices
     print("57.6k-vertex search: %d in %.2f s wall, %.2f s server CPU" % (status, wall, used))
-    check(status in (200, 422), "answered, or refused by the budget (%d)" % status)
-    if status == 422:
-        check(json.loads(body)["error"]["code"] == "budget_exceeded", "the refusal is budget_exceeded")
+    # One closed surface as sent: simplified and described as it is, never
+    # wrapped because the simplification left a few non-manifold edges (it was
+    # wrapped to 1,059 vertices in 1.25 s, past the budget).
+    check(status == 200, "answered (%d %s)" % (status, body[:200]))
+    if status == 200:
+        surface = json.loads(body)["query"]["mesh"]["surface"]
+        check(surface["described"] == "as read", "described as read, not wrapped (%s)" % surface)
     check(used < 1.5, "a worker is held about a second at most (%.2f s of CPU)" % used)
     server.stop()
 

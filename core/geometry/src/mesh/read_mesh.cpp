@@ -538,7 +538,7 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   if (auto ok = check_budget(options.budget, "triangulating"); !ok) return std::unexpected(ok.error());
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
-  const bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
+  bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
   // A fan is refused before anything costly (the simplification of a fan is
   // quadratic in its size too).
   if (points.size() > options.simplify_above && options.simplify_above > 0)
@@ -546,7 +546,15 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
       return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
                                                           std::to_string(max_triangles_on_an_edge) +
                                                           "): a fan of faces, not a surface");
+  // A query's simplification can leave a few non-manifold edges in a surface
+  // that was one oriented manifold as sent: that surface is repaired as
+  // before, not wrapped (a 57,600-vertex torus was wrapped to 1,059 vertices
+  // in 1.25 s, past the query budget).
+  const std::size_t unsimplified = points.size();
+  const bool sent_manifold = may_wrap && options.simplify_above > 0 && points.size() > options.simplify_above &&
+                             is_oriented_manifold(points.size(), polygons);
   if (auto ok = simplified_soup(points, polygons, report, options, may_wrap); !ok) return std::unexpected(ok.error());
+  if (sent_manifold && points.size() < unsimplified) may_wrap = false;
 
   // Most files are oriented manifolds already: two triangles an edge at most.
   const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
