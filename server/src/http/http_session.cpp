@@ -360,6 +360,8 @@ std::string_view Session::path() const {
 
 void Session::send(api::Response answer, bool close_after) {
   if (phase_ == Phase::closed) return;
+  // Refused while its request was still arriving: the rest may follow.
+  linger_ = close_after && phase_ == Phase::reading;
   phase_ = Phase::writing;
   response_.emplace(static_cast<bhttp::status>(answer.status), 11);
   response_->set(bhttp::field::server, "topomatch");
@@ -434,7 +436,37 @@ void Session::close() {
   disarm();
   beast::error_code ignored;
   socket_.shutdown(tcp::socket::shutdown_send, ignored);
-  socket_.close(ignored);
+  if (!linger_) {
+    socket_.close(ignored);
+    return;
+  }
+  // A client still sending (a body refused by its head) would have the
+  // kernel reset the connection at close, and a reset can discard the
+  // answer before the client reads it: what it sends is read and dropped
+  // until it stops, 1 MiB or 2 s, then the socket closes.
+  ++timer_generation_;
+  timer_.expires_after(std::chrono::seconds(2));
+  timer_.async_wait([self = shared_from_this(), generation = timer_generation_](beast::error_code ec) {
+    if (ec || generation != self->timer_generation_) return;
+    beast::error_code ignored;
+    self->socket_.close(ignored);
+  });
+  linger(0);
+}
+
+void Session::linger(std::size_t dropped) {
+  buffer_.consume(buffer_.size());
+  const std::size_t room = std::min<std::size_t>(buffer_.max_size(), 64 * 1024);
+  socket_.async_read_some(buffer_.prepare(room), [self = shared_from_this(), dropped](beast::error_code ec, std::size_t n) {
+    self->buffer_.commit(n);
+    if (ec || dropped + n > (std::size_t{1} << 20)) {
+      self->disarm();
+      beast::error_code ignored;
+      self->socket_.close(ignored);
+      return;
+    }
+    self->linger(dropped + n);
+  });
 }
 
 }  // namespace topomatch::http

@@ -131,6 +131,9 @@ private:
   /// A chunked body, read a piece at a time so that a bare LF ending a
   /// chunk-size or trailer line is refused as soon as it arrives.
   void read_chunks();
+  /// close()'s reading and dropping of what the client still sends.
+  void linger(std::size_t dropped);
+  bool linger_ = false;  ///< close() lingers: the answer refused a request still arriving
   /// Holds `n` bytes of the body budget in all for this request (more as a
   /// chunked body grows); false past the budget, and the 503 is sent.
   bool hold_body(std::size_t n);
