@@ -63,6 +63,12 @@ IndexOptions prefilter_options(std::size_t min_models = 0) {
   return o;
 }
 
+/// `o` with the collection's diffusion graph.
+IndexOptions with_diffusion(IndexOptions o = {}) {
+  o.diffusion = DiffusionOptions{};
+  return o;
+}
+
 /// write_scale_collection into `db`, opened with a prefilter of 100 candidates.
 Index opened_scale_index(const std::filesystem::path& db, std::size_t classes, std::size_t members) {
   write_scale_collection(db, classes, members);
@@ -516,8 +522,7 @@ TEST_CASE("diffused search: the graph follows put and remove, hits say via which
   TempDir dir;
   write_scale_collection(dir / "graph.db", 6, 5);
   for (const bool prefiltered : {false, true}) {
-    IndexOptions o = prefiltered ? prefilter_options() : IndexOptions{};
-    o.diffusion = DiffusionOptions{};
+    const IndexOptions o = with_diffusion(prefiltered ? prefilter_options() : IndexOptions{});
     auto opened = Index::open(dir / "graph.db", o);
     REQUIRE(opened);
     Index& index = *opened;
@@ -588,8 +593,7 @@ TEST_CASE("diffusion graph file: saved, loaded and reconciled with the database,
   TempDir dir;
   const auto db = dir / "kept.db";
   write_scale_collection(db, 4, 4);
-  IndexOptions o;
-  o.diffusion = DiffusionOptions{};
+  IndexOptions o = with_diffusion();
   std::vector<SnapshotHit> before;
   ModelId query = 0;
   {
@@ -662,8 +666,7 @@ TEST_CASE("diffusion graph: a large collection's build runs in the background an
   TempDir dir;
   const auto db = dir / "late.db";
   write_scale_collection(db, 6, 6);
-  IndexOptions o;
-  o.diffusion = DiffusionOptions{};
+  IndexOptions o = with_diffusion();
   o.graph_build_limit = 0;  // every collection is "large"
   auto opened = Index::open(db, o);
   REQUIRE(opened);
