@@ -74,14 +74,15 @@ public:
   /// Errors: io_error.
   Expected<void> save(const std::filesystem::path& file) const;
 
-private:
-  /// Where a model's lists are looked for: every model with a spectral
-  /// signature, or the prefilter's candidates for it.
+  /// Models to rank or to look for lists in: every model with a spectral
+  /// signature, or the prefilter's candidates for one.
   struct Pool {
     SpectralCollection signatures;
     std::vector<ModelId> ids;
   };
   static Pool everything(const SnapshotData& data);
+
+private:
   static Pool candidates_for(const SnapshotData& data, const SpectralSignature& s, const Prefilter& prefilter);
   bool exact(const SnapshotData& data, const Prefilter* prefilter) const;
   /// The lists of model `id` (signature `s`) in `pool`, as slots; the

@@ -338,26 +338,12 @@ std::filesystem::path graph_file_for(const std::filesystem::path& database) {
 Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, const SearchOptions& options) const {
   const bool diffusing = diffused(options) && query.spectral;
   if (!prefiltered(options) || !query.spectral) {
-    if (!diffusing) return state_->snapshot.search(query, options);
-    // Searched first as the query alone: that says what a collection that
-    // cannot be ranked lacks (reindex).
-    SearchOptions probe = options;
-    probe.rank.k = 1;
-    if (auto refused = state_->snapshot.search(query, probe); !refused) return refused;
-    const auto data = state_->snapshot.data();
-    std::vector<ModelId> ids;
-    SpectralCollection pool;
-    pool.reserve(data->with_spectral);
-    ids.reserve(data->with_spectral);
-    data->for_each([&](const SnapshotRef& ref) {
-      if (const SpectralSignature* s = ref.spectral()) {
-        pool.push_back(*s);
-        ids.push_back(ref.id());
-      }
-    });
-    const auto graph = state_->graph();
+    const auto graph = diffusing ? state_->graph() : nullptr;
     if (!graph) return state_->snapshot.search(query, options);
-    return graph->search(*data, pool, ids, *query.spectral, options.rank, options.self);
+    const auto data = state_->snapshot.data();
+    if (auto ok = spectral_searchable(*data, *query.spectral); !ok) return std::unexpected(ok.error());
+    const auto pool = CollectionGraph::everything(*data);
+    return graph->search(*data, pool.signatures, pool.ids, *query.spectral, options.rank, options.self);
   }
   const auto data = state_->snapshot.data();
   if (data->missing(Method::spectral) > 0) return state_->snapshot.search(query, options);  // says to reindex

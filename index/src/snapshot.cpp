@@ -557,6 +557,20 @@ bool Snapshot::erase(ModelId id) {
   return ref.has_value();
 }
 
+Expected<void> spectral_searchable(const SnapshotData& data, const SpectralSignature& query) {
+  const std::size_t eigenvalues = query.log_spectrum.size();
+  std::size_t other = 0;
+  for (const auto& seg : data.segments)
+    other += static_cast<std::size_t>(std::count_if(seg->spectral.values.begin(), seg->spectral.values.end(),
+                                                    [&](const SpectralSignature& s) {
+                                                      return s.log_spectrum.size() != eigenvalues;
+                                                    }));
+  if (data.missing(Method::spectral) + other > 0)
+    return make_error(ErrorCode::conflict,
+                      need_reindex(Method::spectral, data.missing(Method::spectral) + other, data.size()));
+  return {};
+}
+
 Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& query, const SearchOptions& options) const {
   const auto data = this->data();
   const Method method = options.method;
@@ -579,15 +593,7 @@ Expected<std::vector<SnapshotHit>> Snapshot::search(const QueryDescriptors& quer
     }
     case Method::spectral: {
       if (!query.spectral) return lacks();
-      const std::size_t eigenvalues = query.spectral->log_spectrum.size();
-      std::size_t other = 0;
-      for (const auto& seg : data->segments)
-        other += static_cast<std::size_t>(std::count_if(seg->spectral.values.begin(), seg->spectral.values.end(),
-                                                        [&](const SpectralSignature& s) {
-                                                          return s.log_spectrum.size() != eigenvalues;
-                                                        }));
-      if (data->missing(method) + other > 0)
-        return make_error(ErrorCode::conflict, need_reindex(method, data->missing(method) + other, data->size()));
+      if (auto ok = spectral_searchable(*data, *query.spectral); !ok) return std::unexpected(ok.error());
       // One ranking over every segment, so that the expansion's neighbour is
       // the nearest of the whole collection.
       // A hit's segment is found from where each segment starts in it.

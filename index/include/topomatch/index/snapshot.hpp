@@ -180,6 +180,10 @@ bool better_hit(const SnapshotHit& a, const SnapshotHit& b) noexcept;
 /// The query descriptors of stored model `id` for `method`. Errors:
 /// not_found (no such model, or no descriptor of the method for it).
 Expected<QueryDescriptors> query_of_stored(const SnapshotData& data, ModelId id, Method method);
+/// Whether every stored model can be compared with a spectral query: each
+/// has a spectral signature of the query's lengths. Errors: conflict, saying
+/// to run reindex.
+Expected<void> spectral_searchable(const SnapshotData& data, const SpectralSignature& query);
 /// Removes `id` from hits and keeps at most k (0: all).
 void drop_self(std::vector<SnapshotHit>& hits, ModelId id, std::size_t k);
 
