@@ -119,12 +119,16 @@ TEST_CASE("serve: a chunk-size or trailer line ending in a bare LF is refused at
     CHECK(reply.body.find("LF without CR") != std::string::npos);
     CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
   }
-  // Chunk data may hold any bytes, LF included.
+  // Chunk data may hold any bytes, LF included, in every request of a
+  // keep-alive connection.
   Connection ok(server.port(), std::chrono::seconds(10));
-  REQUIRE(ok.send_all(head + "5\r\na\nb\nc\r\n0\r\n\r\n"));
-  const auto reply = ok.read_reply();
-  CHECK(reply.status != 400);
-  CHECK(reply.body.find("LF without CR") == std::string::npos);
+  for (int i = 0; i < 3; ++i) {
+    INFO("request " << i);
+    REQUIRE(ok.send_all(head + "5\r\na\nb\nc\r\n0\r\n\r\n"));
+    const auto reply = ok.read_reply();
+    CHECK(reply.status != 400);
+    CHECK(reply.body.find("LF without CR") == std::string::npos);
+  }
   CHECK(server.stop() == 0);
 }
 

@@ -248,21 +248,10 @@ bool bare_lf_in_pending(std::string_view pending) {
 }  // namespace
 
 void Session::read_chunks() {
-  if (!chunk_callbacks_) {
-    chunk_callbacks_ = true;
-    // The chunk data is kept as the body would keep it; what is left of the
-    // current chunk says whether the unread bytes are data or a line.
-    on_chunk_header_ = [this](std::uint64_t size, beast::string_view, beast::error_code&) { chunk_left_ = size; };
-    on_chunk_body_ = [this](std::uint64_t remain, beast::string_view data, beast::error_code&) -> std::size_t {
-      parser_->get().body().append(data.data(), data.size());
-      chunk_left_ = remain - data.size();
-      return data.size();
-    };
-    parser_->on_chunk_header(on_chunk_header_);
-    parser_->on_chunk_body(on_chunk_body_);
-  }
   // The parser is fed by hand: Beast's own read keeps reading while the
-  // parser waits for a CRLF, which a bare LF line never brings.
+  // parser waits for a CRLF, which a bare LF line never brings. The parser
+  // takes chunk data as soon as it arrives, so what it leaves unread is
+  // always part of a chunk-size or trailer line.
   for (;;) {
     if (parser_->is_done()) return on_body({});
     if (buffer_.size() == 0) break;
@@ -275,8 +264,7 @@ void Session::read_chunks() {
   }
   if (!hold_body(parser_->get().body().size() + buffer_.size())) return;
   const auto pending = buffer_.data();
-  if (chunk_left_ == 0 &&
-      bare_lf_in_pending(std::string_view(static_cast<const char*>(pending.data()), pending.size()))) {
+  if (bare_lf_in_pending(std::string_view(static_cast<const char*>(pending.data()), pending.size()))) {
     disarm();
     return send(api::error_response(Error{ErrorCode::bad_parameter,
                                           "malformed HTTP request: a chunk-size or trailer line ends with an LF "

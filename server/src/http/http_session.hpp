@@ -21,7 +21,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -139,10 +138,6 @@ private:
   bool hold_body(std::size_t n);
   void release_body() noexcept;
   std::size_t body_held_ = 0;
-  bool chunk_callbacks_ = false;
-  std::uint64_t chunk_left_ = 0;  ///< octets of the current chunk not yet parsed
-  std::function<void(std::uint64_t, beast::string_view, beast::error_code&)> on_chunk_header_;
-  std::function<std::size_t(std::uint64_t, beast::string_view, beast::error_code&)> on_chunk_body_;
 
   void on_body(beast::error_code ec);
 
