@@ -91,8 +91,8 @@ DiffusionGraph collection_graph(const std::vector<SpectralSignature>& spectral, 
   DiffusionGraph graph(diffusion);
   const SpectralCollection collection(spectral);
   std::vector<Neighbourhood> nodes(spectral.size());
-  run_on_threads(std::max(1u, std::thread::hardware_concurrency()), [&](unsigned t) {
-    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  run_on_threads(threads, [&](unsigned t) {
     for (std::size_t i = t; i < spectral.size(); i += threads) {
       const std::size_t self[] = {i};
       nodes[i] = spectral_neighbourhood(spectral[i], collection, diffusion.neighbours, options, self);
