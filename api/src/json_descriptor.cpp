@@ -85,6 +85,17 @@ void to_json(nlohmann::json& j, const SpectralDescriptor& d) {
     shape = {{"shells", shape_shells}, {"degrees", shape_bands}, {"energies", std::move(shells)}};
   }
   j["shape_harmonics"] = std::move(shape);
+  // Its light field, view by view (null before format 5).
+  nlohmann::json field = nullptr;
+  if (d.light_field.size() == light_field_floats) {
+    std::vector<std::vector<float>> views;
+    for (std::size_t v = 0; v < light_field_views; ++v)
+      views.emplace_back(d.light_field.begin() + static_cast<std::ptrdiff_t>(v * light_field_moments),
+                         d.light_field.begin() + static_cast<std::ptrdiff_t>((v + 1) * light_field_moments));
+    field = {{"views", light_field_views}, {"pixels", light_field_pixels}, {"order", light_field_order},
+             {"moments", std::move(views)}};
+  }
+  j["light_field"] = std::move(field);
 }
 
 void to_json(nlohmann::json& j, const ShapeDnaDescriptor& d) {

@@ -418,14 +418,14 @@ Expected<Signature> decode_signature(std::string_view bytes) { return decode_sig
 
 namespace {
 
-/// The shape term's floats: none, or exactly shape_harmonic_floats finite
-/// non-negative ones (norms).
-std::vector<float> shape_floats(Reader& in) {
-  std::vector<float> out(in.count(shape_harmonic_floats, 4));
-  if (in.ok() && !out.empty() && out.size() != shape_harmonic_floats) in.fail("wrong number of shape harmonics");
+/// The shape term's floats: none, or exactly `length` finite non-negative
+/// ones (norms and magnitudes).
+std::vector<float> shape_floats(Reader& in, std::size_t length, const char* what) {
+  std::vector<float> out(in.count(static_cast<std::uint32_t>(length), 4));
+  if (in.ok() && !out.empty() && out.size() != length) in.fail(std::string("wrong number of ") + what);
   for (float& v : out) {
     v = in.f32();
-    if (in.ok() && !(v >= 0.0f && std::isfinite(v))) in.fail("a shape harmonic is negative or not finite");
+    if (in.ok() && !(v >= 0.0f && std::isfinite(v))) in.fail(std::string("a value of the ") + what + " is negative or not finite");
   }
   return out;
 }
@@ -458,6 +458,11 @@ std::string encode_spectral(const SpectralDescriptor& d) {
   if (d.format_version >= 4) {
     w.count(d.shape_harmonics.size());
     for (float v : d.shape_harmonics) w.f32(v);
+  }
+  // Format 5 on: its light field.
+  if (d.format_version >= 5) {
+    w.count(d.light_field.size());
+    for (float v : d.light_field) w.f32(v);
   }
   return w.take();
 }
@@ -497,7 +502,8 @@ Expected<SpectralDescriptor> decode_spectral(std::span<const std::byte> bytes) {
     d.affine_hks_distribution.resize(in.ok() ? affine_quantiles : 0);
     for (float& v : d.affine_hks_distribution) v = in.f32();
   }
-  if (in.ok() && d.format_version >= 4) d.shape_harmonics = shape_floats(in);
+  if (in.ok() && d.format_version >= 4) d.shape_harmonics = shape_floats(in, shape_harmonic_floats, "shape harmonics");
+  if (in.ok() && d.format_version >= 5) d.light_field = shape_floats(in, light_field_floats, "light field");
   return in.finish(std::move(d));
 }
 
@@ -562,7 +568,9 @@ Expected<SpectralSignature> decode_spectral_signature(std::span<const std::byte>
     if (in.ok() && (s.affine_log_spectrum.empty() != s.affine_eigenvalues.empty() ||
                     s.affine_log_spectrum.empty() != s.affine_hks.empty()))
       in.fail("the affine vectors are not all present or all absent");
-    if (in.ok() && s.format_version >= 4) s.shape = shape_floats(in);
+    if (in.ok() && s.format_version >= 4)
+      s.shape = s.format_version >= 5 ? shape_floats(in, shape_term_floats, "shape term")
+                                      : shape_floats(in, shape_harmonic_floats, "shape harmonics");
   }
   if (in.ok() && (s.maxima.size() != point_floats * s.maxima_points.size() ||
                   s.saddles.size() != point_floats * s.saddle_points.size()))

@@ -6,6 +6,7 @@
 // the time goes.
 #include "topomatch/descriptor/describe.hpp"
 #include "topomatch/descriptor/describe_spectral.hpp"
+#include "topomatch/descriptor/light_field.hpp"
 #include "topomatch/descriptor/shape_harmonics.hpp"
 #include "topomatch/spectral/canonical_mesh.hpp"
 #include "topomatch/spectral/laplace_spectrum.hpp"
@@ -165,6 +166,18 @@ void BM_shape_harmonics(benchmark::State& state) {
 }
 
 BENCHMARK(BM_shape_harmonics)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond);
+
+/// Its light field (also part of spectral_ms): 10 silhouettes and their moments.
+void BM_light_field(benchmark::State& state) {
+  const Mesh& mesh = creature_mesh(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    auto f = light_field(mesh);
+    if (f.size() != light_field_floats) throw std::runtime_error("no light field");
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.counters["vertices"] = static_cast<double>(mesh.number_of_vertices());
+}
+BENCHMARK(BM_light_field)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_default_method_1thread)->Arg(5000)->Arg(20000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_shapedna)->Arg(5000)->Arg(20000)->Arg(50000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_describe_creature_1thread)->Arg(5000)->Arg(20000)->Arg(50000)->Arg(100000)->Unit(benchmark::kMillisecond);

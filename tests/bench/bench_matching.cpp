@@ -109,6 +109,9 @@ SpectralSignature synthetic_spectral(std::mt19937_64& rng, std::size_t points) {
   std::sort(s.affine_eigenvalues.begin(), s.affine_eigenvalues.end());
   for (std::size_t i = 0; i < hks_distribution_times.size() * hks_quantiles; ++i)
     s.affine_hks_distribution.push_back(static_cast<float>(0.5 + unit(rng)));
+  // The shape term, both halves: what every ranked pair may compare.
+  for (std::size_t i = 0; i < shape_harmonic_floats; ++i) s.shape_harmonics.push_back(static_cast<float>(unit(rng)));
+  for (std::size_t i = 0; i < light_field_floats; ++i) s.light_field.push_back(static_cast<float>(unit(rng)));
   for (std::size_t i = 0; i < points; ++i) {
     TopoPoint p;
     p.kind = i * 5 < points * 3 ? PointKind::maximum : PointKind::saddle;
@@ -155,6 +158,19 @@ void BM_spectral_points_match(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(points);
 }
 BENCHMARK(BM_spectral_points_match)->Arg(10)->Arg(20)->Arg(60)->Unit(benchmark::kMicrosecond);
+
+/// The shape term of one pair: 256 harmonics by L1, and the light fields'
+/// 10 x 10 view distances and 60 rotations.
+void BM_shape_distance(benchmark::State& state) {
+  const auto pool = spectral_collection(64, 20, 9);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const double d = shape_distance(pool[i % 64].shape, pool[(i * 7 + 1) % 64].shape);
+    benchmark::DoNotOptimize(d);
+    ++i;
+  }
+}
+BENCHMARK(BM_shape_distance)->Unit(benchmark::kMicrosecond);
 
 /// Arg 0: threads; arg 1: query expansion (the product's default) on or off.
 void BM_rank_spectral_10000(benchmark::State& state) {

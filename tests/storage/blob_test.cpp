@@ -455,11 +455,12 @@ TEST_CASE("spectral blobs: format 2 carries the affine copy, format 1 reads with
   CHECK(back_none->affine_eigenvalues.empty());
   CHECK(encode_spectral(none).size() == encode_spectral(d).size() - 4 * (30 + 48));
   // Format 1 blobs (written before the affine copy) end after the points:
-  // no affine arrays' counts, and no shape term's count (format 4 on).
+  // no affine arrays' counts, and no shape term's counts (the harmonics'
+  // from format 4 on, the light field's from format 5).
   SpectralDescriptor old = small_spectral();
   old.format_version = 1;
   const std::string old_bytes = encode_spectral(old);
-  CHECK(old_bytes.size() == encode_spectral(none).size() - 8 - 4);
+  CHECK(old_bytes.size() == encode_spectral(none).size() - 8 - 4 - 4);
   auto back_old = decode_spectral(old_bytes);
   REQUIRE(back_old);
   CHECK(back_old->format_version == 1);
@@ -518,16 +519,24 @@ TEST_CASE("spectral signature blobs: the affine vectors round-trip, rows written
   CHECK(bad.error().code == ErrorCode::corrupt_record);
 }
 
-TEST_CASE("spectral blobs: format 4 carries the shape term, whole or not at all", "[storage][blob]") {
+TEST_CASE("spectral blobs: format 4 carries the shape harmonics and format 5 the light field, each whole or not at all",
+          "[storage][blob]") {
   SpectralDescriptor d = small_spectral();
   for (std::size_t i = 0; i < shape_harmonic_floats; ++i) d.shape_harmonics.push_back(0.01f * static_cast<float>(i % 37));
+  for (std::size_t i = 0; i < light_field_floats; ++i) d.light_field.push_back(0.02f * static_cast<float>(i % 29));
   auto back = decode_spectral(encode_spectral(d));
   REQUIRE(back);
   CHECK(back->shape_harmonics == d.shape_harmonics);
-  // Format 3 rows have none, and read back without.
-  SpectralDescriptor three = small_spectral();
+  CHECK(back->light_field == d.light_field);
+  // Format 4 rows have harmonics but no light field, format 3 rows neither.
+  SpectralDescriptor four = d;
+  four.format_version = 4;
+  auto back_four = decode_spectral(encode_spectral(four));
+  REQUIRE(back_four);
+  CHECK(back_four->shape_harmonics == d.shape_harmonics);
+  CHECK(back_four->light_field.empty());
+  SpectralDescriptor three = d;
   three.format_version = 3;
-  three.shape_harmonics = d.shape_harmonics;
   auto back_three = decode_spectral(encode_spectral(three));
   REQUIRE(back_three);
   CHECK(back_three->shape_harmonics.empty());
@@ -537,17 +546,29 @@ TEST_CASE("spectral blobs: format 4 carries the shape term, whole or not at all"
   CHECK(spectral_refusal(short_one).find("wrong number of shape harmonics") != std::string::npos);
   SpectralDescriptor negative = d;
   negative.shape_harmonics[5] = -0.5f;
-  CHECK(spectral_refusal(negative).find("shape harmonic is negative") != std::string::npos);
+  CHECK(spectral_refusal(negative).find("shape harmonics is negative") != std::string::npos);
+  SpectralDescriptor short_field = d;
+  short_field.light_field.resize(light_field_floats - 1);
+  CHECK(spectral_refusal(short_field).find("wrong number of light field") != std::string::npos);
+  SpectralDescriptor negative_field = d;
+  negative_field.light_field[7] = -0.25f;
+  CHECK(spectral_refusal(negative_field).find("light field is negative or not finite") != std::string::npos);
 
-  // The signature's copy round-trips the same way.
+  // The signature's copy, both halves in one vector, round-trips the same way.
   SpectralSignature s;
   s.log_spectrum.assign(60, 0.5f);
   s.eigenvalues.assign(30, 1.5f);
   s.hks.assign(48, -1.0f);
   s.shape = d.shape_harmonics;
+  s.shape.insert(s.shape.end(), d.light_field.begin(), d.light_field.end());
   auto sig = decode_spectral_signature(encode_spectral_signature(s));
   REQUIRE(sig);
   CHECK(sig->shape == s.shape);
-  s.shape.resize(10);
-  CHECK_FALSE(decode_spectral_signature(encode_spectral_signature(s)));
+  SpectralSignature harmonics_only = s;
+  harmonics_only.shape.resize(shape_harmonic_floats);  // format 4's length under format 5
+  CHECK_FALSE(decode_spectral_signature(encode_spectral_signature(harmonics_only)));
+  harmonics_only.format_version = 4;
+  auto sig_four = decode_spectral_signature(encode_spectral_signature(harmonics_only));
+  REQUIRE(sig_four);
+  CHECK(sig_four->shape.size() == shape_harmonic_floats);
 }

@@ -334,10 +334,23 @@ Neighbourhood neighbourhood_of(const SpectralSignature& query, const QueryDistan
   out.spectral = nearest_edges(collection.size(), k, [&](std::size_t i) { return d.ranked[i]; });
   if (!query.shape.empty() && !options.spectral_metric) {
     const double c = options.spectral.shape;
+    // The k nearest so far (a max-heap): an entry whose harmonics alone are
+    // beyond the k-th cannot enter, and its light field is not compared.
+    std::vector<double> nearest;
     out.shape = nearest_edges(collection.size(), k, [&](std::size_t i) {
       const SpectralSignature& e = collection[i];
       if (!std::isfinite(d.spectral[i]) || e.shape.size() != query.shape.size()) return std::numeric_limits<double>::infinity();
-      return shape_distance(query.shape, e.shape) / c;
+      const double bound = nearest.size() == k ? nearest.front() : std::numeric_limits<double>::infinity();
+      const double x = shape_distance_within(query.shape, e.shape, bound);
+      if (x < bound) {
+        if (nearest.size() == k) {
+          std::pop_heap(nearest.begin(), nearest.end());
+          nearest.pop_back();
+        }
+        nearest.push_back(x);
+        std::push_heap(nearest.begin(), nearest.end());
+      }
+      return x / c;
     });
   }
   return out;

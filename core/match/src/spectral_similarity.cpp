@@ -4,8 +4,10 @@
 #include "topomatch/match/shapedna_similarity.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace topomatch {
@@ -18,6 +20,44 @@ double abs_difference_sum(const std::vector<float>& a, const std::vector<float>&
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) sum += std::fabs(static_cast<double>(a[i]) - b[i]);
   return sum;
+}
+
+/// For each of the cube's 24 rotations (the signed permutation matrices of
+/// determinant 1), the view each light-field view goes to.
+struct ViewRotations {
+  std::vector<std::array<std::uint8_t, light_field_views>> to;
+  ViewRotations() {
+    const auto& d = light_field_directions();
+    constexpr std::array<std::array<std::size_t, 3>, 6> orders{{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+    for (const auto& order : orders)
+      for (int signs = 0; signs < 8; ++signs) {
+        // Row r of the matrix has sign[r] in column order[r].
+        const std::array<double, 3> sign{signs & 1 ? -1.0 : 1.0, signs & 2 ? -1.0 : 1.0, signs & 4 ? -1.0 : 1.0};
+        const bool odd_order = ((order[0] > order[1]) + (order[0] > order[2]) + (order[1] > order[2])) % 2 == 1;
+        if ((sign[0] * sign[1] * sign[2] < 0.0) != odd_order) continue;  // determinant -1
+        std::array<std::uint8_t, light_field_views> image{};
+        for (std::size_t i = 0; i < light_field_views; ++i) {
+          const Direction r{sign[0] * d[i][order[0]], sign[1] * d[i][order[1]], sign[2] * d[i][order[2]]};
+          for (std::size_t j = 0; j < light_field_views; ++j)
+            if (std::fabs(r[0] * d[j][0] + r[1] * d[j][1] + r[2] * d[j][2]) > 0.999) image[i] = static_cast<std::uint8_t>(j);
+        }
+        to.push_back(image);
+      }
+    assert(to.size() == 24);
+  }
+};
+
+/// The view groups each rotation keeps to itself: axes, cube diagonals, face diagonals.
+constexpr std::array<std::size_t, 4> view_groups{0, 3, 7, light_field_views};
+
+/// The same over n floats, n a multiple of 4, in four lanes that the
+/// compiler can keep in one vector register (a reduction in one float it
+/// may not reorder).
+float abs_difference_sum4(const float* a, const float* b, std::size_t n) {
+  std::array<float, 4> lanes{};
+  for (std::size_t i = 0; i < n; i += 4)
+    for (std::size_t l = 0; l < 4; ++l) lanes[l] += std::fabs(a[i + l] - b[i + l]);
+  return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
 }
 
 double mean_abs_difference(const std::vector<float>& a, const std::vector<float>& b) {
@@ -60,7 +100,10 @@ SpectralSignature spectral_signature(const SpectralDescriptor& spectral, const D
                                 spectral.affine_eigenvalues.begin() + static_cast<std::ptrdiff_t>(n));
     s.affine_hks = spectral.affine_hks_distribution;
   }
-  s.shape = spectral.shape_harmonics;
+  if (spectral.shape_harmonics.size() == shape_harmonic_floats && spectral.light_field.size() == light_field_floats) {
+    s.shape = spectral.shape_harmonics;
+    s.shape.insert(s.shape.end(), spectral.light_field.begin(), spectral.light_field.end());
+  }
   const std::size_t n = std::min(spectral.point_hks.size(), topo.points.size());
   for (std::size_t i = 0; i < n; ++i) {
     const bool maximum = topo.points[i].kind == PointKind::maximum;
@@ -144,7 +187,37 @@ ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const
 
 double shape_distance(const std::vector<float>& a, const std::vector<float>& b) {
   if (a.empty() || b.empty() || a.size() != b.size()) return 0.0;
-  return abs_difference_sum(a, b, a.size());
+  if (a.size() != shape_term_floats) return abs_difference_sum(a, b, a.size());
+  static_assert(shape_harmonic_floats % 4 == 0 && light_field_moments % 4 == 0);
+  return abs_difference_sum4(a.data(), b.data(), shape_harmonic_floats) +
+         light_field_weight * light_field_distance(a.data() + shape_harmonic_floats, b.data() + shape_harmonic_floats);
+}
+
+double shape_distance_within(const std::vector<float>& a, const std::vector<float>& b, double bound) {
+  if (a.size() != shape_term_floats || b.size() != shape_term_floats) return shape_distance(a, b);
+  const double harmonics = abs_difference_sum4(a.data(), b.data(), shape_harmonic_floats);
+  if (harmonics >= bound) return harmonics;
+  return harmonics +
+         light_field_weight * light_field_distance(a.data() + shape_harmonic_floats, b.data() + shape_harmonic_floats);
+}
+
+double light_field_distance(const float* a, const float* b) {
+  static const ViewRotations rotations;
+  constexpr std::size_t views = light_field_views, moments = light_field_moments;
+  // Only views of one group can be taken to each other: 9 + 16 + 36 pairs.
+  std::array<float, views * views> cost{};
+  for (std::size_t g = 0; g + 1 < view_groups.size(); ++g)
+    for (std::size_t i = view_groups[g]; i < view_groups[g + 1]; ++i)
+      for (std::size_t j = view_groups[g]; j < view_groups[g + 1]; ++j) {
+        cost[i * views + j] = abs_difference_sum4(a + i * moments, b + j * moments, moments);
+      }
+  float best = std::numeric_limits<float>::infinity();
+  for (const auto& to : rotations.to) {
+    float sum = 0.0f;
+    for (std::size_t i = 0; i < views; ++i) sum += cost[i * views + to[i]];
+    best = std::min(best, sum);
+  }
+  return best;
 }
 
 PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,

@@ -1,5 +1,6 @@
 #include "topomatch/descriptor/describe_spectral.hpp"
 
+#include "topomatch/descriptor/light_field.hpp"
 #include "topomatch/descriptor/shape_harmonics.hpp"
 
 #include "topomatch/geodesic/dijkstra_distance.hpp"
@@ -165,6 +166,7 @@ Expected<SpectralDescriptor> spectral_of_collected(const Mesh& mesh, const Descr
   }
 
   out.shape_harmonics = shape_harmonics(mesh);
+  out.light_field = light_field(mesh);
 
   if (!topo.points.empty()) {
     const MeshGraph graph = mesh_graph(mesh);

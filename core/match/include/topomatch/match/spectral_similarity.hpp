@@ -25,7 +25,7 @@ struct SpectralCalibration {
   double tau = 3.4443;
   double points = 0.49616;    ///< c of the points term (shown, not ranked)
   double unmatched = 0.30;    ///< the cost of a point left without a partner
-  double shape = 11.480;      ///< c of the shape term
+  double shape = 22.217;      ///< c of the shape term
 };
 
 /// Matching-ready form of a SpectralDescriptor and its Descriptor's points.
@@ -42,7 +42,8 @@ struct SpectralSignature {
   std::vector<float> affine_log_spectrum;
   std::vector<float> affine_eigenvalues;
   std::vector<float> affine_hks;
-  /// The shape term's energies (SpectralDescriptor::shape_harmonics), or empty.
+  /// The shape term's vector (shape_term_floats: SpectralDescriptor's
+  /// shape_harmonics, then its light_field), or empty where it lacks either.
   std::vector<float> shape;
 
   /// The SpectralDescriptor::format_version it was made from: signatures of
@@ -142,10 +143,27 @@ struct ShapeGate {
 /// distance `kth`.
 ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const SpectralCalibration& calibration);
 
-/// The shape term's distance: the L1 distance of two shape_harmonics
-/// vectors (0 where either is empty; L1 ranked psb_train better than L2,
-/// docs/experiments/shape-term.md).
+/// The light field's weight in the shape term: the ratio of the two halves'
+/// medians over psb_train's pairs (18.2 and 23.7), so that each counts alike
+/// (docs/experiments/shape-term.md, "The light field").
+inline constexpr double light_field_weight = 0.77;
+
+/// The shape term's distance: the L1 distance of the two harmonics halves
+/// plus light_field_weight times the light_field_distance of the light
+/// fields. Vectors of another length are compared by L1 distance; 0 where
+/// either is empty or the lengths differ.
 double shape_distance(const std::vector<float>& a, const std::vector<float>& b);
+
+/// shape_distance where it is below `bound`; otherwise some value at least
+/// `bound` and at most the distance (the harmonics half alone, which spares
+/// the light field): what a search for the nearest few needs.
+double shape_distance_within(const std::vector<float>& a, const std::vector<float>& b, double bound);
+
+/// The least, over the cube's 24 rotations, of the sum over the views of the
+/// L1 distance between a view's moments and those of the view the rotation
+/// takes it to (model/light_field.hpp); a and b each point at
+/// light_field_floats values.
+double light_field_distance(const float* a, const float* b);
 
 PointsMatch spectral_points_match(const SpectralSignature& a, const SpectralSignature& b,
                                   const SpectralCalibration& calibration = {});

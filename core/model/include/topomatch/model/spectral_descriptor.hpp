@@ -4,6 +4,8 @@
 // ShapeDNA baseline (Reuter et al. 2006). docs/method.md gives the formulas.
 #pragma once
 
+#include "topomatch/model/light_field.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -49,6 +51,9 @@ inline constexpr std::size_t shape_shells = 16;
 inline constexpr std::size_t shape_bands = 16;
 inline constexpr double shape_sigma_voxels = 4.0;
 inline constexpr std::size_t shape_harmonic_floats = shape_shells * shape_bands;
+/// The shape term's vector in a SpectralSignature: the harmonic energies, then
+/// the light field (model/light_field.hpp).
+inline constexpr std::size_t shape_term_floats = shape_harmonic_floats + light_field_floats;
 
 struct SpectralOptions {
   /// Vertices of the simplified copy the eigenpairs are computed on (a
@@ -66,7 +71,7 @@ struct SpectralOptions {
 struct SpectralDescriptor {
   /// Bumped whenever the numbers would come out differently for the same
   /// mesh and options; storage reindexes older ones.
-  static constexpr std::uint32_t current_format_version = 4;
+  static constexpr std::uint32_t current_format_version = 5;
 
   std::uint32_t format_version = current_format_version;
   SpectralOptions options;
@@ -88,6 +93,9 @@ struct SpectralDescriptor {
   /// The shape term: shape_harmonic_floats spherical harmonic energies of
   /// the surface's distance field (format 4 on; empty before).
   std::vector<float> shape_harmonics;
+  /// Its second view: light_field_floats Zernike moment magnitudes of the
+  /// silhouettes (descriptor/light_field.hpp; format 5 on, empty before).
+  std::vector<float> light_field;
 };
 
 /// Reuter's ShapeDNA: the first 30 non-zero eigenvalues of the cotangent
