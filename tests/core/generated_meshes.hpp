@@ -3,7 +3,9 @@
 // (test_meshes.hpp).
 #pragma once
 
+#include "topomatch/mesh/matrix3.hpp"
 #include "topomatch/mesh/mesh.hpp"
+#include "topomatch/mesh/transformed.hpp"
 #include "topomatch/shapes/generate_shape.hpp"
 
 #include <catch2/catch.hpp>
@@ -23,6 +25,16 @@ inline Mesh generated_creature(int limbs, int species, int pose, std::size_t ver
   auto shape = generate_shape(o);
   REQUIRE(shape);
   return std::move(shape->mesh);
+}
+
+/// `m` turned about two axes, mirrored, scaled by 2.5 and moved: what an
+/// invariant descriptor must see as `m`.
+inline Mesh turned_mirrored_moved(const Mesh& m) {
+  Mesh moved = transformed(m, rotation_matrix(2, 0.7));
+  moved = transformed(moved, rotation_matrix(0, 1.9));
+  moved = transformed(moved, scaling_matrix(-2.5, 2.5, 2.5));
+  for (const auto v : moved.vertices()) moved.point(v) = moved.point(v) + Vector3(3, -1, 7);
+  return moved;
 }
 
 }  // namespace topomatch::testing

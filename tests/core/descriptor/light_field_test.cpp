@@ -68,10 +68,7 @@ TEST_CASE("light_field: a turned, mirrored, moved and scaled copy is nearer than
           "[core][light_field]") {
   const Mesh m = silhouetted_creature(4, 0, 1);
   const auto a = light_field(m);
-  Mesh moved = transformed(m, rotation_matrix(2, 0.7));
-  moved = transformed(moved, rotation_matrix(0, 1.9));
-  moved = transformed(moved, scaling_matrix(-2.5, 2.5, 2.5));  // mirrored too
-  for (const auto v : moved.vertices()) moved.point(v) = moved.point(v) + Vector3(3, -1, 7);
+  const Mesh moved = testing::turned_mirrored_moved(m);
   const double copy = light_field_distance(a.data(), light_field(moved).data());
   const double pose = light_field_distance(a.data(), light_field(silhouetted_creature(4, 0, 9)).data());
   const double other = light_field_distance(a.data(), light_field(silhouetted_creature(6, 3, 1)).data());

@@ -35,10 +35,7 @@ TEST_CASE("shape_harmonics: the same up to the grid for a rotated, mirrored, mov
           "[core][shape_harmonics]") {
   const Mesh m = solid_creature(4, 0, 1);
   const auto a = shape_harmonics(m);
-  Mesh moved = transformed(m, rotation_matrix(2, 0.7));
-  moved = transformed(moved, rotation_matrix(0, 1.9));
-  moved = transformed(moved, scaling_matrix(-2.5, 2.5, 2.5));  // mirrored too
-  for (const auto v : moved.vertices()) moved.point(v) = moved.point(v) + Vector3(3, -1, 7);
+  const Mesh moved = testing::turned_mirrored_moved(m);
   const double copy = shape_distance(a, shape_harmonics(moved));
   const double pose = shape_distance(a, shape_harmonics(solid_creature(4, 0, 9)));
   const double other = shape_distance(a, shape_harmonics(solid_creature(6, 3, 1)));
