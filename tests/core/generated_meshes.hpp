@@ -1,6 +1,6 @@
-// topomatch's own generated creatures as meshes, for the core tests that need
-// a posed, many-limbed model rather than a shape built vertex by vertex
-// (test_meshes.hpp).
+// topomatch's own generated shapes as meshes, for the tests that need a posed,
+// many-limbed model (or a plain generated shape) rather than one built vertex
+// by vertex (test_meshes.hpp).
 #pragma once
 
 #include "topomatch/mesh/matrix3.hpp"
@@ -15,9 +15,11 @@
 
 namespace topomatch::testing {
 
-/// The creature `topomatch generate --limbs L --species S --pose P --vertices V` writes.
-inline Mesh generated_creature(int limbs, int species, int pose, std::size_t vertices) {
+/// What `topomatch generate --shape K --limbs L --species S --pose P --vertices V` writes
+/// (limbs, species and pose matter for creatures only).
+inline Mesh generated_shape(ShapeKind kind, int limbs, int species, int pose, std::size_t vertices) {
   ShapeOptions o;
+  o.kind = kind;
   o.limbs = limbs;
   o.species = species;
   o.pose = pose;
@@ -25,6 +27,11 @@ inline Mesh generated_creature(int limbs, int species, int pose, std::size_t ver
   auto shape = generate_shape(o);
   REQUIRE(shape);
   return std::move(shape->mesh);
+}
+
+/// The creature `topomatch generate --limbs L --species S --pose P --vertices V` writes.
+inline Mesh generated_creature(int limbs, int species, int pose, std::size_t vertices) {
+  return generated_shape(ShapeKind::creature, limbs, species, pose, vertices);
 }
 
 /// `m` turned about two axes, mirrored, scaled by 2.5 and moved: what an

@@ -2,6 +2,7 @@
 // child process on a free port; the HTTP client is tests/support/http_client.hpp.
 #pragma once
 
+#include "generated_meshes.hpp"
 #include "http_client.hpp"
 #include "test_support.hpp"
 
@@ -107,14 +108,7 @@ private:
 
 /// A generated creature (or plain shape) as OFF bytes.
 inline std::string generated_off(ShapeKind kind, int pose, std::size_t vertices, int limbs = 4) {
-  ShapeOptions options;
-  options.kind = kind;
-  options.pose = pose;
-  options.limbs = limbs;
-  options.target_vertices = vertices;
-  auto shape = generate_shape(options);
-  REQUIRE(shape);
-  return mesh_bytes(shape->mesh, MeshFormat::off);
+  return mesh_bytes(generated_shape(kind, limbs, 0, pose, vertices), MeshFormat::off);
 }
 
 /// The number of times `needle` occurs in `text`.

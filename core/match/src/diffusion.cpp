@@ -179,8 +179,12 @@ void DiffusionGraph::clear(std::uint32_t slot) {
   follow_mean();
 }
 
+double DiffusionGraph::current_mean() const noexcept {
+  return used_ ? std::max(0.0, openness_sum_) / static_cast<double>(used_) : 0.0;
+}
+
 void DiffusionGraph::follow_mean() {
-  const double mean = used_ ? std::max(0.0, openness_sum_) / static_cast<double>(used_) : 0.0;
+  const double mean = current_mean();
   if (std::fabs(mean - row_mean_) <= 0.01) return;
   row_mean_ = mean;
   for (std::uint32_t s = 0; s < nodes_.size(); ++s) rebuild_row(s);
@@ -188,7 +192,7 @@ void DiffusionGraph::follow_mean() {
 
 void DiffusionGraph::end_batch() {
   batch_ = false;
-  row_mean_ = used_ ? std::max(0.0, openness_sum_) / static_cast<double>(used_) : 0.0;
+  row_mean_ = current_mean();
   for (std::uint32_t s = 0; s < nodes_.size(); ++s) rebuild_row(s);
 }
 

@@ -384,15 +384,20 @@ std::vector<RankedHit> rank_spectral_diffused(const SpectralSignature& query, co
   std::erase_if(direct, [&](const RankedHit& h) { return h.index == exclude_slot; });
   const std::size_t k = options.k;
   std::vector<RankedHit> hits = merged_ranking(diffuse(graph, seeds, k == 0 ? 0 : k + 1, exclude_slot), direct, k);
+  // Hits the walk reached beyond the direct ranking are described here; those
+  // whose model is gone are dropped.
+  std::vector<RankedHit> kept;
+  kept.reserve(hits.size());
   for (RankedHit& h : hits) {
-    if (described.count(static_cast<std::uint32_t>(h.index))) continue;
     const SpectralSignature* entry = view.entry_of(static_cast<std::uint32_t>(h.index));
     if (!entry) continue;
-    const double spectral_d = metric_distance(query, *entry, options);
-    describe_hit(h, query, *entry, d.ranked_of(query, *entry, spectral_d), options);
+    if (!described.count(static_cast<std::uint32_t>(h.index))) {
+      const double spectral_d = metric_distance(query, *entry, options);
+      describe_hit(h, query, *entry, d.ranked_of(query, *entry, spectral_d), options);
+    }
+    kept.push_back(std::move(h));
   }
-  std::erase_if(hits, [&](const RankedHit& h) { return !view.entry_of(static_cast<std::uint32_t>(h.index)); });
-  return hits;
+  return kept;
 }
 
 std::vector<RankedHit> merged_ranking(std::span<const DiffusedScore> diffused, std::span<const RankedHit> direct,
@@ -407,7 +412,7 @@ std::vector<RankedHit> merged_ranking(std::span<const DiffusedScore> diffused, s
   const std::size_t total = k == 0 ? diffused.size() + direct.size() : k;
   std::vector<RankedHit> out;
   out.reserve(std::min(total, diffused.size() + direct.size()));
-  const double top = diffused.empty() ? 0.0 : diffused.front().score;
+  const double top = diffused.front().score;
   const double scale = direct.empty() || !(top > 0.0) ? 0.0 : direct.front().score / top;
   std::unordered_set<std::size_t> taken;
   for (const DiffusedScore& d : diffused) {

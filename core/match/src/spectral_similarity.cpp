@@ -186,15 +186,13 @@ ShapeGate shape_gate(double kth, double median, const ShapeFusion& fusion, const
 }
 
 double shape_distance(const std::vector<float>& a, const std::vector<float>& b) {
-  if (a.empty() || b.empty() || a.size() != b.size()) return 0.0;
-  if (a.size() != shape_term_floats) return abs_difference_sum(a, b, a.size());
-  static_assert(shape_harmonic_floats % 4 == 0 && light_field_moments % 4 == 0);
-  return abs_difference_sum4(a.data(), b.data(), shape_harmonic_floats) +
-         light_field_weight * light_field_distance(a.data() + shape_harmonic_floats, b.data() + shape_harmonic_floats);
+  return shape_distance_within(a, b, std::numeric_limits<double>::infinity());
 }
 
 double shape_distance_within(const std::vector<float>& a, const std::vector<float>& b, double bound) {
-  if (a.size() != shape_term_floats || b.size() != shape_term_floats) return shape_distance(a, b);
+  if (a.empty() || b.empty() || a.size() != b.size()) return 0.0;
+  if (a.size() != shape_term_floats) return abs_difference_sum(a, b, a.size());
+  static_assert(shape_harmonic_floats % 4 == 0 && light_field_moments % 4 == 0);
   const double harmonics = abs_difference_sum4(a.data(), b.data(), shape_harmonic_floats);
   if (harmonics >= bound) return harmonics;
   return harmonics +

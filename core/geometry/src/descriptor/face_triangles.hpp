@@ -1,5 +1,6 @@
-// Internal: a mesh's faces as corner coordinates, for the descriptors that
-// sample or rasterise its surface (D2, the shape term).
+// Internal: a mesh's faces as corner coordinates, and the few measures of
+// them the descriptors that sample or rasterise its surface share (D2, the
+// shape term).
 #pragma once
 
 #include "topomatch/mesh/mesh.hpp"
@@ -38,6 +39,30 @@ inline double area_of(const Triangle& t) {
   const double v0 = t.c[0] - t.a[0], v1 = t.c[1] - t.a[1], v2 = t.c[2] - t.a[2];
   const double n0 = u1 * v2 - u2 * v1, n1 = u2 * v0 - u0 * v2, n2 = u0 * v1 - u1 * v0;
   return 0.5 * std::sqrt(n0 * n0 + n1 * n1 + n2 * n2);
+}
+
+inline std::array<double, 3> sub(const std::array<double, 3>& p, const std::array<double, 3>& q) {
+  return {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+}
+inline double dot(const std::array<double, 3>& p, const std::array<double, 3>& q) {
+  return p[0] * q[0] + p[1] * q[1] + p[2] * q[2];
+}
+
+/// The surface's area and area centroid (the centroid is 0 where the area is not positive).
+struct AreaCentroid {
+  std::array<double, 3> centre{};
+  double area = 0.0;
+};
+inline AreaCentroid area_centroid(const std::vector<Triangle>& triangles) {
+  AreaCentroid out;
+  for (const Triangle& t : triangles) {
+    const double a = area_of(t);
+    out.area += a;
+    for (std::size_t k = 0; k < 3; ++k) out.centre[k] += a * (t.a[k] + t.b[k] + t.c[k]) / 3.0;
+  }
+  if (!(out.area > 0.0)) return {{}, out.area};
+  for (double& x : out.centre) x /= out.area;
+  return out;
 }
 
 }  // namespace topomatch::detail

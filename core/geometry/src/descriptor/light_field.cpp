@@ -22,13 +22,13 @@ namespace topomatch {
 namespace {
 
 using Vec = std::array<double, 3>;
+using detail::dot;
+using detail::sub;
 using detail::Triangle;
 
 constexpr std::size_t pixels = light_field_pixels;
 constexpr std::size_t moments = light_field_moments;
 
-Vec sub(const Vec& p, const Vec& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
-double dot(const Vec& p, const Vec& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; }
 Vec cross(const Vec& p, const Vec& q) {
   return {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
 }
@@ -75,6 +75,15 @@ struct ZernikeTable {
 struct IndexedSurface {
   std::vector<Vec> points;
   std::vector<std::array<std::uint32_t, 3>> faces;
+
+  /// The faces as corner coordinates: detail::face_triangles(mesh), without
+  /// walking the mesh again.
+  std::vector<Triangle> triangles() const {
+    std::vector<Triangle> out;
+    out.reserve(faces.size());
+    for (const auto& f : faces) out.push_back({points[f[0]], points[f[1]], points[f[2]]});
+    return out;
+  }
 };
 IndexedSurface indexed(const Mesh& mesh) {
   IndexedSurface out;
@@ -155,22 +164,15 @@ std::array<Vec, 3> principal_axes(const std::vector<Triangle>& triangles, const 
 }  // namespace
 
 std::vector<float> light_field(const Mesh& mesh) {
-  const auto triangles = detail::face_triangles(mesh);
-  Vec centre{};
-  double total = 0.0;
-  for (const Triangle& t : triangles) {
-    const double a = detail::area_of(t);
-    total += a;
-    for (std::size_t k = 0; k < 3; ++k) centre[k] += a * (t.a[k] + t.b[k] + t.c[k]) / 3.0;
-  }
+  const IndexedSurface surface = indexed(mesh);
+  const auto triangles = surface.triangles();
+  const auto [centre, total] = detail::area_centroid(triangles);
   if (!(total > 0.0) || !std::isfinite(total)) return {};
-  for (double& x : centre) x /= total;
   double radius = 0.0;
   for (const Triangle& t : triangles)
     for (const Vec& p : {t.a, t.b, t.c}) radius = std::max(radius, std::sqrt(dot(sub(p, centre), sub(p, centre))));
   if (!(radius > 0.0) || !std::isfinite(radius)) return {};
   const auto axes = principal_axes(triangles, centre);
-  const IndexedSurface surface = indexed(mesh);
   std::vector<std::array<double, 2>> projected;
 
   static const ZernikeTable table;

@@ -22,10 +22,9 @@ namespace {
 
 using Vec = std::array<double, 3>;
 using detail::area_of;
+using detail::dot;
+using detail::sub;
 using detail::Triangle;
-
-Vec sub(const Vec& p, const Vec& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
-double dot(const Vec& p, const Vec& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; }
 
 /// The surface's area centroid and root-mean-square distance from it (the
 /// exact integrals over each triangle).
@@ -35,14 +34,9 @@ struct Frame {
 };
 Frame frame_of(const std::vector<Triangle>& triangles) {
   Frame f;
-  double total = 0.0;
-  for (const Triangle& t : triangles) {
-    const double a = area_of(t);
-    total += a;
-    for (std::size_t k = 0; k < 3; ++k) f.centre[k] += a * (t.a[k] + t.b[k] + t.c[k]) / 3.0;
-  }
+  const auto [centre, total] = detail::area_centroid(triangles);
   if (!(total > 0.0)) return f;
-  for (double& x : f.centre) x /= total;
+  f.centre = centre;
   double second = 0.0;
   for (const Triangle& t : triangles) {
     const Vec a = sub(t.a, f.centre), b = sub(t.b, f.centre), c = sub(t.c, f.centre);

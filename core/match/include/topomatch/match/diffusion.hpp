@@ -109,6 +109,8 @@ private:
   /// Every row again when the mean has moved by more than a hundredth since
   /// they were built.
   void follow_mean();
+  /// The mean openness of the used nodes now (row_mean_ is the one the rows were built with).
+  double current_mean() const noexcept;
   DiffusionOptions options_;
   std::vector<Node> nodes_;
   double openness_sum_ = 0.0;
