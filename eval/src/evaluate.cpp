@@ -92,10 +92,12 @@ DiffusionGraph collection_graph(const std::vector<SpectralSignature>& spectral, 
   const SpectralCollection collection(spectral);
   std::vector<Neighbourhood> nodes(spectral.size());
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  RankOptions one_thread = options;  // the lists are ranked side by side already
+  one_thread.threads = 1;
   run_on_threads(threads, [&](unsigned t) {
     for (std::size_t i = t; i < spectral.size(); i += threads) {
       const std::size_t self[] = {i};
-      nodes[i] = spectral_neighbourhood(spectral[i], collection, diffusion.neighbours, options, self);
+      nodes[i] = spectral_neighbourhood(spectral[i], collection, diffusion.neighbours, one_thread, self);
     }
   });
   graph.begin_batch();

@@ -5,10 +5,10 @@
 #include "checksum.hpp"
 
 #include "topomatch/base/read_file.hpp"
+#include "topomatch/base/write_file.hpp"
 
 #include <algorithm>
 #include <cstring>
-#include <fstream>
 #include <string_view>
 #include <mutex>
 #include <thread>
@@ -88,11 +88,14 @@ bool CollectionGraph::exact(const SnapshotData& data, const Prefilter* prefilter
   return !prefilter || data.with_spectral < prefilter->options().min_models;
 }
 
-Neighbourhood CollectionGraph::lists_of(const SpectralSignature& s, ModelId id, const Pool& pool) const {
+Neighbourhood CollectionGraph::lists_of(const SpectralSignature& s, ModelId id, const Pool& pool,
+                                        unsigned threads) const {
   std::vector<std::size_t> self;
   for (std::size_t i = 0; i < pool.ids.size(); ++i)
     if (pool.ids[i] == id) self.push_back(i);
-  Neighbourhood n = spectral_neighbourhood(s, pool.signatures, graph_.options().neighbours, RankOptions{}, self);
+  RankOptions options;
+  options.threads = threads;
+  Neighbourhood n = spectral_neighbourhood(s, pool.signatures, graph_.options().neighbours, options, self);
   for (auto* list : {&n.spectral, &n.shape}) {
     std::erase_if(*list, [&](GraphEdge& e) {
       const auto it = slot_of_.find(pool.ids[e.node]);
@@ -131,10 +134,12 @@ void CollectionGraph::refresh(const SnapshotData& data, std::span<const std::uin
       const auto ref = data.find(id);
       if (!ref || !ref->spectral()) continue;
       print_of_[slots[i]] = signature_print(*ref->spectral());
+      // Several lists at once each rank on one thread; one list alone may use them all.
+      const unsigned rank_threads = threads > 1 ? 1 : 0;
       if (all) {
-        lists[i] = lists_of(*ref->spectral(), id, *all);
+        lists[i] = lists_of(*ref->spectral(), id, *all, rank_threads);
       } else {
-        lists[i] = lists_of(*ref->spectral(), id, candidates_for(data, *ref->spectral(), *prefilter));
+        lists[i] = lists_of(*ref->spectral(), id, candidates_for(data, *ref->spectral(), *prefilter), rank_threads);
       }
     }
   });
@@ -310,22 +315,7 @@ Expected<void> CollectionGraph::save(const std::filesystem::path& file) const {
   Checksum sum;
   sum.add(out.data(), out.size());
   put(out, sum.value());
-  auto tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return make_error(ErrorCode::io_error, "cannot write the diffusion graph to " + tmp.string());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) return make_error(ErrorCode::io_error, "cannot rename " + tmp.string() + ": " + ec.message());
-  return {};
+  return write_file(file, out);
 }
 
 CollectionGraph::Report CollectionGraph::load(const std::filesystem::path& file, const SnapshotData& data,

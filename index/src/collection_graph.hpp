@@ -85,9 +85,9 @@ public:
 private:
   static Pool candidates_for(const SnapshotData& data, const SpectralSignature& s, const Prefilter& prefilter);
   bool exact(const SnapshotData& data, const Prefilter* prefilter) const;
-  /// The lists of model `id` (signature `s`) in `pool`, as slots; the
-  /// caller holds the lock.
-  Neighbourhood lists_of(const SpectralSignature& s, ModelId id, const Pool& pool) const;
+  /// The lists of model `id` (signature `s`) in `pool`, as slots, ranked on
+  /// `threads` (RankOptions::threads); the caller holds the lock.
+  Neighbourhood lists_of(const SpectralSignature& s, ModelId id, const Pool& pool, unsigned threads) const;
   std::uint32_t slot_for(ModelId id);
   void refresh(const SnapshotData& data, std::span<const std::uint32_t> slots, const Prefilter* prefilter,
                const Pool* all);

@@ -25,7 +25,6 @@ struct Index::State {
   /// rank by the query alone); a background build swaps it in whole.
   std::shared_ptr<CollectionGraph> graph_ptr;
   mutable std::mutex graph_ptr_mutex;
-  std::optional<DiffusionOptions> diffusion;
   std::filesystem::path graph_file;
   std::thread graph_builder;
   std::size_t graph_unsaved = 0;
@@ -39,13 +38,16 @@ struct Index::State {
     const std::lock_guard lock(graph_ptr_mutex);
     graph_ptr = std::move(g);
   }
-  /// Saves the graph where it has a file; false when that failed.
-  bool save_graph() {
+  /// Saves the graph where it has a file.
+  Expected<void> save_graph() {
     const auto g = graph();
-    if (!g || graph_file.empty()) return true;
-    if (!g->save(graph_file)) return false;
+    if (!g || graph_file.empty()) return {};
+    if (auto saved = g->save(graph_file); !saved) return saved;
     graph_unsaved = 0;
-    return true;
+    return {};
+  }
+  void save_graph_or_warn() {
+    if (auto saved = save_graph(); !saved) warnings.push_back("cannot save the diffusion graph: " + saved.error().message);
   }
   void graph_changed(std::size_t n) {
     graph_unsaved += n;
@@ -72,7 +74,6 @@ struct Index::State {
   /// swapped in, reconciled with what changed meanwhile, under the write
   /// mutex).
   void open_graph(const DiffusionOptions& options, std::filesystem::path file, std::size_t build_limit) {
-    diffusion = options;
     graph_file = std::move(file);
     const Prefilter* p = prefilter ? &*prefilter : nullptr;
     auto g = std::make_shared<CollectionGraph>(options);
@@ -84,11 +85,18 @@ struct Index::State {
       graph_report = "diffusion graph: loading in the background";
       graph_builder = std::thread([this, g = std::move(g), data, p] {
         try {
-          if (graph_file.empty() || !g->load(graph_file, *data, p).loaded) g->build(*data, p);
+          const auto changes = [](const CollectionGraph::Report& r) { return r.added + r.removed + r.refreshed > 0; };
+          bool changed = true;  // a build has not been saved
+          if (const auto r = graph_file.empty() ? CollectionGraph::Report{} : g->load(graph_file, *data, p); r.loaded)
+            changed = changes(r);
+          else
+            g->build(*data, p);
           const std::lock_guard lock(write_mutex);
-          g->reconcile(*snapshot.data(), p);
+          // Snapshots are replaced, never changed: the same one means nothing
+          // was stored or removed meanwhile.
+          if (const auto now = snapshot.data(); now != data) changed = changes(g->reconcile(*now, p)) || changed;
           set_graph(g);
-          (void)save_graph();
+          if (changed) (void)save_graph();
         } catch (const std::exception&) {
           // Out of memory: searches go on ranking by the query alone.
         }
@@ -101,15 +109,14 @@ struct Index::State {
         graph_report = "diffusion graph loaded (" + std::to_string(r.added) + " added, " +
                        std::to_string(r.removed) + " removed, " + std::to_string(r.refreshed) + " re-listed)";
         set_graph(std::move(g));
-        if (r.added + r.removed + r.refreshed > 0 && !save_graph())
-          warnings.push_back("cannot save the diffusion graph to " + graph_file.string());
+        if (r.added + r.removed + r.refreshed > 0) save_graph_or_warn();
         return;
       }
       graph_report = "diffusion graph built: " + r.why_not;
     }
     g->build(*data, p);
     set_graph(std::move(g));
-    if (!save_graph()) warnings.push_back("cannot save the diffusion graph to " + graph_file.string());
+    save_graph_or_warn();
   }
 
   /// Where a whole snapshot is read: a reader when there is one, so that a
@@ -323,10 +330,6 @@ std::size_t Index::graph_memory_bytes() const {
   return g ? g->memory_bytes() : 0;
 }
 const std::string& Index::graph_report() const noexcept { return state_->graph_report; }
-Expected<void> Index::save_graph() {
-  if (!state_->save_graph()) return make_error(ErrorCode::io_error, "cannot save the diffusion graph to " + state_->graph_file.string());
-  return {};
-}
 
 std::filesystem::path graph_file_for(const std::filesystem::path& database) {
   if (database.empty()) return {};
@@ -336,9 +339,9 @@ std::filesystem::path graph_file_for(const std::filesystem::path& database) {
 }
 
 Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, const SearchOptions& options) const {
-  const bool diffusing = diffused(options) && query.spectral;
+  // Fetched once: a background build may swap it in meanwhile.
+  const auto graph = options.diffuse && options.method == Method::spectral && query.spectral ? state_->graph() : nullptr;
   if (!prefiltered(options) || !query.spectral) {
-    const auto graph = diffusing ? state_->graph() : nullptr;
     if (!graph) return state_->snapshot.search(query, options);
     const auto data = state_->snapshot.data();
     if (auto ok = spectral_searchable(*data, *query.spectral); !ok) return std::unexpected(ok.error());
@@ -369,7 +372,7 @@ Expected<std::vector<SnapshotHit>> Index::search(const QueryDescriptors& query, 
     }
   }
   const Candidates pool = candidates_in(*data, candidates);
-  if (const auto graph = diffusing ? state_->graph() : nullptr) {
+  if (graph) {
     std::vector<ModelId> ids;
     ids.reserve(pool.refs.size());
     for (const SnapshotRef& ref : pool.refs) ids.push_back(ref.id());

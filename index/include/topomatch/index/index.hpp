@@ -150,8 +150,6 @@ public:
   /// why; "in the background" for a large collection without a file), for
   /// the start-up log.
   const std::string& graph_report() const noexcept;
-  /// Writes the graph to its file (nothing to do without one). Errors: io_error.
-  Expected<void> save_graph();
 
 private:
   /// follow() without its catch.
