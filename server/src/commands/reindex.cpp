@@ -18,10 +18,10 @@ namespace st = topomatch::storage;
 
 /// Whether what is stored for the model would come out the same with
 /// `wanted`: every method's descriptor there, of this build's format and the
-/// wanted options, and everything decoding (a corrupt row is rebuilt, not
-/// called up to date).
+/// wanted options, and every descriptor decoding (a corrupt row is rebuilt,
+/// not called up to date; the caller has checked the report).
 bool up_to_date(st::Store& store, st::ModelId id, const AnalyzeOptions& wanted) {
-  if (!store.validate(id) || !store.get(id)) return false;  // a report that no longer decodes is rebuilt
+  if (!store.validate(id)) return false;
   auto topo = store.descriptor(id);
   if (!topo || topo->format_version != Descriptor::current_format_version || topo->options != wanted.descriptor) return false;
   auto spectral = store.spectral(id);
@@ -44,11 +44,16 @@ struct Skip {
 };
 using Outcome = std::variant<Error, Skip, Analysis>;
 
-/// The stored format of model `id`, read from its row's plain columns: a
-/// row whose report blob no longer decodes (get refuses it) is rebuilt too.
-Expected<MeshFormat> stored_format(st::Store& store, st::ModelId id) {
+/// The stored format of model `id`, and whether its record decodes: the
+/// format of a row whose report blob no longer decodes (get refuses it) is
+/// read from the row's plain columns, and the row is rebuilt.
+struct StoredRow {
+  MeshFormat format;
+  bool decodes = true;
+};
+Expected<StoredRow> stored_row(st::Store& store, st::ModelId id) {
   auto record = store.get(id);
-  if (record) return record->format;
+  if (record) return StoredRow{record->format, true};
   if (record.error().code != ErrorCode::corrupt_record) return std::unexpected(record.error());
   st::ModelQuery row;
   row.after = id - 1;
@@ -56,18 +61,18 @@ Expected<MeshFormat> stored_format(st::Store& store, st::ModelId id) {
   auto page = store.list(row);
   if (!page) return std::unexpected(page.error());
   if (page->models.empty() || page->models.front().id != id) return std::unexpected(record.error());
-  return page->models.front().format;
+  return StoredRow{page->models.front().format, false};
 }
 
 Outcome reindex_one(st::Store& store, st::ModelId id, const AnalyzeOptions& options, bool force) {
-  auto format = stored_format(store, id);
-  if (!format) return format.error();
-  if (!force && up_to_date(store, id, options)) return Skip{"up to date"};
+  auto row = stored_row(store, id);
+  if (!row) return row.error();
+  if (!force && row->decodes && up_to_date(store, id, options)) return Skip{"up to date"};
   auto bytes = store.mesh_bytes(id);
   if (!bytes) return bytes.error();
   if (!*bytes) return Skip{"no stored mesh bytes (ingested with --no-keep-mesh)"};
   // Parallelism is across models; one thread per extraction avoids oversubscribing.
-  auto analysis = analyze(std::as_bytes(std::span((*bytes)->data(), (*bytes)->size())), *format, options,
+  auto analysis = analyze(std::as_bytes(std::span((*bytes)->data(), (*bytes)->size())), row->format, options,
                           Execution{1});
   if (!analysis) return analysis.error();
   return std::move(*analysis);
