@@ -3,6 +3,7 @@
 #pragma once
 
 #include "topomatch/descriptor/analyze.hpp"
+#include "topomatch/api/json_hit.hpp"
 #include "topomatch/api/json_model_summary.hpp"
 #include "topomatch/model/descriptor.hpp"
 #include "topomatch/match/model_similarity.hpp"
@@ -19,8 +20,6 @@ namespace topomatch::api {
 /// the points (with their spectral signatures when `spectral` is given).
 nlohmann::json model_json(const storage::ModelRecord& record, const Descriptor& descriptor,
                           const SpectralDescriptor* spectral);
-/// {id, name, label} and scores_json of the method.
-nlohmann::json hit_json(const index::SnapshotHit& hit, Method method);
 /// The query part of a search answer: mesh report, point counts, extraction times.
 nlohmann::json query_summary_json(const Analysis& analysis);
 /// The points of a descriptor (kind, vertex, position, g_norm, curvature,

@@ -3,6 +3,7 @@
 #include "app/existing_database.hpp"
 #include "app/progress.hpp"
 #include "app/refuse.hpp"
+#include "topomatch/api/json_hit.hpp"
 #include "topomatch/api/json_match.hpp"
 #include "topomatch/base/read_file.hpp"
 #include "topomatch/base/run_pipeline.hpp"
@@ -253,17 +254,7 @@ int search_db(const SearchArgs& args, Method method) {
   options.candidates = args.candidates;
   auto hits = index->search(index::query_descriptors(*query), options);
   if (!hits) return refuse(args.query, hits.error());
-  print_hits(args, method, hits->size(), [&](std::size_t r, nlohmann::json& hit) {
-    const index::SnapshotHit& h = (*hits)[r];
-    hit = api::scores_json(method, h.score, h.terms, h.direct, h.affine);
-    hit["id"] = h.id;
-    hit["name"] = h.name;
-    hit["label"] = h.label ? nlohmann::json(*h.label) : nlohmann::json(nullptr);
-    if (method == Method::spectral) {
-      hit["via"] = nlohmann::json::array();
-      for (const index::ViaModel& v : h.via) hit["via"].push_back({{"id", v.id}, {"name", v.name}});
-    }
-  }, [&](std::size_t r) { return (*hits)[r].score; }, [&](std::size_t r) { return (*hits)[r].terms; },
+  print_hits(args, method, hits->size(), [&](std::size_t r, nlohmann::json& hit) { hit = api::hit_json((*hits)[r], method); }, [&](std::size_t r) { return (*hits)[r].score; }, [&](std::size_t r) { return (*hits)[r].terms; },
      [&](std::size_t r) {
        const index::SnapshotHit& h = (*hits)[r];
        return std::to_string(h.id) + "  " + h.label.value_or("-") + "  " + h.name;
