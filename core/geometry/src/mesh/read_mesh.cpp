@@ -409,6 +409,11 @@ std::size_t most_triangles_on_an_edge(std::size_t point_count, const Polygons& t
 /// thousand), and CGAL's search tree over it overflowed the stack at 60,000.
 constexpr std::size_t max_triangles_on_an_edge = 64;
 
+Error fan_error(std::size_t fan) {
+  return {ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
+                                            std::to_string(max_triangles_on_an_edge) + "): a fan of faces, not a surface"};
+}
+
 /// More triangles than this at one vertex make edge collapse quadratic
 /// (meshoptimizer updates every triangle around the vertex at each collapse
 /// near it: 120,000 triangles at one vertex took 4 s); a query that is to be
@@ -539,30 +544,25 @@ Expected<LoadedMesh> repaired_mesh(detail::PolygonSoup&& soup, std::uint64_t inp
   // Wrapped rather than repaired: several parts, or faces no orientation
   // makes a manifold (docs/mesh-input.md).
   bool may_wrap = options.wrap_parts && options.keep_largest_component && !options.keep_parts;
-  // A fan is refused before anything costly (the simplification of a fan is
-  // quadratic in its size too).
-  if (points.size() > options.simplify_above && options.simplify_above > 0)
-    if (const std::size_t fan = most_triangles_on_an_edge(points.size(), polygons); fan > max_triangles_on_an_edge)
-      return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
-                                                          std::to_string(max_triangles_on_an_edge) +
-                                                          "): a fan of faces, not a surface");
+  const bool simplifying = options.simplify_above > 0 && points.size() > options.simplify_above;
   // A query's simplification can leave a few non-manifold edges in a surface
   // that was one oriented manifold as sent: that surface is repaired as
   // before, not wrapped (a 57,600-vertex torus was wrapped to 1,059 vertices
   // in 1.25 s, past the query budget).
   const std::size_t unsimplified = points.size();
-  const bool sent_manifold = may_wrap && options.simplify_above > 0 && points.size() > options.simplify_above &&
-                             is_oriented_manifold(points.size(), polygons);
+  const bool sent_manifold = may_wrap && simplifying && is_oriented_manifold(points.size(), polygons);
+  // A fan is refused before anything costly (the simplification of a fan is
+  // quadratic in its size too); an oriented manifold has none.
+  if (simplifying && !sent_manifold)
+    if (const std::size_t fan = most_triangles_on_an_edge(points.size(), polygons); fan > max_triangles_on_an_edge)
+      return std::unexpected(fan_error(fan));
   if (auto ok = simplified_soup(points, polygons, report, options, may_wrap); !ok) return std::unexpected(ok.error());
   if (sent_manifold && points.size() < unsimplified) may_wrap = false;
 
   // Most files are oriented manifolds already: two triangles an edge at most.
   const bool oriented_manifold = is_oriented_manifold(points.size(), polygons);
   const std::size_t fan = oriented_manifold ? 2 : most_triangles_on_an_edge(points.size(), polygons);
-  if (fan > max_triangles_on_an_edge)
-    return make_error(ErrorCode::unrepairable_mesh, std::to_string(fan) + " triangles share one edge (at most " +
-                                                        std::to_string(max_triangles_on_an_edge) +
-                                                        "): a fan of faces, not a surface");
+  if (fan > max_triangles_on_an_edge) return std::unexpected(fan_error(fan));
   bool manifold = true;
   if (may_wrap && fan > 2) {
     // Wrapped as it is: orienting could only fail, at a cost quadratic in a
