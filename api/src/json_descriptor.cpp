@@ -45,16 +45,21 @@ void to_json(nlohmann::json& j, const SpectralOptions& o) {
 
 namespace {
 
+/// `v` as `count` arrays of `width` values (the last ones short or empty
+/// where `v` is).
+nlohmann::json rows(const std::vector<float>& v, std::size_t count, std::size_t width) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t r = 0; r < count; ++r) {
+    const auto first = v.begin() + static_cast<std::ptrdiff_t>(std::min(r * width, v.size()));
+    const auto last = v.begin() + static_cast<std::ptrdiff_t>(std::min((r + 1) * width, v.size()));
+    out.push_back(std::vector<float>(first, last));
+  }
+  return out;
+}
+
 /// The quantiles of each of hks_distribution_times, one array per time.
 nlohmann::json quantiles_by_time(const std::vector<float>& distribution) {
-  nlohmann::json quantiles = nlohmann::json::array();
-  for (std::size_t t = 0; t < hks_distribution_times.size(); ++t) {
-    const auto first = distribution.begin() + static_cast<std::ptrdiff_t>(std::min(t * hks_quantiles, distribution.size()));
-    const auto last = distribution.begin() +
-                      static_cast<std::ptrdiff_t>(std::min((t + 1) * hks_quantiles, distribution.size()));
-    quantiles.push_back(std::vector<float>(first, last));
-  }
-  return quantiles;
+  return rows(distribution, hks_distribution_times.size(), hks_quantiles);
 }
 
 }  // namespace
@@ -77,24 +82,14 @@ void to_json(nlohmann::json& j, const SpectralDescriptor& d) {
                      {"affine", std::move(affine)}};
   // The shape term, shell by shell (null for a descriptor older than it).
   nlohmann::json shape = nullptr;
-  if (d.shape_harmonics.size() == shape_harmonic_floats) {
-    std::vector<std::vector<float>> shells;
-    for (std::size_t s = 0; s < shape_shells; ++s)
-      shells.emplace_back(d.shape_harmonics.begin() + static_cast<std::ptrdiff_t>(s * shape_bands),
-                          d.shape_harmonics.begin() + static_cast<std::ptrdiff_t>((s + 1) * shape_bands));
-    shape = {{"shells", shape_shells}, {"degrees", shape_bands}, {"energies", std::move(shells)}};
-  }
+  if (d.shape_harmonics.size() == shape_harmonic_floats)
+    shape = {{"shells", shape_shells}, {"degrees", shape_bands}, {"energies", rows(d.shape_harmonics, shape_shells, shape_bands)}};
   j["shape_harmonics"] = std::move(shape);
   // Its light field, view by view (null before format 5).
   nlohmann::json field = nullptr;
-  if (d.light_field.size() == light_field_floats) {
-    std::vector<std::vector<float>> views;
-    for (std::size_t v = 0; v < light_field_views; ++v)
-      views.emplace_back(d.light_field.begin() + static_cast<std::ptrdiff_t>(v * light_field_moments),
-                         d.light_field.begin() + static_cast<std::ptrdiff_t>((v + 1) * light_field_moments));
+  if (d.light_field.size() == light_field_floats)
     field = {{"views", light_field_views}, {"pixels", light_field_pixels}, {"order", light_field_order},
-             {"moments", std::move(views)}};
-  }
+             {"moments", rows(d.light_field, light_field_views, light_field_moments)}};
   j["light_field"] = std::move(field);
 }
 
