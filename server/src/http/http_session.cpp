@@ -72,6 +72,10 @@ void Session::on_timeout() {
     socket_.cancel(ignored);
   } else if (phase_ == Phase::idle || phase_ == Phase::writing) {
     close();
+  } else if (phase_ == Phase::closed) {
+    // A lingering close's time is up.
+    beast::error_code ignored;
+    socket_.close(ignored);
   }
 }
 
@@ -122,7 +126,7 @@ void Session::refuse_head(std::string_view bytes, const Error& error) {
     const std::string_view rest = line.substr(space + 1);
     target_ = std::string(rest.substr(0, std::min<std::size_t>(rest.find(' '), 2048)));
   }
-  endpoint_ = api::classify(method_, target_).endpoint;
+  kind_ = api::classify(method_, target_);
   disarm();
   send(api::error_response(error), true);
 }
@@ -190,8 +194,7 @@ void Session::on_header(beast::error_code ec) {
   const auto& header = parser_->get();
   method_ = std::string(header.method_string());
   target_ = std::string(header.target());
-  const api::RequestClass kind = api::classify(method_, target_);
-  endpoint_ = kind.endpoint;  // so refusals below are counted per route
+  kind_ = api::classify(method_, target_);  // so refusals below are counted per route
   auto field_count = static_cast<std::size_t>(std::distance(header.begin(), header.end()));
   if (field_count > config_.max_header_count) {
     disarm();
@@ -208,7 +211,7 @@ void Session::on_header(beast::error_code ec) {
   const bool expects_continue = beast::iequals(header[bhttp::field::expect], "100-continue");
   const auto length = parser_->content_length();
   const bool large = parser_->chunked() || (length && *length > early_refusal_bytes);
-  if (kind.admin && (expects_continue || large)) {
+  if (kind_.admin && (expects_continue || large)) {
     std::optional<std::string_view> authorization;
     if (const auto it = header.find(bhttp::field::authorization); it != header.end())
       authorization = std::string_view(it->value().data(), it->value().size());
@@ -240,9 +243,7 @@ namespace {
 /// or the trailer end a line with an LF that has no CR before it. A '\n'
 /// first in them may follow a consumed '\r', so it is not counted.
 bool bare_lf_in_pending(std::string_view pending) {
-  for (std::size_t i = 1; i < pending.size(); ++i)
-    if (pending[i] == '\n' && pending[i - 1] != '\r') return true;
-  return false;
+  return api::bare_lf_error(pending.starts_with('\n') ? pending.substr(1) : pending).has_value();
 }
 
 }  // namespace
@@ -296,9 +297,8 @@ void Session::on_body(beast::error_code ec) {
   }
   request.body = std::move(message.body());
 
-  auto kind = api::classify(request.method, request.target);
   phase_ = Phase::running;
-  if (!kind.heavy) return send(context_.service.handle_request(request), false);
+  if (!kind_.heavy) return send(context_.service.handle_request(request), false);
 
   abandoned_ = std::make_shared<std::atomic<bool>>(false);
   request.cancelled = abandoned_;  // a query's extraction stops once its client has gone
@@ -313,7 +313,7 @@ void Session::on_body(beast::error_code ec) {
       self->send(std::move(response), false);
     });
   };
-  if (!context_.pool.try_submit(std::move(job), kind.extracts ? WorkerPool::Lane::slow : WorkerPool::Lane::fast)) {
+  if (!context_.pool.try_submit(std::move(job), kind_.extracts ? WorkerPool::Lane::slow : WorkerPool::Lane::fast)) {
     context_.service.metrics().record_rejected();
     return send(api::error_response(Error{ErrorCode::busy, "the extraction queue is full; retry later"}), true);
   }
@@ -337,7 +337,7 @@ void Session::abandon() {
   abandoned_->store(true);
   const double ms = ms_since(start_);
   spdlog::info("{} {} client closed the connection before the answer; dropped after {:.1f}ms", method_, path(), ms);
-  context_.service.metrics().record_dropped(endpoint_);
+  context_.service.metrics().record_dropped(kind_.endpoint);
   close();
 }
 
@@ -402,17 +402,17 @@ void Session::on_write(beast::error_code ec, std::size_t bytes) {
     // The client reset the connection or stopped reading (write timeout): its choice, not a server error.
     spdlog::info("{} {} {} answer not delivered: {} ({:.1f}ms)", method, path(), status_, ec.message(),
                  seconds * 1000.0);
-    context_.service.metrics().record_dropped(endpoint_);
+    context_.service.metrics().record_dropped(kind_.endpoint);
   } else {
     // A 5xx is the server's failure, which an operator must see among the info lines.
     const auto level = status_ >= 500 ? spdlog::level::err : spdlog::level::info;
     spdlog::log(level, "{} {} {} {} {:.1f}ms", method, path(), status_, bytes, seconds * 1000.0);
-    context_.service.metrics().record_request(endpoint_, status_, seconds);
+    context_.service.metrics().record_request(kind_.endpoint, status_, seconds);
   }
   response_.reset();
   method_.clear();
   target_.clear();
-  endpoint_ = "unmatched";
+  kind_ = {};
   if (ec || !keep_alive_) return close();
   wait_for_request();
 }
@@ -432,20 +432,13 @@ void Session::close() {
   // kernel reset the connection at close, and a reset can discard the
   // answer before the client reads it: what it sends is read and dropped
   // until it stops, 1 MiB or 2 s, then the socket closes.
-  ++timer_generation_;
-  timer_.expires_after(std::chrono::seconds(2));
-  timer_.async_wait([self = shared_from_this(), generation = timer_generation_](beast::error_code ec) {
-    if (ec || generation != self->timer_generation_) return;
-    beast::error_code ignored;
-    self->socket_.close(ignored);
-  });
+  arm(std::chrono::seconds(2));
   linger(0);
 }
 
 void Session::linger(std::size_t dropped) {
   buffer_.consume(buffer_.size());
-  const std::size_t room = std::min<std::size_t>(buffer_.max_size(), 64 * 1024);
-  socket_.async_read_some(buffer_.prepare(room), [self = shared_from_this(), dropped](beast::error_code ec, std::size_t n) {
+  socket_.async_read_some(buffer_.prepare(read_room), [self = shared_from_this(), dropped](beast::error_code ec, std::size_t n) {
     self->buffer_.commit(n);
     if (ec || dropped + n > (std::size_t{1} << 20)) {
       self->disarm();

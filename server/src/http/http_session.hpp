@@ -184,7 +184,9 @@ private:
   Clock::time_point start_ = Clock::now();
   std::string method_;
   std::string target_;
-  std::string_view endpoint_ = "unmatched";
+  /// The request's route, as classified from method_ and target_ (its
+  /// endpoint names it in the metrics; "unmatched" between requests).
+  api::RequestClass kind_;
   unsigned status_ = 0;
 };
 
