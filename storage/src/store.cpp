@@ -61,7 +61,7 @@ bool ensure_reserve(const std::filesystem::path& path, std::uint64_t bytes) {
 /// A write that would use the room a delete needs is refused while the
 /// reserve cannot be made again (after a delete on a full disk gave it
 /// back): so the next delete works too.
-Expected<void> reserve_kept(const std::string& reserve, std::uint64_t bytes) {
+Expected<void> reserve_kept(const std::filesystem::path& reserve, std::uint64_t bytes) {
   if (reserve.empty() || ensure_reserve(reserve, bytes)) return {};
   return make_error(ErrorCode::disk_full,
                     "the disk has no room for new models: the " + std::to_string(bytes >> 20) +
