@@ -334,6 +334,20 @@ private:
     return results;
   }
 
+  /// What a search and a stored model's similar answer alike: the query,
+  /// the method, how it was ranked and the results.
+  json ranking_body(json query, const SearchParams& params, json results) const {
+    json body{{"query", std::move(query)},
+              {"method", std::string(to_string(params.search.method))},
+              {"prefiltered", index_.prefiltered(params.search)},
+              {"results", std::move(results)}};
+    if (params.search.method == Method::spectral) {
+      body["expand"] = params.search.rank.expand;
+      body["diffused"] = index_.diffused(params.search);
+    }
+    return body;
+  }
+
   Expected<Response> search(const Request& request, const Target& target) {
     auto start = Clock::now();
     if (auto ok = only_params(target, {"k", "wt", "ws", "method", "explain", "exact", "candidates", "expand", "diffuse", "format"}); !ok) {
@@ -350,12 +364,7 @@ private:
     if (!hits) return std::unexpected(hits.error());
     auto results = results_json(*hits, query, &analysis->topo, *params);
     if (!results) return std::unexpected(results.error());
-    json body{{"query", query_summary_json(*analysis)}, {"method", std::string(to_string(params->search.method))},
-              {"prefiltered", index_.prefiltered(params->search)}, {"results", std::move(*results)}};
-    if (params->search.method == Method::spectral) {
-      body["expand"] = params->search.rank.expand;
-      body["diffused"] = index_.diffused(params->search);
-    }
+    json body = ranking_body(query_summary_json(*analysis), *params, std::move(*results));
     body["query"]["points"] = points_json(analysis->topo, analysis->spectral ? &*analysis->spectral : nullptr);
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
@@ -400,14 +409,7 @@ private:
     if (!results) return std::unexpected(results.error());
     json query_json{{"id", *id}, {"name", ref->name()}};
     query_json["label"] = ref->label() ? json(*ref->label()) : json(nullptr);
-    json body{{"query", std::move(query_json)},
-              {"method", std::string(to_string(params->search.method))},
-              {"prefiltered", index_.prefiltered(params->search)},
-              {"results", std::move(*results)}};
-    if (params->search.method == Method::spectral) {
-      body["expand"] = params->search.rank.expand;
-      body["diffused"] = index_.diffused(params->search);
-    }
+    json body = ranking_body(std::move(query_json), *params, std::move(*results));
     body["took_ms"] = ms_since(start);
     return json_response(200, body);
   }
