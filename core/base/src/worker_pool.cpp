@@ -22,8 +22,9 @@ bool WorkerPool::try_submit(std::function<void()> job, Lane lane) {
     if (stopping_ || queue.size() >= capacity_) return false;
     queue.push_back(std::move(job));
   }
-  // Every worker: the one woken might be barred from the slow lane.
-  wake_.notify_all();
+  // One worker: every idle one waits on the same condition, so where the one
+  // woken cannot take the job (the slow lane full), none could.
+  wake_.notify_one();
   return true;
 }
 
@@ -67,8 +68,8 @@ void WorkerPool::work() {
       --running_;
       if (slow) --running_slow_;
     }
-    // A slow job waiting for this one's lane.
-    if (slow) wake_.notify_all();
+    // A slow job waiting for this one's lane (one freed: one worker).
+    if (slow) wake_.notify_one();
   }
 }
 
