@@ -1,6 +1,7 @@
 #include "topomatch/mesh/read_mesh.hpp"
 
 #include "read_text.hpp"
+#include "topomatch/base/cpu_budget.hpp"
 #include "topomatch/mesh/write_mesh.hpp"
 
 #include "test_support.hpp"
@@ -8,10 +9,13 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 using topomatch::ErrorCode;
@@ -441,4 +445,44 @@ TEST_CASE("binary data of the wrong length says what it would be as an STL", "[c
   REQUIRE_FALSE(r);
   CHECK(r.error().code == ErrorCode::unknown_format);
   CHECK(r.error().message.find("declares 2 triangles, which take 184 bytes, and it has 134") != std::string::npos);
+}
+
+TEST_CASE("read_mesh: every text parser checks the CPU budget while it reads, so a spent budget stops a long file",
+          "[core][mesh][budget]") {
+  // 70,000 faces, past the 65,536 items between two checks, and a malformed
+  // last one: a parser that read to the end without a check would refuse the
+  // file as a parse error. The budget is cancelled (its client gone), so the
+  // first check refuses.
+  constexpr int faces = 70'000;
+  std::string off = "OFF\n3 " + std::to_string(faces) + " 0\n0 0 0\n1 0 0\n0 1 0\n";
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face " + std::to_string(faces) + "\nproperty list uchar int vertex_indices\nend_header\n"
+                    "0 0 0\n1 0 0\n0 1 0\n";
+  std::string stl = "solid many\n";
+  for (int i = 0; i + 1 < faces; ++i) {
+    off += "3 0 1 2\n";
+    obj += "f 1 2 3\n";
+    ply += "3 0 1 2\n";
+    stl += "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  }
+  off += "3 0 1 x\n";
+  obj += "f 1 2 x\n";
+  ply += "3 0 1 x\n";
+  stl += "facet bogus\nendsolid many\n";
+  // Without a budget, each is refused for its last face.
+  for (const std::string* text : {&off, &obj, &ply, &stl}) CHECK(read_text(*text).error().code == ErrorCode::parse_error);
+  const std::atomic<bool> gone{true};
+  topomatch::CpuBudget budget(std::chrono::milliseconds(0));
+  budget.cancel_on(&gone);
+  topomatch::ReadOptions options;
+  options.budget = &budget;
+  for (const auto& [text, format] : {std::pair{&off, MeshFormat::off}, std::pair{&obj, MeshFormat::obj},
+                                     std::pair{&ply, MeshFormat::ply}, std::pair{&stl, MeshFormat::stl}}) {
+    INFO(topomatch::to_string(format));
+    const auto read = read_text(*text, format, options);
+    REQUIRE_FALSE(read);
+    CHECK(read.error().code == ErrorCode::budget_exceeded);
+    CHECK(read.error().message.find("parsing") != std::string::npos);
+  }
 }

@@ -148,6 +148,7 @@ Expected<PolygonSoup> ascii_stl_soup(std::string_view text, const ReadOptions& o
       tokens.skip_line();
       continue;
     }
+    if (auto ok = parse_budget(options, soup.polygons.size() + 1); !ok) return std::unexpected(ok.error());
     if (token != "facet")
       return make_error(ErrorCode::parse_error, at_line(tokens.line()) + "expected 'facet', found " + quoted(token));
     if (auto ok = expect("normal"); !ok) return std::unexpected(ok.error());
